@@ -1,0 +1,36 @@
+/// @file ScanIntegration.hpp
+/// @brief Validation of a laser scan and the per-scan cell update shared by the window and the
+///        dense baseline: one update per cell per scan, an endpoint hit wins over a pass-through,
+///        beams at max range mark free space only.
+#pragma once
+
+#include <cstddef>
+
+#include "hybridmap/types.hpp"
+
+namespace hybridmap {
+
+/// What to do with a beam whose range is NaN, infinite, zero or negative.
+enum class InvalidBeams : std::uint8_t {
+  Reject = 0,  ///< throw InvalidArgument naming the beam and its value
+  Drop = 1,    ///< skip the beam (a dropped reading of a real sensor)
+};
+
+/// One laser scan in the sensor frame: beam i has range ranges[i] at angle angles[i] relative to
+/// the sensor heading. A range >= max_range means "no return".
+struct ScanView {
+  const double* ranges = nullptr;
+  const double* angles = nullptr;
+  std::size_t size = 0;
+  double max_range = 4.0;
+};
+
+/// Checks the pose, the max range and every beam.
+/// @return the number of usable beams.
+/// @throws InvalidArgument naming the bad value (a beam by index) and what is accepted.
+std::size_t validate_scan(const Pose2D& sensor, const ScanView& scan, InvalidBeams policy);
+
+/// True when a beam's range is usable (finite and > 0).
+inline bool beam_valid(double r) { return r > 0.0 && r < 1e300 && r == r; }
+
+}  // namespace hybridmap

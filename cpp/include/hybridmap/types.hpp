@@ -1,0 +1,83 @@
+/// @file types.hpp
+/// @brief Aliases shared by every part of the core: cells, grid keys, poses, patches.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+
+namespace hybridmap {
+
+/// Stored occupancy value: log-odds log(p / (1 - p)); exactly 0 means "never observed".
+using LogOdds = float;
+/// Index of a cell along one axis of the global cell lattice (may be negative).
+using CellIndex = std::int64_t;
+
+/// A cell of the global lattice: world (x, y) lies in cell (floor(x / cell), floor(y / cell)).
+struct Cell {
+  CellIndex x = 0;
+  CellIndex y = 0;
+  bool operator==(const Cell& o) const { return x == o.x && y == o.y; }
+  bool operator!=(const Cell& o) const { return !(*this == o); }
+};
+
+/// Key of one fixed-size occupancy grid of the super grid: global cell (gx, gy) lives in
+/// grid (floor(gx / N), floor(gy / N)).
+struct GridKey {
+  std::int32_t ix = 0;
+  std::int32_t iy = 0;
+  bool operator==(const GridKey& o) const { return ix == o.ix && iy == o.iy; }
+  bool operator!=(const GridKey& o) const { return !(*this == o); }
+};
+
+struct GridKeyHash {
+  std::size_t operator()(const GridKey& k) const noexcept {
+    return std::hash<std::uint64_t>()((static_cast<std::uint64_t>(static_cast<std::uint32_t>(k.ix)) << 32) |
+                                      static_cast<std::uint32_t>(k.iy));
+  }
+};
+
+/// Planar pose in the world frame: metres and radians.
+struct Pose2D {
+  double x = 0.0;
+  double y = 0.0;
+  double theta = 0.0;
+};
+
+/// Classification of a cell by its log-odds (see SensorModel::classify).
+enum class CellState : std::uint8_t { Unknown = 0, Free = 1, Occupied = 2, Uncertain = 3 };
+
+/// Row-major float array: row r, column c.
+using LogOddsArray = Eigen::Array<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using StateArray = Eigen::Array<std::uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+using DoubleArray = Eigen::Array<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+
+/// A dense rectangle of the global lattice: data(r, c) is global cell (origin.x + c, origin.y + r).
+/// Rows grow with y (world "up"), columns with x.
+struct Patch {
+  Cell origin;
+  LogOddsArray data;
+  CellIndex width() const { return data.cols(); }
+  CellIndex height() const { return data.rows(); }
+};
+
+/// Floor division for possibly negative numerators (b > 0).
+inline CellIndex floor_div(CellIndex a, CellIndex b) {
+  CellIndex q = a / b;
+  return (a % b != 0 && a < 0) ? q - 1 : q;
+}
+/// Non-negative remainder matching floor_div (b > 0).
+inline CellIndex floor_mod(CellIndex a, CellIndex b) {
+  CellIndex m = a % b;
+  return m < 0 ? m + b : m;
+}
+
+/// Raised for every invalid argument reaching the core; becomes ValueError in Python.
+class InvalidArgument : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+}  // namespace hybridmap

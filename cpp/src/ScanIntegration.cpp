@@ -1,0 +1,42 @@
+#include "hybridmap/ScanIntegration.hpp"
+
+#include <cmath>
+#include <sstream>
+
+namespace hybridmap {
+
+std::size_t validate_scan(const Pose2D& sensor, const ScanView& scan, InvalidBeams policy) {
+  if (!(std::isfinite(sensor.x) && std::isfinite(sensor.y) && std::isfinite(sensor.theta))) {
+    std::ostringstream os;
+    os << "pose = (" << sensor.x << ", " << sensor.y << ", " << sensor.theta
+       << ") is invalid; accepted: finite x, y (m) and theta (rad)";
+    throw InvalidArgument(os.str());
+  }
+  if (!(std::isfinite(scan.max_range) && scan.max_range > 0.0)) {
+    std::ostringstream os;
+    os << "max_range = " << scan.max_range << " is invalid; accepted: a finite range in metres > 0";
+    throw InvalidArgument(os.str());
+  }
+  if (scan.size > 0 && (scan.ranges == nullptr || scan.angles == nullptr)) {
+    throw InvalidArgument("scan has no range or angle data; accepted: one range and one angle per beam");
+  }
+  std::size_t usable = 0;
+  for (std::size_t i = 0; i < scan.size; ++i) {
+    if (!std::isfinite(scan.angles[i])) {
+      std::ostringstream os;
+      os << "beam " << i << " angle = " << scan.angles[i] << " is invalid; accepted: a finite angle in radians";
+      throw InvalidArgument(os.str());
+    }
+    if (beam_valid(scan.ranges[i])) {
+      ++usable;
+    } else if (policy == InvalidBeams::Reject) {
+      std::ostringstream os;
+      os << "beam " << i << " range = " << scan.ranges[i]
+         << " is invalid; accepted: a finite range > 0 (a range >= max_range means no return)";
+      throw InvalidArgument(os.str());
+    }
+  }
+  return usable;
+}
+
+}  // namespace hybridmap

@@ -1,0 +1,185 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <set>
+#include <vector>
+
+#include "hybridmap/DenseGrid.hpp"
+#include "hybridmap/RayWalker.hpp"
+#include "hybridmap/SuperGrid.hpp"
+#include "hybridmap/Window.hpp"
+
+using namespace hybridmap;
+
+namespace {
+
+struct Scan {
+  std::vector<double> ranges, angles;
+  double max_range = 4.0;
+  ScanView view() const { return ScanView{ranges.data(), angles.data(), ranges.size(), max_range}; }
+};
+
+Scan random_scan(std::mt19937& rng, double max_range = 4.0, int n = 181) {
+  Scan s;
+  s.max_range = max_range;
+  std::uniform_real_distribution<double> r(0.2, max_range * 1.2);
+  for (int i = 0; i < n; ++i) {
+    s.angles.push_back(-M_PI / 2 + i * M_PI / (n - 1));
+    s.ranges.push_back(std::min(r(rng), max_range));
+  }
+  return s;
+}
+
+}  // namespace
+
+TEST(RayWalker, EndsInTheEndPointsCellAndStepsToNeighbours) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-20, 20);
+  for (int t = 0; t < 2000; ++t) {
+    double x0 = u(rng), y0 = u(rng), x1 = u(rng), y1 = u(rng);
+    if (t % 7 == 0) x1 = std::floor(x1);  // exact boundaries
+    std::int64_t px = 0, py = 0, n = 0;
+    walk_ray(x0, y0, x1, y1, [&](std::int64_t ix, std::int64_t iy, double) {
+      if (n == 0) {
+        EXPECT_EQ(ix, static_cast<std::int64_t>(std::floor(x0)));
+        EXPECT_EQ(iy, static_cast<std::int64_t>(std::floor(y0)));
+      } else {
+        EXPECT_EQ(std::abs(ix - px) + std::abs(iy - py), 1);
+      }
+      px = ix;
+      py = iy;
+      ++n;
+      return true;
+    });
+    EXPECT_EQ(px, static_cast<std::int64_t>(std::floor(x1)));
+    EXPECT_EQ(py, static_cast<std::int64_t>(std::floor(y1)));
+  }
+}
+
+TEST(Window, MinSideHoldsTheRange) {
+  EXPECT_EQ(Window::min_side(4.0, 0.07), 2 * 58 + 1);
+  EXPECT_THROW(Window(120, 0.07), InvalidArgument);
+  EXPECT_THROW(Window::min_side(-1.0, 0.07), InvalidArgument);
+}
+
+TEST(Window, TransferAcrossFourGridsEqualsTheDenseGridCellForCell) {
+  std::mt19937 rng(11);
+  SuperGrid sg(49, 0.07);
+  DenseGrid dense(0.07);
+  Window win(Window::min_side(4.0, 0.07), 0.07);
+  // Poses near a grid corner (49 * 0.07 = 3.43 m) so one window spans four grids or more,
+  // including negative grid keys.
+  std::uniform_real_distribution<double> off(-0.5, 0.5), th(-M_PI, M_PI);
+  for (int i = 0; i < 60; ++i) {
+    Pose2D p{3.43 * (i % 3 - 1) + off(rng), 3.43 * ((i / 3) % 3 - 1) + off(rng), th(rng)};
+    Scan s = random_scan(rng);
+    win.integrate(p, s.view());
+    win.transfer(sg);
+    dense.integrate(p, s.view());
+  }
+  ASSERT_GE(sg.grid_count(), 9u);
+  Cell lo, hi;
+  ASSERT_TRUE(sg.bounding_box(lo, hi));
+  std::size_t compared = 0, observed = 0;
+  for (CellIndex y = lo.y - 3; y <= hi.y + 3; ++y) {
+    for (CellIndex x = lo.x - 3; x <= hi.x + 3; ++x) {
+      ASSERT_EQ(sg.get(Cell{x, y}), dense.get(Cell{x, y})) << "cell " << x << "," << y;
+      ++compared;
+      observed += sg.get(Cell{x, y}) != 0.0f;
+    }
+  }
+  EXPECT_GT(observed, 5000u);
+  EXPECT_GT(compared, observed);
+}
+
+TEST(Window, EachCellIsUpdatedOncePerScanAndAHitWins) {
+  SuperGrid sg(49, 0.1);
+  Window win(Window::min_side(4.0, 0.1), 0.1);
+  // 50 beams all along +x: the cells they share get one miss, the common end cell one hit.
+  Scan s;
+  for (int i = 0; i < 50; ++i) {
+    s.angles.push_back(0.0);
+    s.ranges.push_back(1.0);
+  }
+  // A second set of beams passing through the endpoint cell of the first.
+  for (int i = 0; i < 5; ++i) {
+    s.angles.push_back(0.0);
+    s.ranges.push_back(2.0);
+  }
+  win.integrate(Pose2D{0.05, 0.05, 0.0}, s.view());
+  win.transfer(sg);
+  const SensorModel& m = sg.model();
+  EXPECT_FLOAT_EQ(sg.get(Cell{0, 0}), m.miss());
+  EXPECT_FLOAT_EQ(sg.get(Cell{5, 0}), m.miss());
+  EXPECT_FLOAT_EQ(sg.get(Cell{10, 0}), m.hit());  // end of the 1 m beams, passed by the 2 m beams
+  EXPECT_FLOAT_EQ(sg.get(Cell{15, 0}), m.miss());
+  EXPECT_FLOAT_EQ(sg.get(Cell{20, 0}), m.hit());
+  EXPECT_FLOAT_EQ(sg.get(Cell{21, 0}), 0.0f);
+}
+
+TEST(Window, RepeatedScansClampAtTheBounds) {
+  SuperGrid sg(49, 0.1);
+  Window win(Window::min_side(4.0, 0.1), 0.1);
+  Scan s;
+  s.angles = {0.0};
+  s.ranges = {1.0};
+  for (int i = 0; i < 40; ++i) {
+    win.integrate(Pose2D{0.05, 0.05, 0.0}, s.view());
+    win.transfer(sg);
+  }
+  EXPECT_FLOAT_EQ(sg.get(Cell{10, 0}), sg.model().clamp_max());
+  EXPECT_FLOAT_EQ(sg.get(Cell{3, 0}), sg.model().clamp_min());
+}
+
+TEST(Window, MaxRangeBeamsMarkFreeSpaceOnly) {
+  SuperGrid sg(49, 0.1);
+  Window win(Window::min_side(4.0, 0.1), 0.1);
+  Scan s;
+  for (int i = 0; i < 181; ++i) {
+    s.angles.push_back(-M_PI / 2 + i * M_PI / 180);
+    s.ranges.push_back(i % 2 ? 4.0 : 9.0);  // at and beyond max range: no return
+  }
+  win.integrate(Pose2D{1.0, 1.0, 0.3}, s.view());
+  win.transfer(sg);
+  Patch d = sg.export_dense();
+  EXPECT_TRUE((d.data <= 0.0f).all());
+  EXPECT_GT((d.data < 0.0f).count(), 1000);
+}
+
+TEST(Window, UntouchedGridsAreNeverAllocated) {
+  SuperGrid sg(10, 0.1);  // 1 m grids; a 121-cell window spans 13 x 13 of them
+  Window win(Window::min_side(4.0, 0.1), 0.1);
+  Scan s;
+  s.angles = {0.0};
+  s.ranges = {0.5};
+  win.integrate(Pose2D{0.25, 0.25, 0.0}, s.view());
+  win.transfer(sg);
+  EXPECT_EQ(sg.grid_count(), 1u);
+}
+
+TEST(Window, InvalidBeamsAreRejectedOrDroppedByPolicy) {
+  Window win(Window::min_side(4.0, 0.1), 0.1);
+  Scan s;
+  s.angles = {0.0, 0.1, 0.2, 0.3};
+  s.ranges = {1.0, std::nan(""), 0.0, -1.0};
+  EXPECT_THROW(win.integrate(Pose2D{0, 0, 0}, s.view()), InvalidArgument);
+  EXPECT_EQ(win.integrate(Pose2D{0, 0, 0}, s.view(), InvalidBeams::Drop), 1u);
+  s.ranges = {1.0, 1.0, 1.0, 1.0};
+  EXPECT_THROW(win.integrate(Pose2D{std::nan(""), 0, 0}, s.view()), InvalidArgument);
+  s.max_range = 9.0;  // does not fit a window built for 4 m
+  EXPECT_THROW(win.integrate(Pose2D{0, 0, 0}, s.view()), InvalidArgument);
+}
+
+TEST(DenseGrid, GrowsToHoldEveryScanAndKeepsOldCells) {
+  DenseGrid g(0.1, SensorModel(), 8);
+  Scan s;
+  s.angles = {0.0};
+  s.ranges = {1.0};
+  g.integrate(Pose2D{0.05, 0.05, 0.0}, s.view());
+  const float before = g.get(Cell{10, 0});
+  g.integrate(Pose2D{-30.0, 40.0, 0.0}, s.view());
+  EXPECT_FLOAT_EQ(g.get(Cell{10, 0}), before);
+  EXPECT_FLOAT_EQ(g.get(Cell{-290, 400}), g.model().hit());
+  EXPECT_LE(g.origin().x, -300);
+}
