@@ -1,0 +1,212 @@
+"""The ``hybridmap`` command line (DESIGN §5).
+
+    hybridmap explore [WORLD] [options]      explore a world with a simulated robot
+    hybridmap map-log LOG --out DIR          build the hybrid map along a CARMEN laser log
+    hybridmap sweep ...                      run an experiment grid on Dask
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+from typing import Any, Sequence
+
+PROG = "hybridmap"
+
+
+class UsageError(Exception):
+    """A user mistake: reported as one line, exit status 2."""
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> None:  # type: ignore[override]
+        raise UsageError(message)
+
+
+def _finite(name: str) -> Any:
+    def parse(text: str) -> float:
+        try:
+            v = float(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} = {text!r} is invalid; accepted: a number") from None
+        if not math.isfinite(v):
+            raise argparse.ArgumentTypeError(f"{name} = {text!r} is invalid; accepted: a finite number")
+        return v
+
+    return parse
+
+
+def _int(name: str) -> Any:
+    def parse(text: str) -> int:
+        try:
+            return int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"{name} = {text!r} is invalid; accepted: an integer") from None
+
+    return parse
+
+
+def build_parser() -> argparse.ArgumentParser:
+    p = _Parser(prog=PROG, description="Hybrid metric-topological mapping and exploration for 2D robots.")
+    p.add_argument("--version", action="store_true", help="print the version and exit")
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+
+    e = sub.add_parser("explore", help="explore a world with a simulated robot and write the maps",
+                       description="Explore WORLD (a built-in name, an image or a map_server .yaml; default: office).")
+    e.add_argument("world", nargs="?", default="office", metavar="WORLD",
+                   help="built-in name (office, caves), image (.png/.pgm) or ROS map_server .yaml")
+    g = e.add_mutually_exclusive_group()
+    g.add_argument("--size", nargs=2, type=_finite("--size"), metavar=("W", "H"), help="image world size in metres")
+    g.add_argument("--resolution", type=_finite("--resolution"), metavar="R", help="image world metres per pixel")
+    e.add_argument("--start", nargs=3, type=_finite("--start"), metavar=("X", "Y", "THETA"),
+                   help="start pose in the world frame (m, m, rad); default: the point of greatest clearance")
+    e.add_argument("--mapper", choices=("hybrid", "global"), default="hybrid", help="hybrid map or the global-grid baseline")
+    e.add_argument("--grid-cells", type=_int("--grid-cells"), default=49, metavar="N", help="grid side in cells (default 49)")
+    e.add_argument("--cell-size", type=_finite("--cell-size"), default=0.07, metavar="M", help="cell size in metres (default 0.07)")
+    e.add_argument("--laser-range", type=_finite("--laser-range"), default=4.0, metavar="M", help="laser range cap (default 4.0)")
+    e.add_argument("--noise", type=_finite("--noise"), default=0.01, metavar="SIGMA", help="range noise sigma in metres (default 0.01)")
+    e.add_argument("--dropout", type=_finite("--dropout"), default=0.0, metavar="P", help="probability a beam is dropped (default 0)")
+    e.add_argument("--seed", type=_int("--seed"), default=0, metavar="S", help="random seed (default 0)")
+    e.add_argument("--max-sim-time", type=_finite("--max-sim-time"), default=3600.0, metavar="S", help="simulated seconds before giving up (default 3600)")
+    e.add_argument("--reference", choices=("octomap",), default=None, help="also build an OctoMap from the same scans and compare")
+    e.add_argument("--out", default="out", metavar="DIR", help="output folder (default ./out)")
+    e.add_argument("--no-progress", action="store_true", help="no progress bar")
+    e.add_argument("--print-log", action="store_true", help="print the state-machine log at the end")
+
+    m = sub.add_parser("map-log", help="build the hybrid map along a recorded CARMEN laser log")
+    m.add_argument("log", metavar="LOG", help="CARMEN log (FLASER lines), plain or gzip")
+    m.add_argument("--out", default="out", metavar="DIR", help="output folder (default ./out)")
+    m.add_argument("--cell-size", type=_finite("--cell-size"), default=0.07, metavar="M")
+    m.add_argument("--grid-cells", type=_int("--grid-cells"), default=49, metavar="N")
+    m.add_argument("--max-range", type=_finite("--max-range"), default=8.0, metavar="M", help="range cap in metres (default 8)")
+    m.add_argument("--reference", choices=("octomap",), default=None)
+    m.add_argument("--no-progress", action="store_true")
+
+    s = sub.add_parser("sweep", help="run worlds x mappers x parameters x seeds on Dask, one CSV row per run")
+    s.add_argument("--worlds", nargs="+", default=["office"], metavar="WORLD")
+    s.add_argument("--mappers", nargs="+", default=["hybrid", "global"], choices=("hybrid", "global"))
+    s.add_argument("--seeds", nargs="+", type=_int("--seeds"), default=[0], metavar="S")
+    s.add_argument("--grid-cells", nargs="+", type=_int("--grid-cells"), default=[49], metavar="N")
+    s.add_argument("--size", nargs=2, type=_finite("--size"), metavar=("W", "H"))
+    s.add_argument("--max-sim-time", type=_finite("--max-sim-time"), default=3600.0)
+    s.add_argument("--workers", type=_int("--workers"), default=2)
+    s.add_argument("--scheduler", default=None, metavar="ADDRESS", help="use an existing Dask scheduler")
+    s.add_argument("--out", default="sweep", metavar="DIR")
+    s.add_argument("--no-progress", action="store_true")
+    return p
+
+
+def _progress_bar(enabled: bool, total: float, unit: str) -> Any:
+    if not enabled or not sys.stderr.isatty():
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit=unit, dynamic_ncols=True, file=sys.stderr)
+
+
+def cmd_explore(a: argparse.Namespace) -> int:
+    from .config import ExplorationConfig, LaserConfig, MapConfig
+    from .sim import explore
+    from .world import World
+
+    size = tuple(a.size) if a.size else None
+    world = World.load(a.world, size=size, resolution=a.resolution)
+    cfg = ExplorationConfig(
+        map=MapConfig(cell_size=a.cell_size, grid_cells=a.grid_cells),
+        laser=LaserConfig(max_range=a.laser_range, noise_sigma=a.noise, dropout=a.dropout),
+        mapper=a.mapper,
+        max_sim_time=a.max_sim_time,
+    )
+    out = Path(a.out)
+    _check_out(out)
+    bar = _progress_bar(not a.no_progress, cfg.max_sim_time, "sim s")
+
+    def progress(info: dict[str, Any]) -> None:
+        if bar is not None:
+            bar.n = min(info["sim_time"], cfg.max_sim_time)
+            bar.set_postfix(grids=info["grids"], nodes=info["nodes"], refresh=False)
+            bar.refresh()
+
+    try:
+        result = explore(world, cfg, seed=a.seed, start=tuple(a.start) if a.start else None, progress=progress)
+    finally:
+        if bar is not None:
+            bar.close()
+    if a.reference == "octomap":
+        from .reference import attach_octomap_reference
+
+        attach_octomap_reference(result, out)
+    result.save(out)
+    s = result.stats
+    print(
+        f"{s['world']}: {s['termination']} after {s['sim_time_s']:.0f} s simulated "
+        f"({s['wall_time_s']:.1f} s wall), coverage {s['coverage']:.3f}, path {s['path_length_m']:.1f} m, "
+        f"{s['collisions']} collisions, {s['grids']} grids, {s['area_nodes']} area / "
+        f"{s['gateway_nodes']} gateway nodes -> {out}/"
+    )
+    if a.print_log:
+        print(result.print_log())
+    return 0
+
+
+def _check_out(out: Path) -> None:
+    if out.exists() and not out.is_dir():
+        raise UsageError(f"--out = '{out}' is a file; accepted: a folder (created if missing)")
+
+
+def cmd_map_log(a: argparse.Namespace) -> int:
+    from .logmap import map_log
+
+    out = Path(a.out)
+    _check_out(out)
+    result = map_log(a.log, cell_size=a.cell_size, grid_cells=a.grid_cells, max_range=a.max_range,
+                     progress=not a.no_progress, reference=a.reference, out=out)
+    result.save(out)
+    s = result.stats
+    print(f"{s['world']}: {s['scans']} scans, {s['grids']} grids, {s['area_nodes']} area / "
+          f"{s['gateway_nodes']} gateway nodes -> {out}/")
+    return 0
+
+
+def cmd_sweep(a: argparse.Namespace) -> int:
+    from .sweep import run_sweep
+
+    run_sweep(
+        worlds=a.worlds, mappers=a.mappers, seeds=a.seeds, grid_cells=a.grid_cells,
+        size=tuple(a.size) if a.size else None, max_sim_time=a.max_sim_time,
+        workers=a.workers, scheduler=a.scheduler, out=Path(a.out), progress=not a.no_progress,
+    )  # fmt: skip
+    return 0
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    try:
+        a = parser.parse_args(argv)
+        if a.version:
+            from .sim import _version
+
+            print(f"{PROG} {_version()}")
+            return 0
+        if a.command is None:
+            parser.print_help()
+            return 0
+        handler = {"explore": cmd_explore, "map-log": cmd_map_log, "sweep": cmd_sweep}[a.command]
+        return handler(a)
+    except UsageError as e:
+        print(f"{PROG}: error: {e}", file=sys.stderr)
+        return 2
+    except (ValueError, FileNotFoundError, IsADirectoryError, PermissionError) as e:
+        # Every user-facing error of the package is a ValueError subclass naming the value.
+        msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
+        print(f"{PROG}: error: {msg}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print(f"{PROG}: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":
+    sys.exit(main())

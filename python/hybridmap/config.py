@@ -1,0 +1,216 @@
+"""Typed parameter objects, validated once where input enters (DESIGN §2).
+
+Every field is also a CLI flag of ``hybridmap explore`` and is written to ``stats.json``.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+
+class ConfigError(ValueError):
+    """A parameter outside the range it accepts; the message names both."""
+
+
+def _num(name: str, value: Any) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise ConfigError(f"{name} = {value!r} is invalid; accepted: a number")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ConfigError(f"{name} = {value!r} is invalid; accepted: a finite number")
+    return v
+
+
+def _positive(name: str, value: Any) -> None:
+    if _num(name, value) <= 0:
+        raise ConfigError(f"{name} = {value!r} is invalid; accepted: a finite number > 0")
+
+
+def _non_negative(name: str, value: Any) -> None:
+    if _num(name, value) < 0:
+        raise ConfigError(f"{name} = {value!r} is invalid; accepted: a finite number >= 0")
+
+
+def _int_at_least(name: str, value: Any, low: int) -> None:
+    if isinstance(value, bool) or not isinstance(value, int) or value < low:
+        raise ConfigError(f"{name} = {value!r} is invalid; accepted: an integer >= {low}")
+
+
+def _prob(name: str, value: Any, low: float, high: float, what: str) -> None:
+    v = _num(name, value)
+    if not (low < v < high):
+        raise ConfigError(f"{name} = {value!r} is invalid; accepted: {what}")
+
+
+@dataclass(frozen=True)
+class MapConfig:
+    """The metric map: cells, grids, sensor model and gateway detection."""
+
+    cell_size: float = 0.07
+    grid_cells: int = 49
+    p_hit: float = 0.7
+    p_miss: float = 0.4
+    p_min: float = 0.12
+    p_max: float = 0.97
+    p_free: float = 0.45
+    p_occupied: float = 0.55
+    gateway_lookahead: float = 0.35
+    gateway_min_width: float = 0.56
+    passage_tolerance_cells: int = 3
+    window_cells: int = 0  # 0: the smallest odd side that holds the laser range
+
+    def __post_init__(self) -> None:
+        _positive("cell_size", self.cell_size)
+        _int_at_least("grid_cells", self.grid_cells, 3)
+        _prob("p_hit", self.p_hit, 0.5, 1.0, "a probability in (0.5, 1)")
+        _prob("p_miss", self.p_miss, 0.0, 0.5, "a probability in (0, 0.5)")
+        _prob("p_min", self.p_min, 0.0, 0.5, "a probability in (0, p_miss]")
+        _prob("p_max", self.p_max, 0.5, 1.0, "a probability in [p_hit, 1)")
+        if self.p_min > self.p_miss:
+            raise ConfigError(f"p_min = {self.p_min!r} is invalid; accepted: p_min <= p_miss ({self.p_miss})")
+        if self.p_max < self.p_hit:
+            raise ConfigError(f"p_max = {self.p_max!r} is invalid; accepted: p_max >= p_hit ({self.p_hit})")
+        _prob("p_free", self.p_free, 0.0, 0.5000001, "a probability in (0, 0.5]")
+        _prob("p_occupied", self.p_occupied, 0.4999999, 1.0, "a probability in [0.5, 1)")
+        _positive("gateway_lookahead", self.gateway_lookahead)
+        _positive("gateway_min_width", self.gateway_min_width)
+        _int_at_least("passage_tolerance_cells", self.passage_tolerance_cells, 0)
+        _int_at_least("window_cells", self.window_cells, 0)
+        if self.window_cells and self.window_cells % 2 == 0:
+            raise ConfigError(f"window_cells = {self.window_cells} is invalid; accepted: an odd integer, or 0 for auto")
+
+    @property
+    def grid_size_m(self) -> float:
+        return self.cell_size * self.grid_cells
+
+    @property
+    def lookahead_cells(self) -> int:
+        return max(1, round(self.gateway_lookahead / self.cell_size))
+
+    @property
+    def min_width_cells(self) -> int:
+        return max(1, math.ceil(self.gateway_min_width / self.cell_size - 1e-9))
+
+
+@dataclass(frozen=True)
+class LaserConfig:
+    """SICK LMS200 as the paper ran it: 180° field of view, 181 beams, range capped at 4 m."""
+
+    beams: int = 181
+    fov_deg: float = 180.0
+    max_range: float = 4.0
+    noise_sigma: float = 0.01
+    dropout: float = 0.0
+
+    def __post_init__(self) -> None:
+        _int_at_least("beams", self.beams, 2)
+        v = _num("fov_deg", self.fov_deg)
+        if not 0 < v <= 360:
+            raise ConfigError(f"fov_deg = {self.fov_deg!r} is invalid; accepted: degrees in (0, 360]")
+        _positive("laser_range", self.max_range)
+        _non_negative("noise_sigma", self.noise_sigma)
+        d = _num("dropout", self.dropout)
+        if not 0 <= d < 1:
+            raise ConfigError(f"dropout = {self.dropout!r} is invalid; accepted: a probability in [0, 1)")
+
+
+@dataclass(frozen=True)
+class RobotConfig:
+    """Pioneer 2DX as a disc."""
+
+    radius: float = 0.25
+    v_max: float = 0.5
+    w_max_deg: float = 90.0
+
+    def __post_init__(self) -> None:
+        _positive("robot_radius", self.radius)
+        _positive("v_max", self.v_max)
+        _positive("w_max_deg", self.w_max_deg)
+
+
+@dataclass(frozen=True)
+class PlannerConfig:
+    """Local path finding cost function (zigzag, obstacle and edge penalties) and search."""
+
+    w_turn: float = 0.05
+    w_obstacle: float = 1.0
+    obstacle_influence: float = 0.6
+    w_edge: float = 0.3
+    edge_margin: float = 0.35
+    algorithm: str = "dijkstra"
+
+    def __post_init__(self) -> None:
+        for name in ("w_turn", "w_obstacle", "w_edge"):
+            _non_negative(name, getattr(self, name))
+        _positive("obstacle_influence", self.obstacle_influence)
+        _positive("edge_margin", self.edge_margin)
+        if self.algorithm not in ("dijkstra", "astar"):
+            raise ConfigError(f"algorithm = {self.algorithm!r} is invalid; accepted: 'dijkstra' or 'astar'")
+
+
+@dataclass(frozen=True)
+class ExplorationConfig:
+    """Everything one exploration run uses."""
+
+    map: MapConfig = field(default_factory=MapConfig)
+    laser: LaserConfig = field(default_factory=LaserConfig)
+    robot: RobotConfig = field(default_factory=RobotConfig)
+    planner: PlannerConfig = field(default_factory=PlannerConfig)
+    mapper: str = "hybrid"
+    dt: float = 0.1
+    max_sim_time: float = 3600.0
+    safety_distance: float = 0.1
+    frontier_min_size: int = 3
+    frontier_k: int = 1
+    goal_tolerance: float = 0.25
+    goal_timeout: float = 60.0
+    crossing_overshoot: float = 0.3
+    stuck_time: float = 8.0
+
+    def __post_init__(self) -> None:
+        if self.mapper not in ("hybrid", "global"):
+            raise ConfigError(f"mapper = {self.mapper!r} is invalid; accepted: 'hybrid' or 'global'")
+        _positive("dt", self.dt)
+        _positive("max_sim_time", self.max_sim_time)
+        _non_negative("safety_distance", self.safety_distance)
+        _int_at_least("frontier_min_size", self.frontier_min_size, 1)
+        _int_at_least("frontier_k", self.frontier_k, 1)
+        _positive("goal_tolerance", self.goal_tolerance)
+        _positive("goal_timeout", self.goal_timeout)
+        _non_negative("crossing_overshoot", self.crossing_overshoot)
+        _positive("stuck_time", self.stuck_time)
+        if self.map.cell_size * 3 > self.map.grid_size_m + 1e-12:
+            raise ConfigError("grid_cells too small")
+        if self.map.cell_size >= self.laser.max_range:
+            raise ConfigError(
+                f"cell_size = {self.map.cell_size} is invalid; accepted: smaller than the laser range "
+                f"({self.laser.max_range} m)"
+            )
+        if self.map.cell_size > self.robot.radius:
+            raise ConfigError(
+                f"cell_size = {self.map.cell_size} is invalid; accepted: at most the robot radius "
+                f"({self.robot.radius} m), or the robot cannot be planned for"
+            )
+
+    def to_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> ExplorationConfig:
+        d = dict(d)
+        sub = {
+            "map": MapConfig,
+            "laser": LaserConfig,
+            "robot": RobotConfig,
+            "planner": PlannerConfig,
+        }
+        for k, typ in sub.items():
+            if k in d and isinstance(d[k], dict):
+                d[k] = typ(**d[k])
+        return cls(**d)
+
+    def replace(self, **changes: Any) -> ExplorationConfig:
+        return dataclasses.replace(self, **changes)

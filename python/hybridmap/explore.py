@@ -1,0 +1,591 @@
+"""Frontier exploration on the hybrid map (paper §II-D–F, Fig. 3) and on the global-grid baseline.
+
+The simulation loop per step: laser (C++) -> window -> super grid (C++) -> topology on a grid
+change -> explorer (decisions, rarely; C++ planners) -> VFH+ (C++) -> robot (C++). Python never
+walks cells: it picks among the few goals the C++ planners return.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from dataclasses import dataclass, field
+from enum import Enum
+from typing import Any, Callable
+
+import numpy as np
+
+from . import _core
+from .config import ExplorationConfig
+from .mapping import HybridMap
+
+# --------------------------------------------------------------------------- state machine
+
+
+class State(str, Enum):
+    START = "START"
+    LOCAL_EXPLORATION = "LOCAL_EXPLORATION"
+    GLOBAL_EXPLORATION = "GLOBAL_EXPLORATION"
+    MOVING_LOCAL = "MOVING_LOCAL"  # following a local path to a frontier
+    MOVING_GATEWAY = "MOVING_GATEWAY"  # following a local path to cross a gateway
+    RECOVERY = "RECOVERY"
+    DONE = "DONE"
+
+
+@dataclass
+class Goal:
+    kind: str  # 'frontier' | 'gateway' | 'frontier-global'
+    xy: tuple[float, float]
+    path: np.ndarray  # (k, 2) world points
+    started: float
+    look_at: tuple[float, float] | None = None
+    node: str | None = None  # gateway node to cross
+    target: str | None = None  # global candidate node
+    best_dist: float = math.inf
+    best_time: float = 0.0
+
+
+@dataclass
+class Timings:
+    sim: float = 0.0
+    mapping: float = 0.0
+    topology: float = 0.0
+    planning: float = 0.0
+    vfh: float = 0.0
+    robot: float = 0.0
+
+    def as_dict(self) -> dict[str, float]:
+        return {k: round(v, 6) for k, v in self.__dict__.items()}
+
+
+@dataclass
+class Blacklist:
+    """Goals given up (Yamauchi's inaccessible list): never chosen again."""
+
+    radius: float
+    points: list[tuple[float, float, str, str]] = field(default_factory=list)
+    nodes: set[str] = field(default_factory=set)
+
+    def add_point(self, xy: tuple[float, float], kind: str, reason: str) -> None:
+        self.points.append((float(xy[0]), float(xy[1]), kind, reason))
+
+    def near(self, xy: np.ndarray) -> np.ndarray:
+        """Mask of the rows of xy (k, 2) within `radius` of a blacklisted point."""
+        if not self.points or len(xy) == 0:
+            return np.zeros(len(xy), dtype=bool)
+        p = np.array([(a, b) for a, b, _, _ in self.points])
+        d2 = ((xy[:, None, :] - p[None, :, :]) ** 2).sum(axis=2)
+        return (d2 < self.radius**2).any(axis=1)
+
+    def as_list(self) -> list[dict[str, Any]]:
+        return [{"x": round(a, 3), "y": round(b, 3), "kind": k, "reason": r} for a, b, k, r in self.points]
+
+
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
+# --------------------------------------------------------------------------- planning helpers
+
+
+class PatchPlanner:
+    """One C++ LocalPlanner search on a patch; costs and paths to many goals at once."""
+
+    def __init__(
+        self,
+        patch: np.ndarray,
+        origin: tuple[int, int],
+        cell: float,
+        cfg: ExplorationConfig,
+        model: Any,
+        grid_rect: tuple[int, int, int, int] | None,
+        start_cell: tuple[int, int],
+    ) -> None:
+        p = cfg.planner
+        params = _core.PlannerParams()
+        params.robot_radius = cfg.robot.radius
+        params.w_turn = p.w_turn
+        params.w_obstacle = p.w_obstacle
+        params.obstacle_influence = p.obstacle_influence
+        params.w_edge = p.w_edge if grid_rect is not None else 0.0
+        params.edge_margin = p.edge_margin
+        self.origin = origin
+        self.cell = cell
+        self.shape = patch.shape
+        self.planner = _core.LocalPlanner(
+            patch, origin, cell, params, grid_rect, model.p_free, model.p_occupied
+        )
+        self.start = start_cell
+        self.inside = self._inside(start_cell)
+        if self.inside:
+            self.planner.search(start_cell)
+            self.costs = np.asarray(self.planner.costs())
+        else:
+            self.costs = np.full(self.shape, np.inf)
+
+    def _inside(self, c: tuple[int, int]) -> bool:
+        x, y = c[0] - self.origin[0], c[1] - self.origin[1]
+        return 0 <= x < self.shape[1] and 0 <= y < self.shape[0]
+
+    def cost_at(self, cells: np.ndarray) -> np.ndarray:
+        """Costs of global cells (k, 2); inf outside the patch or unreachable."""
+        if len(cells) == 0:
+            return np.zeros(0)
+        cx = cells[:, 0] - self.origin[0]
+        cy = cells[:, 1] - self.origin[1]
+        ok = (cx >= 0) & (cy >= 0) & (cx < self.shape[1]) & (cy < self.shape[0])
+        out = np.full(len(cells), np.inf)
+        out[ok] = self.costs[cy[ok], cx[ok]]
+        return out
+
+    def best_near(self, cell: tuple[int, int], radius_cells: int) -> tuple[float, tuple[int, int] | None]:
+        """Cheapest reachable cell within a disc around `cell` (cost plus distance to it)."""
+        x, y = cell[0] - self.origin[0], cell[1] - self.origin[1]
+        x0, x1 = max(0, x - radius_cells), min(self.shape[1], x + radius_cells + 1)
+        y0, y1 = max(0, y - radius_cells), min(self.shape[0], y + radius_cells + 1)
+        if x0 >= x1 or y0 >= y1:
+            return math.inf, None
+        sub = self.costs[y0:y1, x0:x1]
+        yy, xx = np.mgrid[y0:y1, x0:x1]
+        d = np.hypot(xx - x, yy - y)
+        score = np.where(d <= radius_cells, sub + 2.0 * d * self.cell, np.inf)
+        k = int(np.argmin(score))
+        if not np.isfinite(score.flat[k]):
+            return math.inf, None
+        r, c = divmod(k, score.shape[1])
+        return float(score.flat[k]), (int(c + x0 + self.origin[0]), int(r + y0 + self.origin[1]))
+
+    def path_world(self, goal: tuple[int, int]) -> np.ndarray:
+        cells = np.asarray(self.planner.path(goal), dtype=np.float64).reshape(-1, 2)
+        return (cells + 0.5) * self.cell
+
+
+# --------------------------------------------------------------------------- explorers
+
+
+class ExplorerBase:
+    """What both explorers share: goal following, progress checks, blacklisting, recovery."""
+
+    name = "base"
+
+    def __init__(self, cfg: ExplorationConfig, clock: Callable[[], float]) -> None:
+        self.cfg = cfg
+        self.cell = cfg.map.cell_size
+        self.state = State.START
+        self.transitions: Counter[str] = Counter()
+        self.log: list[tuple[float, str, str, str]] = []
+        self.goal: Goal | None = None
+        self.blacklist = Blacklist(radius=max(0.5, 2 * cfg.robot.radius))
+        self.t = 0.0
+        self.clock = clock
+        self.planning_time = 0.0
+        self.plans = 0
+        self.goals_reached = 0
+        self.recoveries = 0
+        self.failed_in_row = 0
+        self.stuck = False
+        self.recovery_until = 0.0
+        self.recovery_phase = ""
+        self.last_moved = 0.0
+        self.last_pose: tuple[float, float] | None = None
+        self.visits: Counter[tuple[int, int]] = Counter()
+        self.replan_period = 1.0
+
+    def set_state(self, new: State, why: str = "") -> None:
+        if new != self.state:
+            self.transitions[f"{self.state.value}->{new.value}"] += 1
+            self.log.append((round(self.t, 2), self.state.value, new.value, why))
+            self.state = new
+
+    # -- goal following ------------------------------------------------------
+
+    def carrot(self, pose: tuple[float, float, float]) -> tuple[float, float]:
+        """A point on the path ~0.6 m ahead of the robot (pure-pursuit style target for VFH+)."""
+        g = self.goal
+        assert g is not None
+        pts = g.path
+        if len(pts) == 0:
+            return g.xy
+        d = np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1])
+        i = int(np.argmin(d))
+        ahead = np.nonzero(d[i:] >= 0.6)[0]
+        j = i + int(ahead[0]) if len(ahead) else len(pts) - 1
+        return float(pts[j, 0]), float(pts[j, 1])
+
+    def give_up(self, reason: str) -> None:
+        g = self.goal
+        if g is not None:
+            if g.node is not None and g.kind == "gateway":
+                self.blacklist.nodes.add(g.node)
+            if g.target is not None:
+                self.blacklist.nodes.add(g.target)
+            self.blacklist.add_point(g.look_at or g.xy, g.kind, reason)
+        self.goal = None
+        self.failed_in_row += 1
+
+    def check_progress(self, pose: tuple[float, float, float]) -> bool:
+        """False when the goal must be given up (timeout or no progress)."""
+        g = self.goal
+        assert g is not None
+        d = math.hypot(g.xy[0] - pose[0], g.xy[1] - pose[1])
+        if d < g.best_dist - 0.1:
+            g.best_dist = d
+            g.best_time = self.t
+        if self.t - g.started > self.cfg.goal_timeout:
+            self.give_up("timeout")
+            return False
+        if self.t - g.best_time > self.cfg.stuck_time:
+            self.give_up("no_progress")
+            return False
+        return True
+
+    def note_motion(self, pose: tuple[float, float, float]) -> None:
+        if self.last_pose is None or math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1]) > 0.3:
+            self.last_pose = (pose[0], pose[1])
+            self.last_moved = self.t
+            self.failed_in_row = 0
+
+    def start_recovery(self) -> None:
+        self.recoveries += 1
+        self.recovery_until = self.t + 2.5
+        self.set_state(State.RECOVERY, "no opening / no progress")
+
+    def recovery_command(self) -> tuple[float, float]:
+        """Turn in place for 1.5 s, then back off slowly for 1 s."""
+        left = self.recovery_until - self.t
+        if left > 1.0:
+            return 0.0, math.radians(self.cfg.robot.w_max_deg) * 0.6
+        return -0.1, 0.0
+
+    def is_stuck(self) -> bool:
+        """No 0.3 m of motion for many stuck windows while goals keep failing."""
+        return self.failed_in_row >= 6 and self.t - self.last_moved > 4 * self.cfg.stuck_time
+
+    def goal_from_path(
+        self, kind: str, path: np.ndarray, look_at: tuple[float, float] | None = None, **kw: Any
+    ) -> Goal:
+        xy = (float(path[-1, 0]), float(path[-1, 1])) if len(path) else (0.0, 0.0)
+        return Goal(kind, xy, path, self.t, look_at=look_at, best_time=self.t, **kw)
+
+    def timed_plan(self, fn: Callable[[], Any]) -> Any:
+        t0 = self.clock()
+        try:
+            return fn()
+        finally:
+            self.planning_time += self.clock() - t0
+            self.plans += 1
+
+    def arrived(self, pose: tuple[float, float, float]) -> bool:
+        g = self.goal
+        assert g is not None
+        return math.hypot(g.xy[0] - pose[0], g.xy[1] - pose[1]) < self.cfg.goal_tolerance
+
+    # -- frontier goals (shared by both explorers) --------------------------------
+
+    def choose_frontier(
+        self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], region: tuple[int, int, int, int] | None,
+        model: Any,
+    ) -> tuple[tuple[int, int], tuple[float, float]] | None:
+        """The reachable, non-blacklisted frontier representative of least path cost."""
+        groups = _core.extract_frontiers(
+            patch, origin, region, self.cfg.frontier_min_size, self.cfg.frontier_k, model.p_free, model.p_occupied
+        )
+        reps = [np.asarray(g.representatives).reshape(-1, 2) for g in groups]
+        if not reps:
+            return None
+        reps_a = np.concatenate(reps).astype(np.int64)
+        centres = (reps_a + 0.5) * self.cell
+        keep = ~self.blacklist.near(centres)
+        best: tuple[float, tuple[int, int], tuple[float, float]] | None = None
+        radius_cells = int(math.ceil((self.cfg.robot.radius + 0.45) / self.cell))
+        for rep, ctr in zip(reps_a[keep], centres[keep]):
+            cost, cell = planner.best_near((int(rep[0]), int(rep[1])), radius_cells)
+            if cell is None:
+                continue
+            visits = self.visits[(int(rep[0]) // 4, int(rep[1]) // 4)]
+            cost += 2.0 * visits
+            if best is None or cost < best[0]:
+                best = (cost, cell, (float(ctr[0]), float(ctr[1])))
+        if best is None:
+            # Everything left is unreachable: note it as such (DESIGN: blacklisted).
+            for ctr in centres[keep]:
+                self.blacklist.add_point((ctr[0], ctr[1]), "frontier", "unreachable")
+            return None
+        return best[1], best[2]
+
+
+class HybridExplorer(ExplorerBase):
+    """The paper's explorer: local frontiers in the current grid, global search over the graph."""
+
+    name = "hybrid"
+
+    def __init__(self, hmap: HybridMap, cfg: ExplorationConfig, clock: Callable[[], float]) -> None:
+        super().__init__(cfg, clock)
+        self.hmap = hmap
+        self.key: tuple[int, int] | None = None
+        n = cfg.map.grid_cells
+        self.n = n
+        need = math.ceil((cfg.crossing_overshoot + cfg.robot.radius + 0.15) / self.cell)
+        self.halo = max(cfg.map.lookahead_cells + 1, need)
+        self.region = (self.halo, self.halo, n, n)
+        self.last_plan = -1e9
+        self.visited_gateways: set[str] = set()
+
+    # -- topology --------------------------------------------------------------
+
+    def grid_planner(self, key: tuple[int, int], pose: tuple[float, float, float]) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+        patch, origin = self.hmap.supergrid.grid_patch(key, self.halo)
+        origin = (int(origin[0]), int(origin[1]))
+        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
+        pl = PatchPlanner(patch, origin, self.cell, self.cfg, self.hmap.model, self.region, (int(start[0]), int(start[1])))
+        return pl, patch, origin
+
+    def gateway_cell(self, node: str, outward: float) -> tuple[int, int]:
+        """The cell at the gateway's centre, `outward` metres across its edge (negative: inside)."""
+        d = self.hmap.graph.graph.nodes[node]
+        x, y = d["x"], d["y"]
+        nx_, ny_ = {"N": (0, 1), "S": (0, -1), "E": (1, 0), "W": (-1, 0)}[d["edge"]]
+        c = self.hmap.supergrid.world_to_cell(x + nx_ * outward, y + ny_ * outward)
+        return int(c[0]), int(c[1])
+
+    def reachable_gateways(self, key: tuple[int, int], planner: PatchPlanner) -> dict[str, bool]:
+        g = self.hmap.graph
+        out: dict[str, bool] = {}
+        for node in g.gateways_in(key):
+            c = np.array([self.gateway_cell(node, -0.5 * self.cell)])
+            cost, cell = planner.best_near((int(c[0, 0]), int(c[0, 1])), 3)
+            out[node] = cell is not None
+        return out
+
+    def on_grid_change(self, old: tuple[int, int] | None, new: tuple[int, int], pose: tuple[float, float, float]) -> None:
+        g = self.hmap.graph
+        if old is not None:
+            self.hmap.update_gateways(old)
+        self.hmap.update_gateways(new)
+        entrance = None
+        if old is not None and abs(old[0] - new[0]) + abs(old[1] - new[1]) == 1:
+            entrance = g.entrance_for(new, old, (pose[0], pose[1]))
+            if entrance is not None:
+                self.visited_gateways.add(entrance)
+                cp = g.counterpart(entrance)
+                if cp is not None:
+                    self.visited_gateways.add(cp)
+            # the gateway we left through, on the old side
+            olds = [n for n in g.gateways_in(old) if g.graph.nodes[n]["edge"] == _edge_towards(old, new)]
+            near = g.nearest(olds, (pose[0], pose[1]))
+            if near is not None:
+                self.visited_gateways.add(near)
+        planner, _, _ = self.grid_planner(new, pose)
+        reach = self.reachable_gateways(new, planner)
+        area = g.enter_grid(new, (pose[0], pose[1]), entrance, [n for n, ok in reach.items() if ok])
+        g.set_frontiers(area, True)
+
+    def reevaluate(self, pose: tuple[float, float, float], planner: PatchPlanner) -> None:
+        """Re-detect the current grid's gateways and its area's reachability (§II-C)."""
+        assert self.key is not None
+        g = self.hmap.graph
+        self.hmap.update_gateways(self.key)
+        area = g.current_area
+        if area is None or area not in g.graph:
+            area = g.enter_grid(self.key, (pose[0], pose[1]), None, [])
+        reach = self.reachable_gateways(self.key, planner)
+        g.set_reachability(area, reach)
+
+    # -- decisions -------------------------------------------------------------
+
+    def decide(self, pose: tuple[float, float, float]) -> None:
+        assert self.key is not None
+        planner, patch, origin = self.grid_planner(self.key, pose)
+        self.last_plan = self.t
+        g = self.hmap.graph
+        if self.state in (State.START, State.LOCAL_EXPLORATION, State.MOVING_LOCAL):
+            choice = self.choose_frontier(planner, patch, origin, self.region, self.hmap.model)
+            if choice is not None:
+                cell, look = choice
+                path = planner.path_world(cell)
+                self.goal = self.goal_from_path("frontier", path, look_at=look)
+                self.set_state(State.MOVING_LOCAL, "frontier")
+                return
+            area = g.current_area
+            if area is not None and area in g.graph:
+                g.set_frontiers(area, False)
+            self.reevaluate(pose, planner)
+            self.set_state(State.GLOBAL_EXPLORATION, "area explored")
+        # Global exploration over the graph.
+        while True:
+            target = self.global_candidate(pose)
+            if target is None:
+                self.set_state(State.DONE, "no candidates")
+                return
+            if self.go_towards(target, pose, planner):
+                return
+            self.blacklist.nodes.add(target)
+
+    def global_candidate(self, pose: tuple[float, float, float]) -> str | None:
+        """Unexplored gateways first, then areas with frontiers; the closest in a straight line,
+        among those the graph connects to the current area."""
+        g = self.hmap.graph
+        cur = g.current_area
+        if cur is None or cur not in g.graph:
+            return None
+        dist, _ = g.shortest_paths_from(cur)
+        bad = self.blacklist.nodes | self.visited_gateways
+        gws = [n for n in g.unexplored_gateways() if n in dist and n not in bad]
+        if gws:
+            return g.nearest(gws, (pose[0], pose[1]))
+        areas = [a for a in g.areas_with_frontiers() if a in dist and a != cur and a not in self.blacklist.nodes]
+        if areas:
+            return g.nearest(areas, (pose[0], pose[1]))
+        return None
+
+    def go_towards(self, target: str, pose: tuple[float, float, float], planner: PatchPlanner) -> bool:
+        """Follow the global path lazily: plan only to the next gateway of the current grid."""
+        g = self.hmap.graph
+        cur = g.current_area
+        path = g.global_path(cur, target) if cur is not None else None
+        if not path:
+            return False
+        if g.is_area(target) and g.grid_of(target) == self.key and len(path) <= 1:
+            g.set_frontiers(target, False)
+            return False
+        # First gateway of the current grid on the path: cross it.
+        node = next((n for n in path[1:] if g.is_gateway(n) and g.grid_of(n) == self.key), None)
+        if node is None:
+            return False
+        cell = self.gateway_cell(node, self.cfg.crossing_overshoot)
+        cost, best = planner.best_near(cell, 2)
+        if best is None:
+            g.set_reachability(cur, {node: False})
+            return False
+        goal_path = planner.path_world(best)
+        self.goal = self.goal_from_path("gateway", goal_path, node=node, target=target)
+        self.set_state(State.MOVING_GATEWAY, f"to {target} via {node}")
+        return True
+
+    # -- per step ----------------------------------------------------------------
+
+    def step(self, pose: tuple[float, float, float]) -> tuple[float, float] | None:
+        """Returns the VFH+ target for this step, or None when exploration is over."""
+        key = self.hmap.key_at(pose[0], pose[1])
+        self.note_motion(pose)
+        if key != self.key:
+            old = self.key
+            self.key = key
+            t0 = self.clock()
+            self.on_grid_change(old, key, pose)
+            self.topology_time = getattr(self, "topology_time", 0.0) + self.clock() - t0
+            if self.state == State.MOVING_GATEWAY and self.goal is not None:
+                # Crossed: on to the next leg, planned in the new grid.
+                self.goals_reached += 1
+                self.goal = None
+                self.set_state(State.GLOBAL_EXPLORATION, "crossed into new grid")
+                tgt = None
+            if self.state == State.GLOBAL_EXPLORATION:
+                # A new grid is an unexplored area: explore it locally first (§II-F).
+                self.set_state(State.LOCAL_EXPLORATION, "entered grid")
+        if self.state == State.DONE:
+            return None
+        if self.state == State.RECOVERY:
+            if self.t < self.recovery_until:
+                return None
+            self.set_state(State.LOCAL_EXPLORATION, "recovered")
+        if self.is_stuck():
+            self.stuck = True
+            self.set_state(State.DONE, "stuck")
+            return None
+        if self.goal is not None:
+            if self.arrived(pose):
+                self.goals_reached += 1
+                if self.goal.kind == "frontier" and self.goal.look_at is not None:
+                    la = self.goal.look_at
+                    self.visits[(int(la[0] / self.cell) // 4, int(la[1] / self.cell) // 4)] += 1
+                self.goal = None
+                self.set_state(State.LOCAL_EXPLORATION, "goal reached")
+            elif not self.check_progress(pose):
+                self.set_state(State.LOCAL_EXPLORATION, "goal given up")
+            elif self.t - self.last_plan >= self.replan_period and self.goal.kind == "frontier":
+                # Re-decide with what the map learnt (the goal may be explored already).
+                self.timed_plan(lambda: self.redecide(pose))
+        if self.goal is None:
+            self.timed_plan(lambda: self.decide(pose))
+            if self.state == State.DONE:
+                return None
+            if self.goal is None:
+                return None
+        return self.carrot(pose)
+
+    def redecide(self, pose: tuple[float, float, float]) -> None:
+        old = self.goal
+        self.goal = None
+        self.state = State.LOCAL_EXPLORATION
+        self.decide(pose)
+        if self.goal is not None and old is not None and self.goal.kind == old.kind:
+            # Keep the timers of a goal that is still the same place.
+            if math.hypot(self.goal.xy[0] - old.xy[0], self.goal.xy[1] - old.xy[1]) < 0.5:
+                self.goal.started, self.goal.best_dist, self.goal.best_time = old.started, old.best_dist, old.best_time
+
+
+class GlobalExplorer(ExplorerBase):
+    """Baseline: Yamauchi nearest-frontier exploration, Dijkstra over one dense global grid."""
+
+    name = "global"
+
+    def __init__(self, dense: Any, model: Any, cfg: ExplorationConfig, clock: Callable[[], float]) -> None:
+        super().__init__(cfg, clock)
+        self.dense = dense
+        self.model = model
+        self.last_plan = -1e9
+
+    def decide(self, pose: tuple[float, float, float]) -> None:
+        self.last_plan = self.t
+        arr = np.asarray(self.dense.array())
+        origin = self.dense.origin
+        origin = (int(origin[0]), int(origin[1]))
+        start = self.dense.world_to_cell(pose[0], pose[1])
+        planner = PatchPlanner(arr, origin, self.cell, self.cfg, self.model, None, (int(start[0]), int(start[1])))
+        choice = self.choose_frontier(planner, arr, origin, None, self.model)
+        if choice is None:
+            self.set_state(State.DONE, "no frontiers")
+            return
+        cell, look = choice
+        self.goal = self.goal_from_path("frontier", planner.path_world(cell), look_at=look)
+        self.set_state(State.MOVING_LOCAL, "nearest frontier")
+
+    def step(self, pose: tuple[float, float, float]) -> tuple[float, float] | None:
+        self.note_motion(pose)
+        if self.state == State.DONE:
+            return None
+        if self.state == State.RECOVERY:
+            if self.t < self.recovery_until:
+                return None
+            self.set_state(State.LOCAL_EXPLORATION, "recovered")
+        if self.is_stuck():
+            self.stuck = True
+            self.set_state(State.DONE, "stuck")
+            return None
+        if self.goal is not None:
+            if self.arrived(pose):
+                self.goals_reached += 1
+                la = self.goal.look_at
+                if la is not None:
+                    self.visits[(int(la[0] / self.cell) // 4, int(la[1] / self.cell) // 4)] += 1
+                self.goal = None
+                self.set_state(State.LOCAL_EXPLORATION, "goal reached")
+            elif not self.check_progress(pose):
+                self.set_state(State.LOCAL_EXPLORATION, "goal given up")
+            elif self.t - self.last_plan >= self.replan_period:
+                old = self.goal
+                self.goal = None
+                self.timed_plan(lambda: self.decide(pose))
+                if self.goal is not None and math.hypot(self.goal.xy[0] - old.xy[0], self.goal.xy[1] - old.xy[1]) < 0.5:
+                    self.goal.started, self.goal.best_dist, self.goal.best_time = old.started, old.best_dist, old.best_time
+        if self.goal is None and self.state != State.DONE:
+            self.timed_plan(lambda: self.decide(pose))
+            if self.goal is None:
+                return None
+        return self.carrot(pose)
+
+
+def _edge_towards(a: tuple[int, int], b: tuple[int, int]) -> str:
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    return {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}[(dx, dy)]

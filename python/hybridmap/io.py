@@ -1,0 +1,168 @@
+"""Files a user keeps: ROS map_server PGM + YAML, and the saved hybrid map.
+
+Everything is written atomically (a temporary file in the same folder, then ``os.replace``),
+so an interrupted run never leaves a half-written file where a good one was.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import io
+import json
+import os
+import struct
+import tempfile
+from collections.abc import Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+MAGIC = b"HYBRIDMAP\x00"
+FORMAT_VERSION = 1
+
+# ROS map_server trinary values.
+PGM_FREE = 254
+PGM_OCCUPIED = 0
+PGM_UNKNOWN = 205
+
+
+class MapFileError(ValueError):
+    """A saved map that is missing, truncated, altered or of another format."""
+
+
+@contextlib.contextmanager
+def atomic_write(path: str | os.PathLike[str], mode: str = "wb") -> Iterator[Any]:
+    """Open a temporary file beside ``path``; on success it replaces ``path`` in one step."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, mode) as f:
+            yield f
+            f.flush()
+            os.fsync(f.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def trinary(logodds: np.ndarray, free_threshold: float, occupied_threshold: float) -> np.ndarray:
+    """map_server values of a log-odds array (rows = y): free 254, occupied 0, unknown 205."""
+    out = np.full(logodds.shape, PGM_UNKNOWN, dtype=np.uint8)
+    out[(logodds != 0) & (logodds < free_threshold)] = PGM_FREE
+    out[logodds > occupied_threshold] = PGM_OCCUPIED
+    return out
+
+
+def write_map_server(
+    stem: str | os.PathLike[str],
+    logodds: np.ndarray,
+    origin_xy: tuple[float, float],
+    resolution: float,
+    free_threshold: float,
+    occupied_threshold: float,
+    p_free: float = 0.45,
+    p_occupied: float = 0.55,
+) -> tuple[Path, Path]:
+    """Write ``stem.pgm`` and ``stem.yaml`` in ROS map_server format.
+
+    ``logodds`` rows grow with y; the PGM's first row is the top (largest y), as map_server reads
+    it. ``origin_xy`` is the world position of the lower-left corner of cell [0, 0].
+    """
+    import yaml
+
+    stem = Path(stem)
+    pgm = stem.with_suffix(".pgm")
+    yml = stem.with_suffix(".yaml")
+    img = trinary(np.asarray(logodds), free_threshold, occupied_threshold)[::-1]
+    h, w = img.shape
+    with atomic_write(pgm) as f:
+        f.write(f"P5\n# hybridmap\n{w} {h}\n255\n".encode("ascii"))
+        f.write(np.ascontiguousarray(img).tobytes())
+    meta = {
+        "image": pgm.name,
+        "resolution": float(resolution),
+        "origin": [float(origin_xy[0]), float(origin_xy[1]), 0.0],
+        "negate": 0,
+        # map_server: p = (255 - v) / 255; 254 -> 0.004 (free), 0 -> 1.0 (occupied), 205 -> 0.196.
+        "occupied_thresh": 0.65,
+        "free_thresh": 0.196,
+        "mode": "trinary",
+    }
+    with atomic_write(yml, "w") as f:
+        yaml.safe_dump(meta, f, sort_keys=False)
+    return pgm, yml
+
+
+def save_hybrid_map(
+    path: str | os.PathLike[str],
+    grids: dict[tuple[int, int], np.ndarray],
+    header: dict[str, Any],
+) -> Path:
+    """Save grids and a JSON header (parameters, graph, ...) in the versioned format.
+
+    Layout: MAGIC, u32 version, u64 header length, header JSON (utf-8), then the grids as
+    float32 little-endian blocks in the order the header lists them, then the SHA-256 of
+    everything before it.
+    """
+    path = Path(path)
+    keys = sorted(grids)
+    head = dict(header)
+    head["format_version"] = FORMAT_VERSION
+    head["grids"] = [[int(k[0]), int(k[1])] for k in keys]
+    n = None
+    for k in keys:
+        a = grids[k]
+        if a.ndim != 2 or a.shape[0] != a.shape[1] or (n is not None and a.shape[0] != n):
+            raise MapFileError(f"grid {k} has shape {a.shape}; accepted: N x N, the same N for all grids")
+        n = a.shape[0]
+    head["grid_cells_stored"] = int(n or 0)
+    blob = json.dumps(head, sort_keys=True).encode("utf-8")
+    buf = io.BytesIO()
+    buf.write(MAGIC)
+    buf.write(struct.pack("<IQ", FORMAT_VERSION, len(blob)))
+    buf.write(blob)
+    for k in keys:
+        buf.write(np.ascontiguousarray(grids[k], dtype="<f4").tobytes())
+    body = buf.getvalue()
+    with atomic_write(path) as f:
+        f.write(body)
+        f.write(hashlib.sha256(body).digest())
+    return path
+
+
+def load_hybrid_map(path: str | os.PathLike[str]) -> tuple[dict[tuple[int, int], np.ndarray], dict[str, Any]]:
+    """Load and verify a saved hybrid map; any damage raises MapFileError, never a wrong map."""
+    path = Path(path)
+    if not path.is_file():
+        raise MapFileError(f"map file '{path}' does not exist; accepted: a file written by HybridMap.save")
+    data = path.read_bytes()
+    if len(data) < len(MAGIC) + 12 + 32 or not data.startswith(MAGIC):
+        raise MapFileError(f"'{path}' is not a hybridmap file (bad magic or too short)")
+    body, digest = data[:-32], data[-32:]
+    if hashlib.sha256(body).digest() != digest:
+        raise MapFileError(f"'{path}' is truncated or altered (checksum mismatch)")
+    version, hlen = struct.unpack_from("<IQ", body, len(MAGIC))
+    if version != FORMAT_VERSION:
+        raise MapFileError(f"'{path}' has format version {version}; accepted: {FORMAT_VERSION}")
+    start = len(MAGIC) + 12
+    try:
+        head = json.loads(body[start : start + hlen].decode("utf-8"))
+    except (UnicodeDecodeError, json.JSONDecodeError) as e:
+        raise MapFileError(f"'{path}' has a damaged header: {e}") from None
+    n = int(head["grid_cells_stored"])
+    keys = [tuple(k) for k in head["grids"]]
+    offset = start + hlen
+    need = offset + len(keys) * n * n * 4
+    if need != len(body):
+        raise MapFileError(f"'{path}' holds {len(body) - offset} grid bytes; expected {need - offset}")
+    grids: dict[tuple[int, int], np.ndarray] = {}
+    for k in keys:
+        a = np.frombuffer(body, dtype="<f4", count=n * n, offset=offset).reshape(n, n).astype(np.float32)
+        grids[(int(k[0]), int(k[1]))] = a
+        offset += n * n * 4
+    return grids, head

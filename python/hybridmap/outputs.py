@@ -1,0 +1,53 @@
+"""The files one run writes (DESIGN §5): stats.json, map.png, topology.png, topology.graphml,
+map.pgm + map.yaml and the saved hybrid map."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+from typing import Any
+
+from .io import atomic_write
+
+
+def write_json(path: Path, data: dict[str, Any]) -> None:
+    with atomic_write(path, "w") as f:
+        json.dump(data, f, indent=2)
+        f.write("\n")
+
+
+def write_outputs(result: Any, out: Path) -> Path:
+    """Write every output of a run (explore or map-log) into `out` and return it."""
+    from . import viz
+
+    out.mkdir(parents=True, exist_ok=True)
+    m = result.map
+    arr, origin = m.dense()
+    cell = m.config.cell_size
+    graph = getattr(m, "graph", None)
+    world = getattr(result, "world", None)
+    occ = None
+    if world is not None:
+        x0, y0 = world.origin
+        occ = (world.occupancy, (x0, x0 + world.width_m, y0, y0 + world.height_m))
+    traj = result.trajectory[:, :2] if result.trajectory is not None and len(result.trajectory) else None
+    name = result.stats.get("world", "")
+    viz.plot_map(
+        out / "map.png", arr, origin, cell, m.config.grid_cells,
+        graph=graph, trajectory=traj, p_free=m.config.p_free, p_occupied=m.config.p_occupied,
+        title=f"{name}: {result.stats.get('mapper', 'hybrid')} map", world_occupancy=occ,
+    )  # fmt: skip
+    files = ["stats.json", "map.png", "map.pgm", "map.yaml"]
+    if graph is not None:
+        viz.plot_topology(out / "topology.png", graph, title=f"{name}: topological map",
+                          grid_size_m=m.config.grid_size_m)
+        graph.to_graphml(out / "topology.graphml")
+        files += ["topology.png", "topology.graphml"]
+    m.write_map_server(out / "map")
+    if hasattr(m, "save"):
+        m.save(out / "map.hmap")
+        files.append("map.hmap")
+    stats = dict(result.stats)
+    stats["files"] = sorted(files)
+    write_json(out / "stats.json", stats)
+    return out
