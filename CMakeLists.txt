@@ -33,7 +33,8 @@ if(HYBRIDMAP_BUILD_PYTHON)
     install(TARGETS _core LIBRARY DESTINATION hybridmap)
   else()
     # Developer build: drop the module next to the Python sources (PYTHONPATH=python).
-    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${PROJECT_SOURCE_DIR}/python/hybridmap)
+    set(HYBRIDMAP_MODULE_DIR ${PROJECT_SOURCE_DIR}/python/hybridmap CACHE PATH "where a developer build puts _core")
+    set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${HYBRIDMAP_MODULE_DIR})
   endif()
 endif()
 

@@ -166,13 +166,13 @@ void register_grid(py::module_& m) {
            py::arg("drop_invalid") = false, "integrate and transfer in one call")
       .def_property_readonly("side", &Window::side)
       .def_property_readonly("origin", [](const Window& w) { return cell_tuple(w.origin()); })
-      .def("array",
+      .def("marks",
            [](py::object self) {
              Window& w = self.cast<Window&>();
              const py::ssize_t n = w.side();
-             return py::array_t<float>({n, n}, {n * 4, static_cast<py::ssize_t>(4)}, w.data(), self);
+             return py::array_t<std::uint8_t>({n, n}, {n, static_cast<py::ssize_t>(1)}, w.marks(), self);
            },
-           "zero-copy view of the last scan's updates");
+           "zero-copy view of the last scan's marks: 0 untouched, 1 pass-through (miss), 2 hit");
 
   py::class_<DenseGrid>(m, "DenseGrid", "Global-grid baseline: one dense grid grown over what is observed.")
       .def(py::init<double, SensorModel, int>(), py::arg("cell_size") = 0.07, py::arg("model") = SensorModel(),

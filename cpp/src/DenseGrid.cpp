@@ -83,6 +83,7 @@ std::size_t DenseGrid::integrate(const Pose2D& sensor, const ScanView& scan, Inv
     const float v = d[k] + u;
     d[k] = v < lo ? lo : (v > hi ? hi : v);
   };
+  dirs_.compute(scan, sensor.theta, cx_, cy_);
   // Pass 1: endpoint hits (a hit wins over any pass-through of the same scan).
   std::size_t used = 0;
   for (std::size_t i = 0; i < scan.size; ++i) {
@@ -90,10 +91,9 @@ std::size_t DenseGrid::integrate(const Pose2D& sensor, const ScanView& scan, Inv
     if (!beam_valid(r)) continue;
     ++used;
     if (r >= scan.max_range) continue;
-    const double a = sensor.theta + scan.angles[i];
     const double len = r * inv_cell;
-    const CellIndex ex = static_cast<CellIndex>(std::floor(sx + len * std::cos(a))) - ox;
-    const CellIndex ey = static_cast<CellIndex>(std::floor(sy + len * std::sin(a))) - oy;
+    const CellIndex ex = static_cast<CellIndex>(std::floor(sx + len * cx_[i])) - ox;
+    const CellIndex ey = static_cast<CellIndex>(std::floor(sy + len * cy_[i])) - oy;
     const std::size_t k = static_cast<std::size_t>(ey * w + ex);
     if (st[k] != id) {
       st[k] = id;
@@ -106,8 +106,7 @@ std::size_t DenseGrid::integrate(const Pose2D& sensor, const ScanView& scan, Inv
     if (!beam_valid(r)) continue;
     const bool is_hit = r < scan.max_range;
     const double len = (is_hit ? r : scan.max_range) * inv_cell;
-    const double a = sensor.theta + scan.angles[i];
-    walk_ray(sx, sy, sx + len * std::cos(a), sy + len * std::sin(a), [&](std::int64_t gx, std::int64_t gy, double) {
+    walk_ray(sx, sy, sx + len * cx_[i], sy + len * cy_[i], [&](std::int64_t gx, std::int64_t gy, double) {
       const std::size_t k = static_cast<std::size_t>((gy - oy) * w + (gx - ox));
       if (st[k] != id) {
         st[k] = id;

@@ -1,6 +1,7 @@
 #include "hybridmap/ScanIntegration.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <sstream>
 
 namespace hybridmap {
@@ -37,6 +38,26 @@ std::size_t validate_scan(const Pose2D& sensor, const ScanView& scan, InvalidBea
     }
   }
   return usable;
+}
+
+void BeamDirections::compute(const ScanView& scan, double theta, std::vector<double>& cx, std::vector<double>& cy) {
+  const std::size_t n = scan.size;
+  if (angles_.size() != n || (n > 0 && std::memcmp(angles_.data(), scan.angles, n * sizeof(double)) != 0)) {
+    angles_.assign(scan.angles, scan.angles + n);
+    cos_.resize(n);
+    sin_.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      cos_[i] = std::cos(scan.angles[i]);
+      sin_[i] = std::sin(scan.angles[i]);
+    }
+  }
+  const double ct = std::cos(theta), st = std::sin(theta);
+  cx.resize(n);
+  cy.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    cx[i] = ct * cos_[i] - st * sin_[i];
+    cy[i] = st * cos_[i] + ct * sin_[i];
+  }
 }
 
 }  // namespace hybridmap

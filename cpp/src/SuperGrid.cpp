@@ -79,46 +79,60 @@ std::vector<GridKey> SuperGrid::keys() const {
   return out;
 }
 
-void SuperGrid::add_block(Cell origin, const float* data, CellIndex width, CellIndex height, CellIndex stride) {
+namespace {
+// Block-wise addition shared by float blocks and mark blocks: walks the grids the block overlaps
+// and adds row segments; grids whose part of the block is all zero are not created.
+template <class T, class Update>
+void add_blockwise(SuperGrid& sg, Cell origin, const T* data, CellIndex width, CellIndex height, CellIndex stride,
+                   Update update) {
   if (width <= 0 || height <= 0) return;
-  const float lo = model_.clamp_min();
-  const float hi = model_.clamp_max();
-  const GridKey k0 = key_of(origin);
-  const GridKey k1 = key_of(Cell{origin.x + width - 1, origin.y + height - 1});
+  const int n = sg.grid_cells();
+  const float lo = sg.model().clamp_min();
+  const float hi = sg.model().clamp_max();
+  const GridKey k0 = sg.key_of(origin);
+  const GridKey k1 = sg.key_of(Cell{origin.x + width - 1, origin.y + height - 1});
   for (std::int32_t gy = k0.iy; gy <= k1.iy; ++gy) {
-    const CellIndex cy0 = std::max<CellIndex>(static_cast<CellIndex>(gy) * n_, origin.y);
-    const CellIndex cy1 = std::min<CellIndex>(static_cast<CellIndex>(gy + 1) * n_, origin.y + height);
+    const CellIndex cy0 = std::max<CellIndex>(static_cast<CellIndex>(gy) * n, origin.y);
+    const CellIndex cy1 = std::min<CellIndex>(static_cast<CellIndex>(gy + 1) * n, origin.y + height);
     for (std::int32_t gx = k0.ix; gx <= k1.ix; ++gx) {
-      const CellIndex cx0 = std::max<CellIndex>(static_cast<CellIndex>(gx) * n_, origin.x);
-      const CellIndex cx1 = std::min<CellIndex>(static_cast<CellIndex>(gx + 1) * n_, origin.x + width);
+      const CellIndex cx0 = std::max<CellIndex>(static_cast<CellIndex>(gx) * n, origin.x);
+      const CellIndex cx1 = std::min<CellIndex>(static_cast<CellIndex>(gx + 1) * n, origin.x + width);
       const CellIndex len = cx1 - cx0;
-      // Rows of this block that carry any update; a block with none creates no grid.
       CellIndex first_row = cy1;
       for (CellIndex cy = cy0; cy < cy1 && first_row == cy1; ++cy) {
-        const float* src = data + (cy - origin.y) * stride + (cx0 - origin.x);
+        const T* src = data + (cy - origin.y) * stride + (cx0 - origin.x);
         for (CellIndex i = 0; i < len; ++i) {
-          if (src[i] != 0.0f) {
+          if (src[i] != T(0)) {
             first_row = cy;
             break;
           }
         }
       }
       if (first_row == cy1) continue;
-      OccupancyGrid& g = grid(GridKey{gx, gy});
-      const CellIndex lx0 = cx0 - static_cast<CellIndex>(gx) * n_;
+      OccupancyGrid& g = sg.grid(GridKey{gx, gy});
+      const CellIndex lx0 = cx0 - static_cast<CellIndex>(gx) * n;
       for (CellIndex cy = first_row; cy < cy1; ++cy) {
-        const float* src = data + (cy - origin.y) * stride + (cx0 - origin.x);
-        float* dst = g.row(static_cast<int>(cy - static_cast<CellIndex>(gy) * n_)) + lx0;
+        const T* src = data + (cy - origin.y) * stride + (cx0 - origin.x);
+        float* dst = g.row(static_cast<int>(cy - static_cast<CellIndex>(gy) * n)) + lx0;
         for (CellIndex i = 0; i < len; ++i) {
-          const float u = src[i];
-          if (u != 0.0f) {
-            const float v = dst[i] + u;
+          if (src[i] != T(0)) {
+            const float v = dst[i] + update(src[i]);
             dst[i] = v < lo ? lo : (v > hi ? hi : v);
           }
         }
       }
     }
   }
+}
+}  // namespace
+
+void SuperGrid::add_block(Cell origin, const float* data, CellIndex width, CellIndex height, CellIndex stride) {
+  add_blockwise(*this, origin, data, width, height, stride, [](float u) { return u; });
+}
+
+void SuperGrid::add_marks(Cell origin, const std::uint8_t* marks, CellIndex width, CellIndex height, CellIndex stride,
+                          const float* lut) {
+  add_blockwise(*this, origin, marks, width, height, stride, [lut](std::uint8_t m) { return lut[m]; });
 }
 
 Patch SuperGrid::patch(Cell origin, CellIndex width, CellIndex height) const {

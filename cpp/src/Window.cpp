@@ -18,7 +18,10 @@ Window::Window(int side, double cell_size, SensorModel model) : side_(side), cel
     os << "cell_size = " << cell_size << " is invalid; accepted: a finite number of metres > 0";
     throw InvalidArgument(os.str());
   }
-  data_.assign(static_cast<std::size_t>(side) * side, 0.0f);
+  marks_.assign(static_cast<std::size_t>(side) * side, 0);
+  lut_[0] = 0.0f;
+  lut_[1] = model_.miss();
+  lut_[2] = model_.hit();
 }
 
 int Window::min_side(double max_range, double cell_size) {
@@ -41,7 +44,7 @@ std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, Invali
   // Clear only what the previous scan touched.
   if (tx1_ >= tx0_) {
     const std::size_t len = static_cast<std::size_t>(tx1_ - tx0_ + 1);
-    for (int y = ty0_; y <= ty1_; ++y) std::memset(&data_[static_cast<std::size_t>(y) * side_ + tx0_], 0, len * sizeof(float));
+    for (int y = ty0_; y <= ty1_; ++y) std::memset(&marks_[static_cast<std::size_t>(y) * side_ + tx0_], 0, len);
   }
   const int half = side_ / 2;
   const double sx = sensor.x / cell_;
@@ -52,33 +55,31 @@ std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, Invali
   // Rays are walked in global cell units so that the window and the dense baseline see the
   // very same floating-point end points (and so the very same cells).
   const CellIndex ox = origin_.x, oy = origin_.y;
-  const float hit = model_.hit();
-  const float miss = model_.miss();
-  float* d = data_.data();
+  std::uint8_t* d = marks_.data();
   const int side = side_;
   int x0 = side, y0 = side, x1 = -1, y1 = -1;
   std::size_t used = 0;
   const double inv_cell = 1.0 / cell_;
+  dirs_.compute(scan, sensor.theta, cx_, cy_);
   for (std::size_t i = 0; i < scan.size; ++i) {
     const double r = scan.ranges[i];
     if (!beam_valid(r)) continue;
     ++used;
     const bool is_hit = r < scan.max_range;
     const double len = (is_hit ? r : scan.max_range) * inv_cell;
-    const double a = sensor.theta + scan.angles[i];
-    const double ex = sx + len * std::cos(a);
-    const double ey = sy + len * std::sin(a);
+    const double ex = sx + len * cx_[i];
+    const double ey = sy + len * cy_[i];
     CellIndex lastx = 0, lasty = 0;
     walk_ray(sx, sy, ex, ey, [&](std::int64_t gx, std::int64_t gy, double) {
+      // In the window by construction: |end - sensor| <= max_range and side >= min_side(max_range).
       const std::int64_t ix = gx - ox, iy = gy - oy;
-      if (ix < 0 || iy < 0 || ix >= side || iy >= side) return false;
-      float& c = d[iy * side + ix];
-      if (c == 0.0f) c = miss;
+      std::uint8_t& c = d[iy * side + ix];
+      c = c == 0 ? 1 : c;
       lastx = ix;
       lasty = iy;
       return true;
     });
-    if (is_hit) d[lasty * side + lastx] = hit;
+    if (is_hit) d[lasty * side + lastx] = 2;
     const int ex0 = static_cast<int>(static_cast<CellIndex>(std::floor(std::min(sx, ex))) - ox);
     const int ex1 = static_cast<int>(static_cast<CellIndex>(std::floor(std::max(sx, ex))) - ox);
     const int ey0 = static_cast<int>(static_cast<CellIndex>(std::floor(std::min(sy, ey))) - oy);
@@ -103,8 +104,8 @@ void Window::transfer(SuperGrid& map) const {
        << "; accepted: the same cell size";
     throw InvalidArgument(os.str());
   }
-  map.add_block(Cell{origin_.x + tx0_, origin_.y + ty0_}, data_.data() + static_cast<std::size_t>(ty0_) * side_ + tx0_,
-                tx1_ - tx0_ + 1, ty1_ - ty0_ + 1, side_);
+  map.add_marks(Cell{origin_.x + tx0_, origin_.y + ty0_}, marks_.data() + static_cast<std::size_t>(ty0_) * side_ + tx0_,
+                tx1_ - tx0_ + 1, ty1_ - ty0_ + 1, side_, lut_);
 }
 
 }  // namespace hybridmap

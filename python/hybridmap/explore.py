@@ -112,9 +112,7 @@ class PatchPlanner:
         self.origin = origin
         self.cell = cell
         self.shape = patch.shape
-        self.planner = _core.LocalPlanner(
-            patch, origin, cell, params, grid_rect, model.p_free, model.p_occupied
-        )
+        self.planner = _core.LocalPlanner(patch, origin, cell, params, grid_rect, model.p_free, model.p_occupied)
         self.start = start_cell
         self.inside = self._inside(start_cell)
         if self.inside:
@@ -275,6 +273,20 @@ class ExplorerBase:
             self.planning_time += self.clock() - t0
             self.plans += 1
 
+    def note_arrival(self) -> None:
+        """A frontier goal reached twice without the frontier going away cannot be resolved from
+        where the planner can take the robot: give it up (blacklist)."""
+        g = self.goal
+        assert g is not None
+        self.goals_reached += 1
+        la = g.look_at
+        if g.kind == "frontier" and la is not None:
+            k = (int(la[0] / self.cell) // 4, int(la[1] / self.cell) // 4)
+            self.visits[k] += 1
+            if self.visits[k] >= 2:
+                self.blacklist.add_point(la, "frontier", "unresolved")
+        self.goal = None
+
     def arrived(self, pose: tuple[float, float, float]) -> bool:
         g = self.goal
         assert g is not None
@@ -302,8 +314,6 @@ class ExplorerBase:
             cost, cell = planner.best_near((int(rep[0]), int(rep[1])), radius_cells)
             if cell is None:
                 continue
-            visits = self.visits[(int(rep[0]) // 4, int(rep[1]) // 4)]
-            cost += 2.0 * visits
             if best is None or cost < best[0]:
                 best = (cost, cell, (float(ctr[0]), float(ctr[1])))
         if best is None:
@@ -330,6 +340,7 @@ class HybridExplorer(ExplorerBase):
         self.region = (self.halo, self.halo, n, n)
         self.last_plan = -1e9
         self.visited_gateways: set[str] = set()
+        self.orphan_checked: dict[tuple[int, int], float] = {}
 
     # -- topology --------------------------------------------------------------
 
@@ -421,6 +432,29 @@ class HybridExplorer(ExplorerBase):
                 return
             self.blacklist.nodes.add(target)
 
+    def link_orphans(self) -> None:
+        """Gateways detected after their grid's areas were last evaluated have no area link, so
+        the graph cannot lead to them. Re-evaluate such grids from their area nodes' positions
+        (at most once per grid every 20 s of simulated time)."""
+        g = self.hmap.graph
+        orphans: dict[tuple[int, int], list[str]] = {}
+        for n in g.unexplored_gateways():
+            if not g.linked_areas(n) and n not in self.visited_gateways:
+                orphans.setdefault(g.grid_of(n), []).append(n)
+        for key, nodes in orphans.items():
+            if key == self.key or self.t - self.orphan_checked.get(key, -1e9) < 20.0:
+                continue
+            self.orphan_checked[key] = self.t
+            for area in g.areas_in(key):
+                ax, ay = g.position(area)
+                planner, _, _ = self.grid_planner(key, (ax, ay, 0.0))
+                reach = {n: ok for n, ok in self.reachable_gateways(key, planner).items() if n in nodes and ok}
+                if reach:
+                    g.set_reachability(area, reach, merge=False)
+                    nodes = [n for n in nodes if n not in reach]
+                if not nodes:
+                    break
+
     def global_candidate(self, pose: tuple[float, float, float]) -> str | None:
         """Unexplored gateways first, then areas with frontiers; the closest in a straight line,
         among those the graph connects to the current area."""
@@ -428,6 +462,7 @@ class HybridExplorer(ExplorerBase):
         cur = g.current_area
         if cur is None or cur not in g.graph:
             return None
+        self.link_orphans()
         dist, _ = g.shortest_paths_from(cur)
         bad = self.blacklist.nodes | self.visited_gateways
         gws = [n for n in g.unexplored_gateways() if n in dist and n not in bad]
@@ -475,7 +510,10 @@ class HybridExplorer(ExplorerBase):
             self.on_grid_change(old, key, pose)
             self.topology_time = getattr(self, "topology_time", 0.0) + self.clock() - t0
             if self.state == State.MOVING_GATEWAY and self.goal is not None:
-                # Crossed: on to the next leg, planned in the new grid.
+                # Crossed: on to the next leg, planned in the new grid. A crossed gateway is
+                # explored whether or not its other side matched (no second try).
+                if self.goal.node is not None:
+                    self.visited_gateways.add(self.goal.node)
                 self.goals_reached += 1
                 self.goal = None
                 self.set_state(State.GLOBAL_EXPLORATION, "crossed into new grid")
@@ -495,11 +533,7 @@ class HybridExplorer(ExplorerBase):
             return None
         if self.goal is not None:
             if self.arrived(pose):
-                self.goals_reached += 1
-                if self.goal.kind == "frontier" and self.goal.look_at is not None:
-                    la = self.goal.look_at
-                    self.visits[(int(la[0] / self.cell) // 4, int(la[1] / self.cell) // 4)] += 1
-                self.goal = None
+                self.note_arrival()
                 self.set_state(State.LOCAL_EXPLORATION, "goal reached")
             elif not self.check_progress(pose):
                 self.set_state(State.LOCAL_EXPLORATION, "goal given up")
@@ -565,11 +599,7 @@ class GlobalExplorer(ExplorerBase):
             return None
         if self.goal is not None:
             if self.arrived(pose):
-                self.goals_reached += 1
-                la = self.goal.look_at
-                if la is not None:
-                    self.visits[(int(la[0] / self.cell) // 4, int(la[1] / self.cell) // 4)] += 1
-                self.goal = None
+                self.note_arrival()
                 self.set_state(State.LOCAL_EXPLORATION, "goal reached")
             elif not self.check_progress(pose):
                 self.set_state(State.LOCAL_EXPLORATION, "goal given up")

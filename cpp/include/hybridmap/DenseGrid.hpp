@@ -46,6 +46,8 @@ class DenseGrid {
   std::vector<float> data_;
   std::vector<std::uint32_t> stamp_;
   std::uint32_t scan_id_ = 0;
+  BeamDirections dirs_;
+  std::vector<double> cx_, cy_;
 };
 
 }  // namespace hybridmap

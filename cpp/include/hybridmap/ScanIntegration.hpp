@@ -5,6 +5,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 
 #include "hybridmap/types.hpp"
 
@@ -29,6 +30,17 @@ struct ScanView {
 /// @return the number of usable beams.
 /// @throws InvalidArgument naming the bad value (a beam by index) and what is accepted.
 std::size_t validate_scan(const Pose2D& sensor, const ScanView& scan, InvalidBeams policy);
+
+/// Unit direction vectors of a scan's beam angles, recomputed only when the angles change
+/// (a laser's angles are fixed, so the trigonometry is paid once, not per scan).
+class BeamDirections {
+ public:
+  /// Directions of beams at sensor heading theta: (cos(theta + a_i), sin(theta + a_i)).
+  void compute(const ScanView& scan, double theta, std::vector<double>& cx, std::vector<double>& cy);
+
+ private:
+  std::vector<double> angles_, cos_, sin_;
+};
 
 /// True when a beam's range is usable (finite and > 0).
 inline bool beam_valid(double r) { return r > 0.0 && r < 1e300 && r == r; }

@@ -59,6 +59,9 @@ class SuperGrid {
   /// block is all zero are neither created nor touched.
   /// @param[in] origin global cell of data[0]; @param[in] stride floats between rows.
   void add_block(Cell origin, const float* data, CellIndex width, CellIndex height, CellIndex stride);
+  /// As add_block, for a block of small marks whose update is lut[mark] (lut[0] must be 0).
+  void add_marks(Cell origin, const std::uint8_t* marks, CellIndex width, CellIndex height, CellIndex stride,
+                 const float* lut);
 
   // --- dense views ---
   /// A dense copy of any rectangle; absent grids read as 0 (unknown).

@@ -36,8 +36,10 @@ class Window {
   double cell_size() const { return cell_; }
   /// Global cell of window cell (0, 0).
   Cell origin() const { return origin_; }
-  /// The last scan's updates (side x side, row-major, rows = y): 0, miss or hit log-odds.
-  const float* data() const { return data_.data(); }
+  /// The last scan's marks (side x side, row-major, rows = y): 0 untouched, 1 pass-through, 2 hit.
+  const std::uint8_t* marks() const { return marks_.data(); }
+  /// Log-odds update of a mark: {0, miss, hit}.
+  const float* mark_updates() const { return lut_; }
   /// Inclusive window-cell bounds touched by the last scan (empty when x1 < x0).
   void touched(int& x0, int& y0, int& x1, int& y1) const {
     x0 = tx0_;
@@ -51,8 +53,11 @@ class Window {
   double cell_;
   SensorModel model_;
   Cell origin_;
-  std::vector<float> data_;
+  std::vector<std::uint8_t> marks_;  // one byte per cell keeps the window in L1 cache
+  float lut_[3];
   int tx0_ = 0, ty0_ = 0, tx1_ = -1, ty1_ = -1;
+  BeamDirections dirs_;
+  std::vector<double> cx_, cy_;
 };
 
 }  // namespace hybridmap

@@ -1,0 +1,191 @@
+/// @file LocalPlanner.hpp
+/// @brief Local path finding on one grid's patch (paper §II-C/E): Dijkstra from the robot to all
+///        cells at once, with a cost that penalises zigzag, closeness to obstacles and closeness
+///        to the grid's edges; A* with the octile heuristic beside it.
+#pragma once
+
+#include <algorithm>
+#include <cstdint>
+#include <optional>
+#include <vector>
+
+#include "hybridmap/SensorModel.hpp"
+#include "hybridmap/types.hpp"
+
+namespace hybridmap {
+
+/// Weights and limits of the local planner's cost (paper §II-E: "penalizes zigzag paths and the
+/// presence of occupied cells near the target cell or the proximity to the grid's edges").
+///
+/// A step of length s (one cell, or sqrt(2) cells diagonally, in metres) into cell v costs
+///   s * (1 + w_obstacle * max(0, (obstacle_influence - clearance(v)) / obstacle_influence)
+///          + w_edge * max(0, (edge_margin - edge_distance(v)) / edge_margin))
+///   + w_turn * (heading change from the previous step, in multiples of 45 degrees).
+/// edge_distance is the distance of v's centre to the boundary of the grid rectangle (0 outside it).
+/// The first step from the start has no heading change (the robot's heading is not modelled).
+struct PlannerParams {
+  double robot_radius = 0.25;         ///< m; cells with clearance <= this are not traversable (>= 0)
+  double w_turn = 0.05;               ///< m-equivalent per 45 degrees of heading change (>= 0; 0 = plain cell Dijkstra)
+  double w_obstacle = 1.0;            ///< weight of the obstacle proximity term (>= 0)
+  double obstacle_influence = 0.6;    ///< m; clearance beyond which obstacles cost nothing (> 0)
+  double w_edge = 0.5;                ///< weight of the grid-edge proximity term (>= 0)
+  double edge_margin = 0.35;          ///< m; distance to the grid edge beyond which it costs nothing (> 0)
+  bool allow_unknown = false;         ///< unknown cells (log-odds 0) are traversable like free ones
+  double start_escape_radius = 0.35;  ///< m; non-occupied cells this close to the start are traversable (>= 0)
+
+  /// @throws InvalidArgument naming the first bad field.
+  void validate() const;
+};
+
+/// A rectangle of patch columns/rows: the grid itself inside a patch with a halo.
+struct GridRect {
+  CellIndex x0 = 0;      ///< first patch column of the grid
+  CellIndex y0 = 0;      ///< first patch row of the grid
+  CellIndex width = 0;   ///< columns
+  CellIndex height = 0;  ///< rows
+};
+
+/// Dijkstra / A* over one patch, 8-connected, without cutting corners past occupied cells.
+///
+/// Traversable cells: free (or unknown, when allowed) with clearance > robot_radius, where the
+/// clearance is the exact Euclidean distance from the cell centre to the nearest occupied cell
+/// centre of the patch (distance_transform; the patch border is not an obstacle). For every search
+/// the non-occupied cells within start_escape_radius of the start are added, so that a robot
+/// standing too close to a wall can leave.
+///
+/// With w_turn > 0 the search state is (cell, incoming direction), so the zigzag penalty is exact
+/// (not a per-cell approximation); with w_turn == 0 it is a plain cell Dijkstra, about 4-5x
+/// faster. Heading changes of more than 90 degrees are never expanded: such a step always has a
+/// strictly cheaper 4-connected shortcut, so optimal costs are unchanged.
+class LocalPlanner {
+ public:
+  /// @param[in] patch      log-odds with its global origin (e.g. SuperGrid::grid_patch); copied as needed
+  /// @param[in] model      decides free / occupied / unknown
+  /// @param[in] cell_size  metres per cell (> 0, finite)
+  /// @param[in] params     cost weights (validated)
+  /// @param[in] grid_rect  the grid inside the patch, for the edge penalty; none = no edge penalty
+  /// @throws InvalidArgument for an empty patch, bad cell size, bad params or a rectangle outside the patch.
+  LocalPlanner(const Patch& patch, const SensorModel& model, double cell_size, const PlannerParams& params = PlannerParams(),
+               std::optional<GridRect> grid_rect = std::nullopt);
+
+  /// Dijkstra from `start` (global cell) to every cell of the patch.
+  /// @throws InvalidArgument if start is outside the patch.
+  void search(Cell start);
+  bool searched() const { return searched_; }
+  /// Start of the last search().
+  Cell start() const { return start_; }
+
+  /// Least cost from the last search's start to `goal` (min over incoming directions); +inf if
+  /// unreachable. @throws InvalidArgument outside the patch; std::logic_error before search().
+  double cost(Cell goal) const;
+  /// Cells of a least-cost path from the start to `goal`, both included; empty if unreachable.
+  std::vector<Cell> path(Cell goal) const;
+  /// cost() of every cell, shaped like the patch (rows = y).
+  DoubleArray costs() const;
+
+  /// A* from `start` to `goal` with the octile-distance heuristic (admissible and consistent:
+  /// every step costs at least its length). Same optimal cost as search() + cost(); leaves the
+  /// last search()'s results untouched.
+  /// @param[out] cost if not null, the path's cost (+inf if unreachable)
+  /// @return the path (start and goal included), empty if unreachable.
+  /// @throws InvalidArgument if start or goal is outside the patch.
+  std::vector<Cell> plan_astar(Cell start, Cell goal, double* cost = nullptr);
+
+  /// Cost of walking `cells` (8-adjacent steps) under this planner's cost function.
+  /// +inf if a step is not a legal move (non-adjacent, into a non-traversable cell or cutting a
+  /// corner); the traversable set includes the escape zone of `cells.front()`.
+  double path_cost(const std::vector<Cell>& cells);
+
+  /// Clearance of every cell in metres (+inf when the patch has no occupied cell).
+  const DoubleArray& clearance() const { return clearance_; }
+  /// 1 where a cell is traversable (without any start escape zone), else 0.
+  const StateArray& traversable() const { return traversable_; }
+  /// Per-metre cost factor of stepping into each cell (>= 1).
+  DoubleArray step_factor() const;
+
+  bool contains(Cell c) const {
+    return c.x >= origin_.x && c.y >= origin_.y && c.x < origin_.x + width_ && c.y < origin_.y + height_;
+  }
+  Cell origin() const { return origin_; }
+  CellIndex width() const { return width_; }
+  CellIndex height() const { return height_; }
+  double cell_size() const { return cell_; }
+  const PlannerParams& params() const { return params_; }
+  /// Whether searches carry the incoming direction (w_turn > 0).
+  bool directional() const { return directional_; }
+
+ private:
+  using Index = std::int32_t;
+  Index padded(Cell c) const;
+  Cell cell_of(Index padded_index) const;
+  void check_inside(const char* what, Cell c) const;
+  void set_escape_zone(Cell start);
+  bool move_allowed(Index u, int dir) const;
+  double step_cost(Index v, int dir) const { return step_len_[dir] * enter_[static_cast<std::size_t>(v)]; }
+
+  template <bool Directional, bool AStar>
+  void run(Index start, Index goal, std::vector<double>& dist, std::vector<Index>& parent, std::vector<std::uint32_t>* stamp,
+           std::uint32_t gen);
+
+  Cell origin_;
+  CellIndex width_ = 0, height_ = 0;
+  Index pw_ = 0;  // padded width (width + 2)
+  double cell_;
+  PlannerParams params_;
+  bool directional_;
+
+  DoubleArray clearance_;
+  StateArray traversable_;
+  // Padded by one blocked cell on every side, so neighbours never need bounds checks.
+  std::vector<std::uint8_t> occupied_;  // 1 = occupied (padding: 0)
+  std::vector<std::uint8_t> moves_;     // bit d: the corner rule allows direction d from this cell
+  std::vector<double> factor_;          // per-metre cost factor of entering a cell
+  std::vector<double> enter_;           // factor_ where passable now (traversable or escape zone), else +inf
+  std::vector<Index> escape_cells_;     // cells currently opened in enter_ by the escape zone
+  Index offset_[8];
+  double step_len_[8];
+  double turn_cost_[8][8];  // w_turn * heading change in 45 degree units
+
+  // Dijkstra results (states: cell, or cell * 8 + direction).
+  bool searched_ = false;
+  Cell start_;
+  Index start_index_ = -1;
+  std::vector<double> dist_;
+  std::vector<Index> parent_;
+
+  struct HeapEntry {
+    double key;
+    Index state;
+  };
+  /// Binary min-heap on key with lazy deletion (a 4-ary heap measured no faster here).
+  class MinHeap {
+   public:
+    bool empty() const { return v_.empty(); }
+    void clear() { v_.clear(); }
+    void push(HeapEntry e) {
+      v_.push_back(e);
+      std::push_heap(v_.begin(), v_.end(), Greater());
+    }
+    HeapEntry pop() {
+      std::pop_heap(v_.begin(), v_.end(), Greater());
+      const HeapEntry top = v_.back();
+      v_.pop_back();
+      return top;
+    }
+
+   private:
+    struct Greater {
+      bool operator()(const HeapEntry& a, const HeapEntry& b) const { return a.key > b.key; }
+    };
+    std::vector<HeapEntry> v_;
+  };
+  MinHeap heap_;
+
+  // A* scratch (generation-stamped, so a query costs only what it explores).
+  std::vector<double> a_dist_;
+  std::vector<Index> a_parent_;
+  std::vector<std::uint32_t> a_stamp_;
+  std::uint32_t a_gen_ = 0;
+};
+
+}  // namespace hybridmap

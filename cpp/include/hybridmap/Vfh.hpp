@@ -1,0 +1,145 @@
+/// @file Vfh.hpp
+/// @brief VFH+ obstacle avoidance (I. Ulrich and J. Borenstein, "VFH+: Reliable Obstacle
+///        Avoidance for Fast Mobile Robots", ICRA 1998), driven directly by a laser scan.
+///        The paper under reproduction implemented its own VFH+ (§III); this is ours.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "hybridmap/ScanIntegration.hpp"
+#include "hybridmap/types.hpp"
+
+namespace hybridmap {
+
+/// Parameters of VFH+. Angles in radians unless the name says deg; distances in metres.
+struct VfhParams {
+  /// Robot radius r_r (Pioneer 2DX as a disc).
+  double robot_radius = 0.25;
+  /// Safety distance d_s; obstacles are enlarged by r_{r+s} = robot_radius + safety_distance.
+  double safety_distance = 0.1;
+  /// Radius d_max of the active region: beam end points farther away are not obstacles.
+  double window_radius = 2.0;
+  /// Angular resolution alpha of the polar histograms, degrees; must divide 360.
+  double sector_deg = 5.0;
+  /// Magnitude of an obstacle point at distance d is m = c^2 (a - b d^2) with certainty c = 1
+  /// per beam end point and b = (a - 1) / d_max^2, so that m(d_max) = 1 (VFH+ eq. 2); a >= 1.
+  double a = 5.0;
+  /// Binary histogram hysteresis (VFH+ eq. 7): a sector becomes blocked when its primary value
+  /// exceeds tau_high, free when it drops below tau_low, else it keeps its previous state.
+  /// Units: sums of magnitudes (one beam end point weighs between 1 and a). With the defaults a
+  /// single point blocks when nearer than 1 m and a wall at the edge of the window blocks.
+  double tau_low = 2.0;
+  double tau_high = 4.0;
+  /// s_max: a valley (opening) of more sectors than this is wide (VFH+ §4, 16 x 5 deg = 80 deg).
+  int wide_valley_sectors = 16;
+  /// Cost weights of a candidate direction c (VFH+ eq. 11):
+  /// mu1 * D(c, target) + mu2 * D(c, heading) + mu3 * D(c, previous direction); mu1 > mu2 + mu3.
+  double mu1 = 5.0;
+  double mu2 = 2.0;
+  double mu3 = 2.0;
+  /// Speed and turn-rate limits.
+  double v_max = 0.5;
+  double w_max = 1.57079632679489661923;
+  /// Turn rate w = turn_gain * (direction - heading), clamped to [-w_max, w_max]; 1/s, > 0.
+  double turn_gain = 1.5;
+  /// Above this heading error the robot turns in place (v = 0); in (0, pi].
+  double turn_in_place_angle = 1.04719755119659774615;
+  /// Smallest turning radius for the masked histogram (VFH+ §3); the radius used is
+  /// max(min_turn_radius, v_previous / w_max). 0 = differential drive that can turn in place.
+  double min_turn_radius = 0.0;
+  /// h_m: the primary-histogram value in the heading sector at which speed falls to 0 (VFH eq.).
+  double density_max = 10.0;
+  /// Speed is scaled by min(1, free travel / slow_distance), where free travel is how far the
+  /// robot can move straight ahead before a scan point comes within r_{r+s} of its centre; > 0.
+  double slow_distance = 0.5;
+  /// Speed is scaled by min(1, target distance / arrival_distance) to arrive; > 0.
+  double arrival_distance = 0.3;
+  /// When true, points farther than (target distance + r_{r+s}) are ignored by the histograms:
+  /// the straight segment to the target keeps r_{r+s} from them, so a target just in front of a
+  /// wall stays reachable. The straight-ahead slow-down still sees every point.
+  bool ignore_beyond_target = true;
+
+  /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
+  double b() const { return (a - 1.0) / (window_radius * window_radius); }
+  /// @throws InvalidArgument naming the first bad field and what is accepted.
+  void validate() const;
+};
+
+/// Output of one VFH+ step.
+struct VfhCommand {
+  double v = 0.0;             ///< forward speed, m/s, in [0, v_max] (never backwards)
+  double w = 0.0;             ///< turn rate, rad/s, in [-w_max, w_max]; positive = left
+  bool blocked = false;       ///< no opening in the masked histogram: v = 0, turning to the target side
+  double direction = 0.0;     ///< chosen steering direction (world, rad, in (-pi, pi]); target direction when blocked
+  double obstacle_distance = 0.0;  ///< nearest scan point (m), +infinity when no beam returned
+};
+
+/// VFH+ with state: the previous binary histogram (hysteresis), the previous direction (cost
+/// term mu3) and the previous speed (turning radius of the mask).
+///
+/// Per step (VFH+ §2-4), all histograms in world-fixed sectors k (centre k * alpha):
+/// 1. Primary polar histogram: each beam end point i at distance d_i < min(d_max, max_range)
+///    adds m_i = a - b d_i^2 to every sector whose angular interval meets
+///    [beta_i - gamma_i, beta_i + gamma_i], gamma_i = asin(r_{r+s} / d_i) (pi/2 when d_i <= r_{r+s}).
+///    Beams at max range, NaN, infinite or <= 0 are no obstacle; directions the laser does not
+///    see (behind a 180 deg scanner) therefore count as free.
+/// 2. Binary histogram by hysteresis on the previous one (tau_low, tau_high).
+/// 3. Masked histogram: obstacles within r + r_{r+s} of the right/left turning circle centres
+///    (radius r = max(min_turn_radius, v_prev / w_max)) limit the reachable directions to
+///    [phi_right, phi_left] around the heading.
+/// 4. Valleys = runs of free masked sectors. Narrow (<= s_max sectors): candidate at the centre;
+///    wide: candidates s_max / 2 sectors inside each border, plus the target direction if it lies
+///    between them; no blocked sector at all: the target direction.
+/// 5. The candidate of least cost is the direction; w = clamp(turn_gain * error); v = 0 when
+///    |error| > turn_in_place_angle, else v = v_max (1 - min(h_c, h_m) / h_m) (1 - |w| / w_max)
+///    scaled down near obstacles ahead (slow_distance) and near the target (arrival_distance).
+class VfhPlus {
+ public:
+  /// @throws InvalidArgument for invalid params.
+  explicit VfhPlus(const VfhParams& params = VfhParams());
+
+  /// One VFH+ step.
+  /// @param[in] pose     robot (and laser) pose, world frame
+  /// @param[in] scan     ranges and beam angles relative to the heading; max_range > 0
+  /// @param[in] target_x target in the world frame
+  /// @param[in] target_y
+  /// @return the command; see VfhCommand.
+  /// @throws InvalidArgument for a non-finite pose or target, non-finite beam angles or max_range <= 0.
+  VfhCommand compute(const Pose2D& pose, const ScanView& scan, double target_x, double target_y);
+
+  /// compute() over vectors of ranges and angles (equal lengths).
+  VfhCommand compute(const Pose2D& pose, const std::vector<double>& ranges, const std::vector<double>& angles,
+                     double max_range, double target_x, double target_y);
+
+  /// Forgets the previous binary histogram, direction and speed.
+  void reset();
+
+  const VfhParams& params() const { return params_; }
+  /// Number of sectors n = 360 / sector_deg.
+  int sectors() const { return n_; }
+  /// World angle of the centre of sector k, in (-pi, pi].
+  double sector_angle(int k) const;
+  /// Sector containing a world angle.
+  int sector_of(double angle) const;
+
+  /// Histograms of the last compute(), indexed by sector: primary values, binary (1 = blocked),
+  /// masked (1 = blocked or unreachable).
+  const std::vector<double>& primary_histogram() const { return primary_; }
+  const std::vector<std::uint8_t>& binary_histogram() const { return binary_; }
+  const std::vector<std::uint8_t>& masked_histogram() const { return masked_; }
+
+ private:
+  VfhParams params_;
+  int n_;
+  double alpha_;
+  std::vector<double> primary_;
+  std::vector<std::uint8_t> binary_;
+  std::vector<std::uint8_t> masked_;
+  std::vector<double> px_, py_;  // obstacle points relative to the robot, world axes
+  bool has_previous_ = false;
+  double previous_direction_ = 0.0;
+  double previous_v_ = 0.0;
+};
+
+}  // namespace hybridmap

@@ -1,0 +1,117 @@
+#include "hybridmap/LaserSimulator.hpp"
+
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <string>
+
+#include "hybridmap/RayWalker.hpp"
+
+namespace hybridmap {
+
+namespace {
+
+constexpr double kTwoPi = 6.28318530717958647692;
+
+std::string fmt(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+// Noise-free range along one ray; inputs already validated.
+double trace(const WorldRaster& world, double x, double y, double angle, double max_range) {
+  // Work in pixel units, where pixel (i, j) is the unit square [i, i+1) x [j, j+1). The map from
+  // world to pixel coordinates is affine, so the fraction t of the segment at which the ray enters a
+  // pixel is the same in both frames: the metric range is t * max_range even with anisotropic pixels.
+  const double u0 = (x - world.origin_x()) / world.res_x();
+  const double v0 = (y - world.origin_y()) / world.res_y();
+  const double u1 = (x + max_range * std::cos(angle) - world.origin_x()) / world.res_x();
+  const double v1 = (y + max_range * std::sin(angle) - world.origin_y()) / world.res_y();
+  const std::int64_t w = world.width();
+  const std::int64_t h = world.height();
+  const std::uint8_t* occ = world.occupancy().data();
+  double t_hit = -1.0;
+  walk_ray(u0, v0, u1, v1, [&](std::int64_t ix, std::int64_t iy, double t_enter) {
+    if (ix < 0 || iy < 0 || ix >= w || iy >= h || occ[iy * w + ix] != 0) {
+      t_hit = t_enter;
+      return false;
+    }
+    return true;
+  });
+  if (t_hit < 0.0 || t_hit >= 1.0) return max_range;  // nothing before the cap: "no return"
+  return t_hit * max_range;
+}
+
+}  // namespace
+
+LaserSimulator::LaserSimulator(const LaserParams& params) : params_(params), rng_(params.seed) {
+  if (params.n_beams < 2) {
+    throw InvalidArgument("n_beams = " + std::to_string(params.n_beams) + " is invalid; accepted: an integer >= 2");
+  }
+  if (!(std::isfinite(params.fov) && params.fov > 0.0 && params.fov <= kTwoPi + 1e-12)) {
+    throw InvalidArgument("fov = " + fmt(params.fov) + " is invalid; accepted: radians in (0, 2*pi]");
+  }
+  if (!(std::isfinite(params.max_range) && params.max_range > 0.0)) {
+    throw InvalidArgument("max_range = " + fmt(params.max_range) + " is invalid; accepted: a finite number > 0");
+  }
+  if (!(std::isfinite(params.noise_sigma) && params.noise_sigma >= 0.0)) {
+    throw InvalidArgument("noise_sigma = " + fmt(params.noise_sigma) +
+                          " is invalid; accepted: a finite number >= 0 (0 = no noise)");
+  }
+  if (!(params.dropout >= 0.0 && params.dropout <= 1.0)) {
+    throw InvalidArgument("dropout = " + fmt(params.dropout) + " is invalid; accepted: a probability in [0, 1]");
+  }
+  angles_.resize(static_cast<std::size_t>(params.n_beams));
+  const double step = params.fov / static_cast<double>(params.n_beams - 1);
+  for (int i = 0; i < params.n_beams; ++i) angles_[static_cast<std::size_t>(i)] = -0.5 * params.fov + i * step;
+}
+
+void LaserSimulator::reseed(std::uint64_t seed) {
+  params_.seed = seed;
+  rng_.seed(seed);
+}
+
+double LaserSimulator::cast(const WorldRaster& world, double x, double y, double angle, double max_range) {
+  if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(angle))) {
+    throw InvalidArgument("ray (x = " + fmt(x) + ", y = " + fmt(y) + ", angle = " + fmt(angle) +
+                          ") is invalid; accepted: finite values");
+  }
+  if (!(std::isfinite(max_range) && max_range > 0.0)) {
+    throw InvalidArgument("max_range = " + fmt(max_range) + " is invalid; accepted: a finite number > 0");
+  }
+  return trace(world, x, y, angle, max_range);
+}
+
+void LaserSimulator::scan_into(const WorldRaster& world, const Pose2D& pose, double* out) {
+  if (!(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta))) {
+    throw InvalidArgument("sensor pose (" + fmt(pose.x) + ", " + fmt(pose.y) + ", " + fmt(pose.theta) +
+                          ") is invalid; accepted: finite x, y, theta");
+  }
+  const double R = params_.max_range;
+  const double below_cap = std::nextafter(R, 0.0);
+  std::normal_distribution<double> noise(0.0, params_.noise_sigma > 0.0 ? params_.noise_sigma : 1.0);
+  std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  for (std::size_t i = 0; i < angles_.size(); ++i) {
+    double r = trace(world, pose.x, pose.y, pose.theta + angles_[i], R);
+    const bool hit = r < R;
+    if (params_.dropout > 0.0 && uniform(rng_) < params_.dropout) {
+      out[i] = std::numeric_limits<double>::quiet_NaN();
+      continue;
+    }
+    if (hit && params_.noise_sigma > 0.0) {
+      r += noise(rng_);
+      r = r < 0.0 ? 0.0 : (r > below_cap ? below_cap : r);
+    }
+    out[i] = r;
+  }
+}
+
+std::vector<double> LaserSimulator::scan(const WorldRaster& world, const Pose2D& pose) {
+  std::vector<double> out(angles_.size());
+  scan_into(world, pose, out.data());
+  return out;
+}
+
+}  // namespace hybridmap

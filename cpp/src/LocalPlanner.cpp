@@ -1,0 +1,398 @@
+/// @file LocalPlanner.cpp
+/// @brief Binary-heap Dijkstra / A* over (cell[, incoming direction]) states on a padded patch.
+#include "hybridmap/LocalPlanner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "hybridmap/DistanceTransform.hpp"
+
+namespace hybridmap {
+
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kSqrt2 = 1.41421356237309504880;
+// Directions in 45 degree steps, counter-clockwise from +x: E, NE, N, NW, W, SW, S, SE.
+constexpr int kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
+constexpr int kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
+
+int turn_units(int a, int b) {
+  const int d = std::abs(a - b);
+  return std::min(d, 8 - d);
+}
+
+int direction_of(CellIndex dx, CellIndex dy) {
+  for (int d = 0; d < 8; ++d)
+    if (kDx[d] == dx && kDy[d] == dy) return d;
+  return -1;
+}
+
+void check_param(const char* name, double v, bool ok, const char* accepted) {
+  if (!ok || !std::isfinite(v)) {
+    std::ostringstream os;
+    os << name << " = " << v << " is invalid; accepted: " << accepted;
+    throw InvalidArgument(os.str());
+  }
+}
+
+}  // namespace
+
+void PlannerParams::validate() const {
+  check_param("robot_radius", robot_radius, robot_radius >= 0.0, "a finite number >= 0 (metres)");
+  check_param("w_turn", w_turn, w_turn >= 0.0, "a finite number >= 0");
+  check_param("w_obstacle", w_obstacle, w_obstacle >= 0.0, "a finite number >= 0");
+  check_param("obstacle_influence", obstacle_influence, obstacle_influence > 0.0, "a finite number > 0 (metres)");
+  check_param("w_edge", w_edge, w_edge >= 0.0, "a finite number >= 0");
+  check_param("edge_margin", edge_margin, edge_margin > 0.0, "a finite number > 0 (metres)");
+  check_param("start_escape_radius", start_escape_radius, start_escape_radius >= 0.0, "a finite number >= 0 (metres)");
+}
+
+LocalPlanner::LocalPlanner(const Patch& patch, const SensorModel& model, double cell_size, const PlannerParams& params,
+                           std::optional<GridRect> grid_rect)
+    : origin_(patch.origin), width_(patch.width()), height_(patch.height()), cell_(cell_size), params_(params) {
+  check_param("cell_size", cell_size, cell_size > 0.0, "a finite number > 0 (metres)");
+  params_.validate();
+  if (width_ < 1 || height_ < 1) {
+    std::ostringstream os;
+    os << "patch size " << width_ << " x " << height_ << " is invalid; accepted: at least 1 x 1 cells";
+    throw InvalidArgument(os.str());
+  }
+  if ((width_ + 2) * (height_ + 2) > (CellIndex{1} << 27)) {
+    std::ostringstream os;
+    os << "patch size " << width_ << " x " << height_ << " is invalid; accepted: (width + 2) * (height + 2) <= 2^27";
+    throw InvalidArgument(os.str());
+  }
+  if (grid_rect) {
+    const GridRect& g = *grid_rect;
+    if (g.width < 1 || g.height < 1 || g.x0 < 0 || g.y0 < 0 || g.x0 + g.width > width_ || g.y0 + g.height > height_) {
+      std::ostringstream os;
+      os << "grid_rect (" << g.x0 << ", " << g.y0 << ", " << g.width << ", " << g.height
+         << ") is invalid; accepted: a non-empty rectangle (x0, y0, width, height) inside the " << width_ << " x "
+         << height_ << " patch";
+      throw InvalidArgument(os.str());
+    }
+  }
+  directional_ = params_.w_turn > 0.0;
+  pw_ = static_cast<Index>(width_ + 2);
+  const std::size_t npad = static_cast<std::size_t>(width_ + 2) * static_cast<std::size_t>(height_ + 2);
+  for (int d = 0; d < 8; ++d) {
+    offset_[d] = kDx[d] + kDy[d] * pw_;
+    step_len_[d] = (d % 2 ? kSqrt2 : 1.0) * cell_;
+  }
+
+  const Index w = static_cast<Index>(width_), h = static_cast<Index>(height_);
+  StateArray occ(h, w);
+  for (Index r = 0; r < h; ++r)
+    for (Index c = 0; c < w; ++c) occ(r, c) = model.is_occupied(patch.data(r, c)) ? 1 : 0;
+  clearance_ = distance_transform(occ, cell_, cell_, false);
+
+  traversable_.resize(h, w);
+  occupied_.assign(npad, 0);
+  factor_.assign(npad, kInf);
+  enter_.assign(npad, kInf);
+  moves_.assign(npad, 0);
+  const double infl = params_.obstacle_influence, margin = params_.edge_margin;
+  for (Index r = 0; r < h; ++r) {
+    for (Index c = 0; c < w; ++c) {
+      const LogOdds v = patch.data(r, c);
+      const double clr = clearance_(r, c);
+      const bool open = model.is_free(v) || (params_.allow_unknown && v == 0.0f);
+      const bool ok = open && clr > params_.robot_radius;
+      traversable_(r, c) = ok ? 1 : 0;
+      const std::size_t i = static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1);
+      occupied_[i] = occ(r, c);
+      double f = 1.0 + params_.w_obstacle * std::max(0.0, (infl - clr) / infl);
+      if (grid_rect && params_.w_edge > 0.0) {
+        const GridRect& g = *grid_rect;
+        const double ex = std::min(c - g.x0 + 0.5, g.x0 + g.width - c - 0.5);
+        const double ey = std::min(r - g.y0 + 0.5, g.y0 + g.height - r - 0.5);
+        const double dist = std::max(0.0, std::min(ex, ey)) * cell_;
+        f += params_.w_edge * std::min(1.0, std::max(0.0, (margin - dist) / margin));
+      }
+      factor_[i] = f;
+      if (ok) enter_[i] = f;
+    }
+  }
+  // Corner rule: a diagonal step needs both cells it brushes to be non-occupied. Steps leaving
+  // the patch land on padding, whose enter_ is +inf.
+  for (Index r = 0; r < h; ++r) {
+    for (Index c = 0; c < w; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1);
+      std::uint8_t m = 0;
+      for (int d = 0; d < 8; ++d) {
+        const bool ok = (d & 1) == 0 || (!occupied_[i + kDx[d]] && !occupied_[i + static_cast<std::size_t>(kDy[d] * pw_)]);
+        if (ok) m = static_cast<std::uint8_t>(m | (1u << d));
+      }
+      moves_[i] = m;
+    }
+  }
+  for (int a = 0; a < 8; ++a)
+    for (int b = 0; b < 8; ++b) turn_cost_[a][b] = params_.w_turn * turn_units(a, b);
+}
+
+LocalPlanner::Index LocalPlanner::padded(Cell c) const {
+  return static_cast<Index>((c.y - origin_.y + 1) * pw_ + (c.x - origin_.x + 1));
+}
+
+Cell LocalPlanner::cell_of(Index p) const {
+  return Cell{origin_.x + (p % pw_) - 1, origin_.y + (p / pw_) - 1};
+}
+
+void LocalPlanner::check_inside(const char* what, Cell c) const {
+  if (!contains(c)) {
+    std::ostringstream os;
+    os << what << " = (" << c.x << ", " << c.y << ") is invalid; accepted: a global cell inside the patch x in ["
+       << origin_.x << ", " << origin_.x + width_ - 1 << "], y in [" << origin_.y << ", " << origin_.y + height_ - 1
+       << "]";
+    throw InvalidArgument(os.str());
+  }
+}
+
+void LocalPlanner::set_escape_zone(Cell start) {
+  for (Index i : escape_cells_) enter_[static_cast<std::size_t>(i)] = kInf;
+  escape_cells_.clear();
+  // Centre distance <= radius, with a tolerance so that e.g. 0.35 m at 0.07 m reaches 5 cells
+  // although 0.35 / 0.07 = 4.999... in floating point.
+  const double limit = params_.start_escape_radius + 1e-9;
+  const CellIndex reach = static_cast<CellIndex>(std::floor(limit / cell_));
+  for (CellIndex dy = -reach; dy <= reach; ++dy) {
+    for (CellIndex dx = -reach; dx <= reach; ++dx) {
+      if (cell_ * std::hypot(static_cast<double>(dx), static_cast<double>(dy)) > limit) continue;
+      const Cell c{start.x + dx, start.y + dy};
+      if (!contains(c)) continue;
+      const Index i = padded(c);
+      if (occupied_[static_cast<std::size_t>(i)] || enter_[static_cast<std::size_t>(i)] < kInf) continue;
+      enter_[static_cast<std::size_t>(i)] = factor_[static_cast<std::size_t>(i)];
+      escape_cells_.push_back(i);
+    }
+  }
+}
+
+bool LocalPlanner::move_allowed(Index u, int d) const {
+  return ((moves_[static_cast<std::size_t>(u)] >> d) & 1u) && enter_[static_cast<std::size_t>(u + offset_[d])] < kInf;
+}
+
+template <bool Directional, bool AStar>
+void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::vector<Index>& parent,
+                       std::vector<std::uint32_t>* stamp, std::uint32_t gen) {
+  const std::size_t nstates = enter_.size() * (Directional ? 8 : 1);
+  if (!AStar) {
+    dist.assign(nstates, kInf);
+    parent.resize(nstates);
+  } else if (dist.size() != nstates) {
+    dist.assign(nstates, kInf);
+    parent.assign(nstates, -1);
+    stamp->assign(nstates, 0);
+  }
+  double* const D = dist.data();
+  Index* const P = parent.data();
+  std::uint32_t* const T = AStar ? stamp->data() : nullptr;
+  const double* const E = enter_.data();
+  const std::uint8_t* const M = moves_.data();
+  auto get = [&](std::size_t s) -> double {
+    if constexpr (AStar) return T[s] == gen ? D[s] : kInf;
+    return D[s];
+  };
+  auto put = [&](std::size_t s, double g, Index from) {
+    D[s] = g;
+    P[s] = from;
+    if constexpr (AStar) T[s] = gen;
+  };
+  const Index gx = goal % pw_, gy = goal / pw_;
+  const double diag_extra = (kSqrt2 - 1.0) * cell_;
+  auto heuristic = [&](Index v) -> double {
+    if constexpr (!AStar) {
+      (void)v;
+      return 0.0;
+    } else {
+      const Index ax = std::abs(v % pw_ - gx), ay = std::abs(v / pw_ - gy);
+      return cell_ * static_cast<double>(std::max(ax, ay)) + diag_extra * static_cast<double>(std::min(ax, ay));
+    }
+  };
+
+  heap_.clear();
+  auto push = [&](double key, Index s) { heap_.push(HeapEntry{key, s}); };
+  const double h0 = heuristic(start);
+  if constexpr (Directional) {
+    // The robot's heading is not modelled: the first step may go any way at no turning cost.
+    for (int d = 0; d < 8; ++d) {
+      put(static_cast<std::size_t>(start) * 8 + d, 0.0, -1);
+      push(h0, start * 8 + d);
+    }
+  } else {
+    put(static_cast<std::size_t>(start), 0.0, -1);
+    push(h0, start);
+  }
+  while (!heap_.empty()) {
+    const HeapEntry e = heap_.pop();
+    const Index s = e.state;
+    const Index u = Directional ? (s >> 3) : s;
+    const double g = get(static_cast<std::size_t>(s));
+    if (e.key > g + heuristic(u)) continue;  // stale entry
+    if constexpr (AStar) {
+      if (u == goal) return;
+    }
+    const unsigned moves = M[u];
+    if constexpr (Directional) {
+      const int d_in = s & 7;
+      for (int k = -2; k <= 2; ++k) {
+        const int d = (d_in + k) & 7;
+        if (!((moves >> d) & 1u)) continue;
+        const Index v = u + offset_[d];
+        const double ng = g + step_len_[d] * E[v] + turn_cost_[d_in][d];
+        const std::size_t s2 = static_cast<std::size_t>(v) * 8 + static_cast<std::size_t>(d);
+        if (!(ng < get(s2))) continue;
+        // Dominance: if another heading at v is cheaper even after turning to d, every
+        // continuation from (v, d) is matched from there (turn costs obey the triangle inequality).
+        bool dominated = false;
+        for (int d2 = 0; d2 < 8; ++d2) {
+          if (d2 != d && get(s2 - d + d2) + turn_cost_[d2][d] <= ng) {
+            dominated = true;
+            break;
+          }
+        }
+        if (dominated) continue;
+        put(s2, ng, s);
+        push(ng + heuristic(v), static_cast<Index>(s2));
+      }
+    } else {
+      for (int d = 0; d < 8; ++d) {
+        if (!((moves >> d) & 1u)) continue;
+        const Index v = u + offset_[d];
+        const double ng = g + step_len_[d] * E[v];
+        if (ng < get(static_cast<std::size_t>(v))) {
+          put(static_cast<std::size_t>(v), ng, u);
+          push(ng + heuristic(v), v);
+        }
+      }
+    }
+  }
+}
+
+void LocalPlanner::search(Cell start) {
+  check_inside("start", start);
+  set_escape_zone(start);
+  start_ = start;
+  start_index_ = padded(start);
+  if (directional_) {
+    run<true, false>(start_index_, -1, dist_, parent_, nullptr, 0);
+  } else {
+    run<false, false>(start_index_, -1, dist_, parent_, nullptr, 0);
+  }
+  searched_ = true;
+}
+
+double LocalPlanner::cost(Cell goal) const {
+  if (!searched_) throw std::logic_error("LocalPlanner::cost called before search()");
+  check_inside("goal", goal);
+  const std::size_t g = static_cast<std::size_t>(padded(goal));
+  if (!directional_) return dist_[g];
+  double best = kInf;
+  for (int d = 0; d < 8; ++d) best = std::min(best, dist_[g * 8 + d]);
+  return best;
+}
+
+std::vector<Cell> LocalPlanner::path(Cell goal) const {
+  if (!searched_) throw std::logic_error("LocalPlanner::path called before search()");
+  check_inside("goal", goal);
+  const Index g = padded(goal);
+  Index s = g;
+  if (directional_) {
+    s = -1;
+    double best = kInf;
+    for (int d = 0; d < 8; ++d) {
+      if (dist_[static_cast<std::size_t>(g) * 8 + d] < best) {
+        best = dist_[static_cast<std::size_t>(g) * 8 + d];
+        s = g * 8 + d;
+      }
+    }
+    if (s < 0) return {};
+  } else if (dist_[static_cast<std::size_t>(g)] == kInf) {
+    return {};
+  }
+  std::vector<Cell> out;
+  for (; s >= 0; s = parent_[static_cast<std::size_t>(s)]) out.push_back(cell_of(directional_ ? (s >> 3) : s));
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+DoubleArray LocalPlanner::costs() const {
+  if (!searched_) throw std::logic_error("LocalPlanner::costs called before search()");
+  DoubleArray out(height_, width_);
+  for (CellIndex r = 0; r < height_; ++r) {
+    for (CellIndex c = 0; c < width_; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1);
+      double best = dist_[directional_ ? i * 8 : i];
+      if (directional_)
+        for (int d = 1; d < 8; ++d) best = std::min(best, dist_[i * 8 + d]);
+      out(r, c) = best;
+    }
+  }
+  return out;
+}
+
+std::vector<Cell> LocalPlanner::plan_astar(Cell start, Cell goal, double* cost) {
+  check_inside("start", start);
+  check_inside("goal", goal);
+  set_escape_zone(start);
+  const Index s = padded(start), g = padded(goal);
+  if (++a_gen_ == 0) {  // stamps wrapped: forget everything
+    std::fill(a_stamp_.begin(), a_stamp_.end(), 0u);
+    a_gen_ = 1;
+  }
+  if (directional_) {
+    run<true, true>(s, g, a_dist_, a_parent_, &a_stamp_, a_gen_);
+  } else {
+    run<false, true>(s, g, a_dist_, a_parent_, &a_stamp_, a_gen_);
+  }
+  // The first goal state popped is optimal; find it as the cheapest stamped goal state.
+  Index best_s = -1;
+  double best = kInf;
+  const int nd = directional_ ? 8 : 1;
+  for (int d = 0; d < nd; ++d) {
+    const std::size_t st = static_cast<std::size_t>(g) * nd + d;
+    if (a_stamp_[st] == a_gen_ && a_dist_[st] < best) {
+      best = a_dist_[st];
+      best_s = static_cast<Index>(st);
+    }
+  }
+  if (cost) *cost = best;
+  std::vector<Cell> out;
+  if (best_s < 0) return out;
+  for (Index st = best_s; st >= 0; st = a_parent_[static_cast<std::size_t>(st)])
+    out.push_back(cell_of(directional_ ? (st >> 3) : st));
+  std::reverse(out.begin(), out.end());
+  return out;
+}
+
+double LocalPlanner::path_cost(const std::vector<Cell>& cells) {
+  if (cells.empty()) return kInf;
+  for (const Cell& c : cells) check_inside("path cell", c);
+  set_escape_zone(cells.front());
+  double total = 0.0;
+  int prev = -1;
+  for (std::size_t k = 1; k < cells.size(); ++k) {
+    const int d = direction_of(cells[k].x - cells[k - 1].x, cells[k].y - cells[k - 1].y);
+    if (d < 0) return kInf;
+    const Index u = padded(cells[k - 1]);
+    if (!move_allowed(u, d)) return kInf;
+    total += step_cost(u + offset_[d], d);
+    if (prev >= 0) total += params_.w_turn * turn_units(prev, d);
+    prev = d;
+  }
+  return total;
+}
+
+DoubleArray LocalPlanner::step_factor() const {
+  DoubleArray out(height_, width_);
+  for (CellIndex r = 0; r < height_; ++r)
+    for (CellIndex c = 0; c < width_; ++c)
+      out(r, c) = factor_[static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1)];
+  return out;
+}
+
+}  // namespace hybridmap

@@ -1,0 +1,271 @@
+#include "hybridmap/Vfh.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace hybridmap {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kTwoPi = 2.0 * kPi;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+/// Angle wrapped to (-pi, pi].
+double wrap(double a) {
+  a = std::fmod(a, kTwoPi);
+  if (a <= -kPi) a += kTwoPi;
+  if (a > kPi) a -= kTwoPi;
+  return a;
+}
+/// Angle wrapped to [0, 2 pi).
+double wrap_positive(double a) {
+  a = std::fmod(a, kTwoPi);
+  if (a < 0.0) a += kTwoPi;
+  if (a >= kTwoPi) a -= kTwoPi;
+  return a;
+}
+double angle_distance(double a, double b) { return std::abs(wrap(a - b)); }
+
+int positive_mod(long long k, int n) {
+  long long m = k % n;
+  return static_cast<int>(m < 0 ? m + n : m);
+}
+
+void require(bool ok, const char* name, double value, const char* accepted) {
+  if (!ok) {
+    std::ostringstream os;
+    os << name << " = " << value << " is invalid; accepted: " << accepted;
+    throw InvalidArgument(os.str());
+  }
+}
+
+bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
+
+}  // namespace
+
+void VfhParams::validate() const {
+  require(finite_positive(robot_radius), "robot_radius", robot_radius, "a finite distance > 0 (m)");
+  require(std::isfinite(safety_distance) && safety_distance >= 0.0, "safety_distance", safety_distance,
+          "a finite distance >= 0 (m)");
+  require(std::isfinite(window_radius) && window_radius > robot_radius + safety_distance, "window_radius",
+          window_radius, "a finite distance > robot_radius + safety_distance (m)");
+  const double n = 360.0 / sector_deg;
+  require(std::isfinite(sector_deg) && sector_deg > 0.0 && sector_deg <= 45.0 &&
+              std::abs(n - std::round(n)) < 1e-9 * n,
+          "sector_deg", sector_deg, "a divisor of 360 in (0, 45] degrees");
+  require(std::isfinite(a) && a >= 1.0, "a", a, "a finite magnitude >= 1");
+  require(std::isfinite(tau_low) && tau_low >= 0.0, "tau_low", tau_low, "a finite value >= 0");
+  require(std::isfinite(tau_high) && tau_high >= tau_low, "tau_high", tau_high, "a finite value >= tau_low");
+  require(wide_valley_sectors >= 1, "wide_valley_sectors", wide_valley_sectors, "an integer >= 1 (sectors)");
+  require(std::isfinite(mu2) && mu2 >= 0.0, "mu2", mu2, "a finite weight >= 0");
+  require(std::isfinite(mu3) && mu3 >= 0.0, "mu3", mu3, "a finite weight >= 0");
+  require(std::isfinite(mu1) && mu1 > mu2 + mu3, "mu1", mu1, "a finite weight > mu2 + mu3 (VFH+ goal-oriented)");
+  require(finite_positive(v_max), "v_max", v_max, "a finite speed > 0 (m/s)");
+  require(finite_positive(w_max), "w_max", w_max, "a finite turn rate > 0 (rad/s)");
+  require(finite_positive(turn_gain), "turn_gain", turn_gain, "a finite gain > 0 (1/s)");
+  require(std::isfinite(turn_in_place_angle) && turn_in_place_angle > 0.0 && turn_in_place_angle <= kPi,
+          "turn_in_place_angle", turn_in_place_angle, "an angle in (0, pi] (rad)");
+  require(std::isfinite(min_turn_radius) && min_turn_radius >= 0.0, "min_turn_radius", min_turn_radius,
+          "a finite radius >= 0 (m)");
+  require(finite_positive(density_max), "density_max", density_max, "a finite value > 0");
+  require(finite_positive(slow_distance), "slow_distance", slow_distance, "a finite distance > 0 (m)");
+  require(finite_positive(arrival_distance), "arrival_distance", arrival_distance, "a finite distance > 0 (m)");
+}
+
+VfhPlus::VfhPlus(const VfhParams& params) : params_(params) {
+  params_.validate();
+  n_ = static_cast<int>(std::lround(360.0 / params_.sector_deg));
+  alpha_ = kTwoPi / n_;
+  primary_.assign(static_cast<std::size_t>(n_), 0.0);
+  binary_.assign(static_cast<std::size_t>(n_), 0);
+  masked_.assign(static_cast<std::size_t>(n_), 0);
+}
+
+void VfhPlus::reset() {
+  std::fill(primary_.begin(), primary_.end(), 0.0);
+  std::fill(binary_.begin(), binary_.end(), 0);
+  std::fill(masked_.begin(), masked_.end(), 0);
+  has_previous_ = false;
+  previous_direction_ = 0.0;
+  previous_v_ = 0.0;
+}
+
+double VfhPlus::sector_angle(int k) const { return wrap(alpha_ * positive_mod(k, n_)); }
+
+int VfhPlus::sector_of(double angle) const {
+  return positive_mod(static_cast<long long>(std::floor(wrap_positive(angle) / alpha_ + 0.5)), n_);
+}
+
+VfhCommand VfhPlus::compute(const Pose2D& pose, const std::vector<double>& ranges, const std::vector<double>& angles,
+                            double max_range, double target_x, double target_y) {
+  if (ranges.size() != angles.size()) {
+    std::ostringstream os;
+    os << "scan has " << ranges.size() << " ranges for " << angles.size()
+       << " beam angles; accepted: one range per beam";
+    throw InvalidArgument(os.str());
+  }
+  ScanView scan;
+  scan.ranges = ranges.data();
+  scan.angles = angles.data();
+  scan.size = ranges.size();
+  scan.max_range = max_range;
+  return compute(pose, scan, target_x, target_y);
+}
+
+VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double target_x, double target_y) {
+  validate_scan(pose, scan, InvalidBeams::Drop);
+  if (!(std::isfinite(target_x) && std::isfinite(target_y))) {
+    std::ostringstream os;
+    os << "target = (" << target_x << ", " << target_y << ") is invalid; accepted: finite x, y (m)";
+    throw InvalidArgument(os.str());
+  }
+  const VfhParams& P = params_;
+  const double theta = wrap(pose.theta);
+  const double rs = P.robot_radius + P.safety_distance;
+  const double b = P.b();
+  const double tdx = target_x - pose.x, tdy = target_y - pose.y;
+  const double target_distance = std::hypot(tdx, tdy);
+  const double target_dir = target_distance > 0.0 ? std::atan2(tdy, tdx) : theta;
+  const double reach = P.ignore_beyond_target ? std::min(P.window_radius, target_distance + rs) : P.window_radius;
+  if (!has_previous_) previous_direction_ = theta;
+
+  VfhCommand cmd;
+  cmd.obstacle_distance = kInf;
+
+  // 1. Primary polar histogram (VFH+ eqs. 2-6) and the straight-ahead free travel.
+  std::fill(primary_.begin(), primary_.end(), 0.0);
+  px_.clear();
+  py_.clear();
+  double free_travel = kInf;
+  for (std::size_t i = 0; i < scan.size; ++i) {
+    const double d = scan.ranges[i];
+    if (!beam_valid(d) || d >= scan.max_range) continue;
+    cmd.obstacle_distance = std::min(cmd.obstacle_distance, d);
+    const double rel = scan.angles[i];
+    const double fx = d * std::cos(rel), fy = d * std::sin(rel);  // robot frame
+    if (fx > 0.0 && std::abs(fy) < rs) free_travel = std::min(free_travel, fx - std::sqrt(rs * rs - fy * fy));
+    if (d > reach) continue;
+    const double beta = theta + rel;
+    px_.push_back(d * std::cos(beta));
+    py_.push_back(d * std::sin(beta));
+    const double m = P.a - b * d * d;
+    const double gamma = d <= rs ? 0.5 * kPi : std::asin(rs / d);
+    // Sectors whose interval [k alpha - alpha/2, k alpha + alpha/2] meets [beta - gamma, beta + gamma].
+    const long long k_lo = static_cast<long long>(std::ceil((beta - gamma) / alpha_ - 0.5));
+    const long long k_hi = static_cast<long long>(std::floor((beta + gamma) / alpha_ + 0.5));
+    if (k_hi - k_lo + 1 >= n_) {
+      for (double& h : primary_) h += m;
+    } else {
+      for (long long k = k_lo; k <= k_hi; ++k) primary_[positive_mod(k, n_)] += m;
+    }
+  }
+  free_travel = std::max(0.0, free_travel);
+
+  // 2. Binary histogram with hysteresis (VFH+ eq. 7).
+  for (int k = 0; k < n_; ++k) {
+    const double h = primary_[k];
+    if (h > P.tau_high) {
+      binary_[k] = 1;
+    } else if (h < P.tau_low) {
+      binary_[k] = 0;
+    }  // else: keep the previous state
+  }
+
+  // 3. Masked histogram (VFH+ §3): obstacles on the turning circles limit the directions.
+  const double radius = std::max(P.min_turn_radius, previous_v_ / P.w_max);
+  const double st = std::sin(theta), ct = std::cos(theta);
+  const double rcx = radius * st, rcy = -radius * ct;   // right turning-circle centre
+  const double lcx = -radius * st, lcy = radius * ct;   // left turning-circle centre
+  const double reach2 = (radius + rs) * (radius + rs);
+  double phi_right = -kPi, phi_left = kPi;  // relative to the heading
+  for (std::size_t i = 0; i < px_.size(); ++i) {
+    const double rel = wrap(std::atan2(py_[i], px_[i]) - theta);
+    if (rel < 0.0) {
+      if (rel > phi_right) {
+        const double dx = px_[i] - rcx, dy = py_[i] - rcy;
+        if (dx * dx + dy * dy < reach2) phi_right = rel;
+      }
+    } else if (rel < phi_left) {
+      const double dx = px_[i] - lcx, dy = py_[i] - lcy;
+      if (dx * dx + dy * dy < reach2) phi_left = rel;
+    }
+  }
+  const double half = 0.5 * alpha_;
+  int free_count = 0;
+  for (int k = 0; k < n_; ++k) {
+    const double rel = wrap(alpha_ * k - theta);
+    const bool beyond_right = phi_right > -kPi && rel - half < phi_right;
+    const bool beyond_left = phi_left < kPi && rel + half > phi_left;
+    masked_[k] = (binary_[k] != 0 || beyond_right || beyond_left) ? 1 : 0;
+    free_count += masked_[k] == 0 ? 1 : 0;
+  }
+
+  if (free_count == 0) {
+    // No opening: stop and turn toward the target side so that the caller can recover.
+    const double err = wrap(target_dir - theta);
+    cmd.blocked = true;
+    cmd.v = 0.0;
+    cmd.w = (err >= 0.0 ? 0.5 : -0.5) * P.w_max;
+    cmd.direction = wrap(target_dir);
+    previous_v_ = 0.0;
+    return cmd;
+  }
+
+  // 4. Candidate directions from the valleys (VFH+ §4).
+  double best_dir = target_dir;
+  double best_cost = kInf;
+  auto consider = [&](double c) {
+    const double cost = P.mu1 * angle_distance(c, target_dir) + P.mu2 * angle_distance(c, theta) +
+                        P.mu3 * angle_distance(c, previous_direction_);
+    if (cost < best_cost) {
+      best_cost = cost;
+      best_dir = c;
+    }
+  };
+  if (free_count == n_) {
+    consider(target_dir);
+  } else {
+    int start = 0;
+    while (masked_[start] == 0) ++start;  // a blocked sector: valleys begin after it
+    const double s_half = 0.5 * P.wide_valley_sectors;
+    for (int i = 1; i <= n_; ++i) {
+      const int k = (start + i) % n_;
+      if (masked_[k] != 0 || masked_[(k - 1 + n_) % n_] == 0) continue;
+      int length = 0;
+      while (masked_[(k + length) % n_] == 0) ++length;
+      const double right = alpha_ * k;  // right border (clockwise end), sector centre
+      if (length <= P.wide_valley_sectors) {
+        consider(wrap(right + 0.5 * (length - 1) * alpha_));
+      } else {
+        const double lo = s_half * alpha_, hi = (length - 1 - s_half) * alpha_;
+        consider(wrap(right + lo));
+        consider(wrap(right + hi));
+        const double t = wrap_positive(target_dir - right);
+        if (t >= lo && t <= hi) consider(wrap(target_dir));
+      }
+    }
+  }
+
+  // 5. Speed and turn rate.
+  const double err = wrap(best_dir - theta);
+  cmd.direction = wrap(best_dir);
+  cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
+  if (std::abs(err) > P.turn_in_place_angle) {
+    cmd.v = 0.0;
+  } else {
+    const double h_c = std::min(primary_[sector_of(theta)], P.density_max);
+    double v = P.v_max * (1.0 - h_c / P.density_max) * (1.0 - std::abs(cmd.w) / P.w_max);
+    v *= std::min(1.0, free_travel / P.slow_distance);
+    v *= std::min(1.0, target_distance / P.arrival_distance);
+    cmd.v = std::clamp(v, 0.0, P.v_max);
+  }
+  has_previous_ = true;
+  previous_direction_ = cmd.direction;
+  previous_v_ = cmd.v;
+  return cmd;
+}
+
+}  // namespace hybridmap

@@ -1,0 +1,308 @@
+"""Cell-by-cell comparison of a hybrid map with the OctoMap reference (DESIGN section 4).
+
+Both maps are given as float32 log-odds arrays over the same rectangle of the global lattice
+(rows = y, columns = x; 0.0 = never observed), e.g. ``SuperGrid.patch`` and
+``OctomapReference.slice`` with the same origin and size. Cells are classified exactly as
+``SensorModel::classify`` does (log-odds compared in float32 with logit(p_free) and
+logit(p_occupied)), then folded into three states:
+
+* ``free``: log-odds < logit(p_free);
+* ``occupied``: log-odds > logit(p_occupied);
+* ``unknown``: never observed (exactly 0) *or* uncertain (observed, between the thresholds).
+  An uncertain cell says neither "free" nor "occupied", which is what a planner or a coverage
+  count makes of an unknown cell, so it is counted with them; the per-map counts still report
+  uncertain cells separately.
+
+The comparison covers the union of the cells either map observed (log-odds != 0 in either);
+cells that neither observed say nothing about agreement and are left out.
+"""
+
+from __future__ import annotations
+
+import math
+from os import PathLike
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "FREE",
+    "LABELS",
+    "OCCUPIED",
+    "UNKNOWN",
+    "classify",
+    "compare_maps",
+    "plot_difference",
+    "thresholds",
+]
+
+FREE, OCCUPIED, UNKNOWN = 0, 1, 2
+#: State labels in the order of the confusion matrix's rows and columns.
+LABELS = ("free", "occupied", "unknown")
+
+_DEFAULT_P_FREE = 0.45
+_DEFAULT_P_OCCUPIED = 0.55
+
+
+def thresholds(
+    p_free: float = _DEFAULT_P_FREE, p_occupied: float = _DEFAULT_P_OCCUPIED
+) -> tuple[np.float32, np.float32]:
+    """The float32 log-odds thresholds (free below, occupied above), as SensorModel stores them.
+
+    Raises:
+        ValueError: p_free not in (0, 0.5], or p_occupied not in [max(0.5, p_free), 1).
+    """
+    if not (isinstance(p_free, (int, float)) and math.isfinite(p_free) and 0.0 < p_free <= 0.5):
+        raise ValueError(f"p_free = {p_free!r} is invalid; accepted: a probability in (0, 0.5]")
+    if not (
+        isinstance(p_occupied, (int, float))
+        and math.isfinite(p_occupied)
+        and max(0.5, p_free) <= p_occupied < 1.0
+    ):
+        raise ValueError(
+            f"p_occupied = {p_occupied!r} is invalid; "
+            "accepted: a probability in [max(0.5, p_free), 1)"
+        )
+    return (
+        np.float32(math.log(p_free / (1.0 - p_free))),
+        np.float32(math.log(p_occupied / (1.0 - p_occupied))),
+    )
+
+
+def _model_probabilities(model: Any, p_free: float, p_occupied: float) -> tuple[float, float]:
+    if model is None:
+        return p_free, p_occupied
+    return float(model.p_free), float(model.p_occupied)
+
+
+def _as_log_odds(name: str, a: Any) -> np.ndarray:
+    arr = np.asarray(a, dtype=np.float32)
+    if arr.ndim != 2:
+        raise ValueError(
+            f"{name} has {arr.ndim} dimensions; accepted: a 2-D log-odds array (rows = y)"
+        )
+    if not np.isfinite(arr).all():
+        raise ValueError(f"{name} holds NaN or infinite values; accepted: finite log-odds")
+    return arr
+
+
+def _four_states(log_odds: np.ndarray, free: np.float32, occupied: np.float32) -> np.ndarray:
+    """0 free, 1 occupied, 2 never observed, 3 uncertain."""
+    out = np.full(log_odds.shape, 3, dtype=np.uint8)
+    out[log_odds < free] = FREE
+    out[log_odds > occupied] = OCCUPIED
+    out[log_odds == 0.0] = UNKNOWN
+    return out
+
+
+def classify(
+    log_odds: Any,
+    p_free: float = _DEFAULT_P_FREE,
+    p_occupied: float = _DEFAULT_P_OCCUPIED,
+    *,
+    model: Any = None,
+) -> np.ndarray:
+    """Three-state classification (FREE, OCCUPIED, UNKNOWN; uncertain counts as UNKNOWN).
+
+    Args:
+        log_odds: 2-D array of log-odds (converted to float32).
+        p_free, p_occupied: state thresholds as probabilities.
+        model: optional SensorModel (or anything with p_free and p_occupied); overrides both.
+
+    Returns:
+        uint8 array of the same shape.
+    """
+    free, occ = thresholds(*_model_probabilities(model, p_free, p_occupied))
+    states = _four_states(_as_log_odds("log_odds", log_odds), free, occ)
+    states[states == 3] = UNKNOWN
+    return states
+
+
+def _counts(states4: np.ndarray) -> dict[str, int]:
+    c = np.bincount(states4.ravel(), minlength=4)
+    return {
+        "free": int(c[0]),
+        "occupied": int(c[1]),
+        "never_observed": int(c[2]),
+        "uncertain": int(c[3]),
+    }
+
+
+def compare_maps(
+    hybrid: Any,
+    octomap: Any,
+    p_free: float = _DEFAULT_P_FREE,
+    p_occupied: float = _DEFAULT_P_OCCUPIED,
+    *,
+    model: Any = None,
+) -> dict[str, Any]:
+    """Compares two log-odds maps over the same rectangle, over the cells either observed.
+
+    Args:
+        hybrid: 2-D log-odds of the hybrid map (rows = y).
+        octomap: 2-D log-odds of the reference, same shape.
+        p_free, p_occupied: state thresholds as probabilities (SensorModel's defaults).
+        model: optional SensorModel (or anything with p_free and p_occupied); overrides both.
+
+    Returns:
+        A JSON-serialisable dict:
+        ``labels`` (row/column order), ``confusion`` (3x3 list, rows = hybrid state, columns =
+        octomap state, over the compared cells), ``cells_total``, ``cells_compared`` (observed by
+        either), ``cells_observed_both``, ``agreements``, ``disagreements``, ``agreement``
+        (share of compared cells in the same state; None when no cell was observed),
+        ``cohen_kappa`` (chance-corrected agreement; None when undefined), ``counts`` (per map,
+        over the whole rectangle: free, occupied, never_observed, uncertain), ``thresholds``
+        and ``uncertain_policy``.
+
+    Raises:
+        ValueError: arrays not 2-D, of different shapes, or not finite; bad thresholds.
+    """
+    pf, po = _model_probabilities(model, p_free, p_occupied)
+    free, occ = thresholds(pf, po)
+    h = _as_log_odds("hybrid", hybrid)
+    o = _as_log_odds("octomap", octomap)
+    if h.shape != o.shape:
+        raise ValueError(
+            f"hybrid has shape {h.shape} but octomap has {o.shape}; accepted: the same rectangle"
+        )
+    h4 = _four_states(h, free, occ)
+    o4 = _four_states(o, free, occ)
+    compared = (h != 0.0) | (o != 0.0)
+    h3 = np.minimum(h4[compared], UNKNOWN)
+    o3 = np.minimum(o4[compared], UNKNOWN)
+    confusion = np.bincount(h3.astype(np.int64) * 3 + o3, minlength=9).reshape(3, 3)
+    n = int(compared.sum())
+    agreements = int(np.trace(confusion))
+    agreement: float | None = agreements / n if n else None
+    kappa: float | None = None
+    if n:
+        chance = float((confusion.sum(axis=1) * confusion.sum(axis=0)).sum()) / (
+            float(n) * float(n)
+        )
+        if chance < 1.0:
+            kappa = (agreements / n - chance) / (1.0 - chance)
+    return {
+        "labels": list(LABELS),
+        "rows": "hybrid",
+        "columns": "octomap",
+        "confusion": confusion.tolist(),
+        "cells_total": int(h.size),
+        "cells_compared": n,
+        "cells_observed_both": int(((h != 0.0) & (o != 0.0)).sum()),
+        "agreements": agreements,
+        "disagreements": n - agreements,
+        "agreement": agreement,
+        "cohen_kappa": kappa,
+        "counts": {"hybrid": _counts(h4), "octomap": _counts(o4)},
+        "thresholds": {
+            "p_free": pf,
+            "p_occupied": po,
+            "free_log_odds": float(free),
+            "occupied_log_odds": float(occ),
+        },
+        "uncertain_policy": "uncertain cells (observed, between the thresholds) count as unknown",
+    }
+
+
+# Picture categories: (hybrid state, octomap state) -> colour and legend text.
+_AGREE_COLOURS = {
+    (FREE, FREE): ("#d9d9d9", "both free"),
+    (OCCUPIED, OCCUPIED): ("#404040", "both occupied"),
+    (UNKNOWN, UNKNOWN): ("#969696", "both unknown/uncertain (observed)"),
+}
+_DIFFER_COLOURS = {
+    (FREE, OCCUPIED): ("#e41a1c", "hybrid free, OctoMap occupied"),
+    (OCCUPIED, FREE): ("#377eb8", "hybrid occupied, OctoMap free"),
+    (FREE, UNKNOWN): ("#ff7f00", "hybrid free, OctoMap unknown"),
+    (UNKNOWN, FREE): ("#4daf4a", "hybrid unknown, OctoMap free"),
+    (OCCUPIED, UNKNOWN): ("#984ea3", "hybrid occupied, OctoMap unknown"),
+    (UNKNOWN, OCCUPIED): ("#00bcd4", "hybrid unknown, OctoMap occupied"),
+}
+
+
+def plot_difference(
+    path: str | PathLike[str],
+    hybrid: Any,
+    octomap: Any,
+    origin: tuple[int, int],
+    cell: float,
+    p_free: float = _DEFAULT_P_FREE,
+    p_occupied: float = _DEFAULT_P_OCCUPIED,
+    *,
+    model: Any = None,
+    title: str | None = None,
+    dpi: int = 150,
+) -> Path:
+    """Draws where the two maps agree (greys) and where they differ (one colour per kind).
+
+    Args:
+        path: image file to write (format from the suffix, e.g. .png).
+        hybrid, octomap: 2-D log-odds over the same rectangle (rows = y).
+        origin: global cell (gx, gy) of element [0, 0].
+        cell: cell size in metres (axes are in metres, y up).
+        p_free, p_occupied, model: thresholds, as for compare_maps.
+        title: figure title; by default the agreement rate.
+
+    Returns:
+        The path written.
+    """
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.colors import ListedColormap
+    from matplotlib.figure import Figure
+    from matplotlib.patches import Patch
+
+    if not (isinstance(cell, (int, float)) and math.isfinite(cell) and cell > 0):
+        raise ValueError(f"cell = {cell!r} is invalid; accepted: a cell size in metres > 0")
+    if len(origin) != 2:
+        raise ValueError(f"origin = {origin!r} is invalid; accepted: a global cell (gx, gy)")
+    result = compare_maps(hybrid, octomap, p_free, p_occupied, model=model)
+    free, occ = thresholds(result["thresholds"]["p_free"], result["thresholds"]["p_occupied"])
+    h = np.asarray(hybrid, dtype=np.float32)
+    o = np.asarray(octomap, dtype=np.float32)
+    h3 = np.minimum(_four_states(h, free, occ), UNKNOWN)
+    o3 = np.minimum(_four_states(o, free, occ), UNKNOWN)
+    compared = (h != 0.0) | (o != 0.0)
+
+    categories = list(_AGREE_COLOURS.items()) + list(_DIFFER_COLOURS.items())
+    # Category index per cell: 0 = observed by neither, k + 1 = categories[k].
+    lookup = np.zeros(9, dtype=np.uint8)
+    for k, ((hs, os_), _) in enumerate(categories):
+        lookup[hs * 3 + os_] = k + 1
+    image = np.where(compared, lookup[h3.astype(np.int64) * 3 + o3], 0).astype(np.uint8)
+    colours = ["#ffffff"] + [c for _, (c, _) in categories]
+
+    height, width = image.shape
+    x0, y0 = origin[0] * cell, origin[1] * cell
+    fig = Figure(figsize=(8.0, 8.0 * max(height, 1) / max(width, 1) + 1.5), layout="constrained")
+    FigureCanvasAgg(fig)
+    ax = fig.add_subplot()
+    ax.imshow(
+        image,
+        cmap=ListedColormap(colours),
+        vmin=-0.5,
+        vmax=len(colours) - 0.5,
+        origin="lower",
+        interpolation="nearest",
+        extent=(x0, x0 + width * cell, y0, y0 + height * cell),
+    )
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    present = np.bincount(image.ravel(), minlength=len(colours))
+    handles = [
+        Patch(
+            facecolor=c, edgecolor="black", linewidth=0.3, label=f"{label} ({int(present[k + 1])})"
+        )
+        for k, (_, (c, label)) in enumerate(categories)
+        if present[k + 1] > 0 or k < len(_AGREE_COLOURS)
+    ]
+    ax.legend(handles=handles, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=2, fontsize=8)
+    if title is None:
+        agreement = result["agreement"]
+        rate = "n/a" if agreement is None else f"{100.0 * agreement:.2f} %"
+        title = f"hybrid vs OctoMap: agreement {rate} of {result['cells_compared']} observed cells"
+    ax.set_title(title, fontsize=10)
+    out = Path(path)
+    fig.savefig(out, dpi=dpi)
+    return out

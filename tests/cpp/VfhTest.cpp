@@ -1,0 +1,369 @@
+// VFH+: histogram construction from a scan, and closed-loop behaviour in small worlds made of
+// segments (an analytic 180-degree laser and a unicycle integrated in the test).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "hybridmap/Vfh.hpp"
+
+using hybridmap::InvalidArgument;
+using hybridmap::Pose2D;
+using hybridmap::VfhCommand;
+using hybridmap::VfhParams;
+using hybridmap::VfhPlus;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr double kMaxRange = 4.0;
+constexpr double kDt = 0.1;
+
+double deg(double d) { return d * kPi / 180.0; }
+double wrap(double a) { return std::atan2(std::sin(a), std::cos(a)); }
+
+struct Segment {
+  double x0, y0, x1, y1;
+};
+
+/// Distance along the ray (ox, oy) + t (dx, dy), |d| = 1, to the segment; +inf if missed.
+double ray_segment(double ox, double oy, double dx, double dy, const Segment& s) {
+  const double ex = s.x1 - s.x0, ey = s.y1 - s.y0;
+  const double den = dx * ey - dy * ex;
+  if (std::abs(den) < 1e-12) return kInf;
+  const double wx = s.x0 - ox, wy = s.y0 - oy;
+  const double t = (wx * ey - wy * ex) / den;
+  const double u = (wx * dy - wy * dx) / den;
+  return (t >= 0.0 && u >= 0.0 && u <= 1.0) ? t : kInf;
+}
+
+double point_segment_distance(double px, double py, const Segment& s) {
+  const double ex = s.x1 - s.x0, ey = s.y1 - s.y0;
+  const double len2 = ex * ex + ey * ey;
+  double u = len2 > 0.0 ? ((px - s.x0) * ex + (py - s.y0) * ey) / len2 : 0.0;
+  u = std::clamp(u, 0.0, 1.0);
+  return std::hypot(px - (s.x0 + u * ex), py - (s.y0 + u * ey));
+}
+
+double clearance(double x, double y, const std::vector<Segment>& world) {
+  double d = kInf;
+  for (const Segment& s : world) d = std::min(d, point_segment_distance(x, y, s));
+  return d;
+}
+
+/// SICK-like scan: 181 beams over [-90, 90] degrees; no return reads max range.
+struct Scan {
+  std::vector<double> ranges, angles;
+};
+Scan cast_scan(const Pose2D& p, const std::vector<Segment>& world) {
+  Scan s;
+  for (int i = 0; i <= 180; ++i) {
+    const double rel = deg(i - 90.0);
+    const double dx = std::cos(p.theta + rel), dy = std::sin(p.theta + rel);
+    double r = kMaxRange;
+    for (const Segment& seg : world) r = std::min(r, ray_segment(p.x, p.y, dx, dy, seg));
+    s.angles.push_back(rel);
+    s.ranges.push_back(r);
+  }
+  return s;
+}
+
+/// A scan with every beam at max range except the ones listed (relative angle in degrees).
+Scan sparse_scan(const std::vector<std::pair<int, double>>& hits) {
+  Scan s;
+  for (int i = 0; i <= 180; ++i) {
+    s.angles.push_back(deg(i - 90.0));
+    s.ranges.push_back(kMaxRange);
+  }
+  for (const auto& h : hits) s.ranges[static_cast<std::size_t>(h.first + 90)] = h.second;
+  return s;
+}
+
+/// Unicycle step integrated exactly along the arc.
+Pose2D integrate(const Pose2D& p, double v, double w, double dt) {
+  Pose2D q = p;
+  if (std::abs(w) < 1e-9) {
+    q.x += v * dt * std::cos(p.theta);
+    q.y += v * dt * std::sin(p.theta);
+  } else {
+    q.x += v / w * (std::sin(p.theta + w * dt) - std::sin(p.theta));
+    q.y -= v / w * (std::cos(p.theta + w * dt) - std::cos(p.theta));
+  }
+  q.theta = wrap(p.theta + w * dt);
+  return q;
+}
+
+struct SimRun {
+  std::vector<Pose2D> poses;  // pose after every step (and the start)
+  double min_clearance = kInf;
+  int blocked_steps = 0;
+};
+
+/// Closed loop: scan, VFH+, integrate; clearance checked at 10 points per step.
+SimRun simulate(VfhPlus& vfh, Pose2D pose, double tx, double ty, const std::vector<Segment>& world, int steps) {
+  SimRun run;
+  run.poses.push_back(pose);
+  run.min_clearance = clearance(pose.x, pose.y, world);
+  for (int i = 0; i < steps; ++i) {
+    const Scan s = cast_scan(pose, world);
+    const VfhCommand c = vfh.compute(pose, s.ranges, s.angles, kMaxRange, tx, ty);
+    EXPECT_GE(c.v, 0.0);
+    EXPECT_LE(c.v, vfh.params().v_max + 1e-12);
+    EXPECT_LE(std::abs(c.w), vfh.params().w_max + 1e-12);
+    run.blocked_steps += c.blocked ? 1 : 0;
+    for (int j = 1; j <= 10; ++j) {
+      const Pose2D q = integrate(pose, c.v, c.w, kDt * j / 10.0);
+      run.min_clearance = std::min(run.min_clearance, clearance(q.x, q.y, world));
+    }
+    pose = integrate(pose, c.v, c.w, kDt);
+    run.poses.push_back(pose);
+  }
+  return run;
+}
+
+/// A wall along x = x0 .. x0 + thickness, spanning y in [y_lo, y_hi], as its four faces.
+void add_block(std::vector<Segment>& w, double x0, double x1, double y0, double y1) {
+  w.push_back({x0, y0, x0, y1});
+  w.push_back({x1, y0, x1, y1});
+  w.push_back({x0, y0, x1, y0});
+  w.push_back({x0, y1, x1, y1});
+}
+
+/// A wall at x in [2, 2.1] from y = -30 to 30 (too long to go around in a test) with a gap of
+/// `width` centred on y = 0.
+std::vector<Segment> wall_with_gap(double width) {
+  std::vector<Segment> w;
+  add_block(w, 2.0, 2.1, width / 2.0, 30.0);
+  add_block(w, 2.0, 2.1, -30.0, -width / 2.0);
+  return w;
+}
+
+}  // namespace
+
+TEST(Vfh, OpenSpaceHeadsStraightToTheTarget) {
+  VfhPlus vfh;
+  const Scan s = sparse_scan({});
+  const VfhCommand ahead = vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, 5.0, 0.0);
+  EXPECT_FALSE(ahead.blocked);
+  EXPECT_NEAR(ahead.direction, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(ahead.v, vfh.params().v_max);
+  EXPECT_DOUBLE_EQ(ahead.w, 0.0);
+  EXPECT_EQ(ahead.obstacle_distance, kInf);
+
+  vfh.reset();
+  const double bearing = deg(30.0);
+  const VfhCommand side = vfh.compute(Pose2D{1, 2, 0}, s.ranges, s.angles, kMaxRange, 1 + 5 * std::cos(bearing),
+                                      2 + 5 * std::sin(bearing));
+  EXPECT_NEAR(side.direction, bearing, 1e-9);
+  EXPECT_GT(side.v, 0.0);
+  EXPECT_GT(side.w, 0.0);
+}
+
+TEST(Vfh, TargetBehindTurnsInPlace) {
+  VfhPlus vfh;
+  const Scan s = sparse_scan({});
+  const VfhCommand c = vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, -3.0, -0.5);
+  EXPECT_EQ(c.v, 0.0);
+  EXPECT_DOUBLE_EQ(c.w, -vfh.params().w_max);  // target is behind, slightly to the right
+}
+
+TEST(Vfh, PointObstacleIsEnlargedByRobotRadiusPlusSafety) {
+  VfhPlus vfh;
+  // One return at 1 m straight ahead: gamma = asin(0.35 / 1) = 20.5 deg, magnitude a - b = 4.
+  const Scan s = sparse_scan({{0, 1.0}});
+  vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, 5.0, 0.0);
+  const auto& h = vfh.primary_histogram();
+  ASSERT_EQ(vfh.sectors(), 72);
+  for (int k = 0; k < 72; ++k) {
+    const int offset = k <= 36 ? k : k - 72;  // sector centre = offset * 5 deg
+    // A sector is hit when its interval [c - 2.5, c + 2.5] meets [-20.5, 20.5] deg.
+    const bool hit = std::abs(offset) * 5.0 - 2.5 <= 20.487;
+    EXPECT_DOUBLE_EQ(h[k], hit ? 4.0 : 0.0) << "sector " << k;
+  }
+  EXPECT_DOUBLE_EQ(vfh.params().b(), 1.0);
+}
+
+TEST(Vfh, HistogramsAreFixedInTheWorldFrame) {
+  VfhPlus a, b;
+  const Scan s0 = sparse_scan({{0, 1.2}});
+  const Scan s1 = sparse_scan({{-40, 1.2}});
+  a.compute(Pose2D{0, 0, 0}, s0.ranges, s0.angles, kMaxRange, 5.0, 0.0);
+  b.compute(Pose2D{0, 0, deg(40)}, s1.ranges, s1.angles, kMaxRange, 5.0, 0.0);
+  for (int k = 0; k < a.sectors(); ++k) EXPECT_NEAR(a.primary_histogram()[k], b.primary_histogram()[k], 1e-9);
+}
+
+TEST(Vfh, BeamsAtMaxRangeOrInvalidAreNoObstacle) {
+  VfhPlus vfh;
+  Scan s = sparse_scan({{0, kMaxRange}, {10, std::nan("")}, {20, kInf}, {30, 0.0}, {40, -1.0}});
+  const VfhCommand c = vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, 5.0, 0.0);
+  for (double h : vfh.primary_histogram()) EXPECT_EQ(h, 0.0);
+  EXPECT_EQ(c.obstacle_distance, kInf);
+  EXPECT_DOUBLE_EQ(c.v, vfh.params().v_max);
+}
+
+TEST(Vfh, BinaryHistogramHasHysteresis) {
+  VfhPlus vfh;
+  const Pose2D pose{0, 0, 0};
+  const int ahead = vfh.sector_of(0.0);
+  auto step = [&](double d) {
+    const Scan s = sparse_scan({{0, d}});
+    vfh.compute(pose, s.ranges, s.angles, kMaxRange, 5.0, 0.0);
+    return vfh.binary_histogram()[ahead];
+  };
+  // m(d) = 5 - d^2: 3 lies between tau_low = 2 and tau_high = 4.
+  const double mid = std::sqrt(2.0);
+  EXPECT_EQ(step(mid), 0) << "a middling value keeps the initial free state";
+  EXPECT_EQ(step(0.9), 1) << "above tau_high blocks";
+  EXPECT_EQ(step(mid), 1) << "a middling value keeps the blocked state";
+  EXPECT_EQ(step(1.9), 0) << "below tau_low frees";
+  step(0.9);
+  vfh.reset();
+  EXPECT_EQ(step(mid), 0) << "reset forgets the previous binary histogram";
+}
+
+TEST(Vfh, TurningLimitsMaskDirectionsBeyondObstaclesOnTheTurningCircle) {
+  // An obstacle at (0.5, -0.8) in the robot frame lies within r + r_{r+s} of the right
+  // turning circle's centre (0, -r) for r = 1: turning right past it is impossible.
+  const double x = 0.5, y = -0.8;
+  const double d = std::hypot(x, y);
+  const int rel_deg = static_cast<int>(std::lround(std::atan2(y, x) * 180.0 / kPi));
+  const Scan s = sparse_scan({{rel_deg, d}});
+  VfhParams car;
+  car.min_turn_radius = 1.0;
+  VfhPlus with_limit(car), in_place;
+  with_limit.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, 0.0, -5.0);
+  in_place.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, 0.0, -5.0);
+  const int right_back = with_limit.sector_of(deg(-120));
+  EXPECT_EQ(with_limit.binary_histogram()[right_back], 0);
+  EXPECT_EQ(with_limit.masked_histogram()[right_back], 1);
+  EXPECT_EQ(in_place.masked_histogram()[right_back], 0);
+  // Directions on the free left side stay open.
+  EXPECT_EQ(with_limit.masked_histogram()[with_limit.sector_of(deg(60))], 0);
+}
+
+TEST(Vfh, SurroundedRobotIsBlockedAndTurnsTowardTheTargetSide) {
+  // A ring of points 0.3 m away (inside r_{r+s}) over the whole field of view.
+  std::vector<std::pair<int, double>> ring;
+  for (int a = -90; a <= 90; ++a) ring.push_back({a, 0.3});
+  const Scan s = sparse_scan(ring);
+  VfhPlus vfh;
+  const VfhCommand left = vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, 1.0, 3.0);
+  EXPECT_TRUE(left.blocked);
+  EXPECT_EQ(left.v, 0.0);
+  EXPECT_GT(left.w, 0.0);
+  EXPECT_NEAR(left.obstacle_distance, 0.3, 1e-12);
+  const VfhCommand right = vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, 1.0, -3.0);
+  EXPECT_TRUE(right.blocked);
+  EXPECT_LT(right.w, 0.0);
+}
+
+TEST(Vfh, SpeedFallsAsAnObstacleAheadGetsCloser) {
+  VfhParams p;
+  p.slow_distance = 4.0;
+  double last = kInf;
+  for (double d : {3.9, 3.5, 3.0, 2.5}) {  // all beyond the 2 m window: only the slow-down acts
+    VfhPlus vfh(p);
+    const Scan s = sparse_scan({{0, d}});
+    const VfhCommand c = vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, 10.0, 0.0);
+    EXPECT_NEAR(c.direction, 0.0, 1e-12);
+    EXPECT_GT(c.v, 0.0);
+    EXPECT_LT(c.v, last);
+    last = c.v;
+  }
+}
+
+TEST(Vfh, SpeedFallsNearTheTarget) {
+  VfhPlus vfh;
+  const Scan s = sparse_scan({});
+  const VfhCommand c = vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, 0.1, 0.0);
+  EXPECT_NEAR(c.v, vfh.params().v_max * 0.1 / vfh.params().arrival_distance, 1e-12);
+}
+
+TEST(Vfh, WallAheadTurnsAwayAndIsNeverHit) {
+  const std::vector<Segment> wall{{0.8, -3.0, 0.8, 3.0}};
+  VfhPlus vfh;
+  const Pose2D start{0, 0, 0};
+  const Scan s = cast_scan(start, wall);
+  const VfhCommand first = vfh.compute(start, s.ranges, s.angles, kMaxRange, 3.0, 0.0);
+  EXPECT_TRUE(std::abs(first.w) > 0.0 || std::abs(first.direction) > deg(30));
+  EXPECT_GT(std::abs(first.direction), deg(30));
+  vfh.reset();
+  const SimRun run = simulate(vfh, start, 3.0, 0.0, wall, 50);
+  EXPECT_GT(run.min_clearance, vfh.params().robot_radius);
+  for (const Pose2D& p : run.poses) EXPECT_LT(p.x, 0.8);
+}
+
+TEST(Vfh, CorridorKeepsTheRobotNearTheCentreLine) {
+  // 1.4 m wide corridor along +x; the robot starts off-centre and turned toward a wall, the
+  // target is far down the corridor and off-centre.
+  const std::vector<Segment> corridor{{-2.0, 0.7, 40.0, 0.7}, {-2.0, -0.7, 40.0, -0.7}};
+  VfhPlus vfh;
+  const SimRun run = simulate(vfh, Pose2D{0, 0.1, 0.2}, 40.0, 0.3, corridor, 300);
+  for (const Pose2D& p : run.poses) EXPECT_LE(std::abs(p.y), 0.15) << "x = " << p.x;
+  EXPECT_GT(run.poses.back().x, 10.0) << "the robot makes progress";
+  EXPECT_GT(run.min_clearance, vfh.params().robot_radius);
+}
+
+TEST(Vfh, PassesThroughADoorWiderThanTheEnlargedRobot) {
+  // Doors of 2 (r + s) + 0.3 m and + 0.2 m in a 0.1 m thick wall too long to go around; start
+  // and target off the door's axis.
+  for (double width : {1.0, 0.9}) {
+    for (double start_y : {-0.6, 0.0, 0.5}) {
+      const auto world = wall_with_gap(width);
+      VfhPlus vfh;
+      const SimRun run = simulate(vfh, Pose2D{0, start_y, 0}, 4.5, -0.3, world, 250);
+      const auto through = std::find_if(run.poses.begin(), run.poses.end(), [](const Pose2D& p) { return p.x > 2.05; });
+      ASSERT_NE(through, run.poses.end()) << "width " << width << ", start y " << start_y;
+      EXPECT_LT(std::abs(through->y), width / 2.0);
+      EXPECT_GT(run.poses.back().x, 3.0);
+      EXPECT_GT(run.min_clearance, vfh.params().robot_radius) << "width " << width << ", start y " << start_y;
+    }
+  }
+}
+
+TEST(Vfh, RefusesAGapNarrowerThanTheRobot) {
+  const auto world = wall_with_gap(0.4);  // < 2 * robot_radius
+  for (double start_y : {-0.3, 0.0, 0.2}) {
+    VfhPlus vfh;
+    const SimRun run = simulate(vfh, Pose2D{0, start_y, 0}, 4.5, 0.0, world, 300);
+    for (const Pose2D& p : run.poses) ASSERT_LT(p.x, 2.0) << "start y " << start_y;
+    EXPECT_GT(run.min_clearance, vfh.params().robot_radius);
+  }
+}
+
+TEST(Vfh, InvalidArgumentsThrow) {
+  auto bad = [](auto mutate) {
+    VfhParams p;
+    mutate(p);
+    EXPECT_THROW(VfhPlus{p}, InvalidArgument);
+  };
+  bad([](VfhParams& p) { p.robot_radius = 0.0; });
+  bad([](VfhParams& p) { p.safety_distance = -0.1; });
+  bad([](VfhParams& p) { p.window_radius = 0.3; });
+  bad([](VfhParams& p) { p.sector_deg = 7.0; });
+  bad([](VfhParams& p) { p.a = 0.5; });
+  bad([](VfhParams& p) { p.tau_high = 1.0; });
+  bad([](VfhParams& p) { p.wide_valley_sectors = 0; });
+  bad([](VfhParams& p) { p.mu1 = 4.0; });
+  bad([](VfhParams& p) { p.v_max = std::nan(""); });
+  bad([](VfhParams& p) { p.turn_in_place_angle = 4.0; });
+  bad([](VfhParams& p) { p.slow_distance = 0.0; });
+  try {
+    VfhParams p;
+    p.sector_deg = 7.0;
+    p.validate();
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("sector_deg = 7"), std::string::npos);
+  }
+  VfhPlus vfh;
+  const Scan s = sparse_scan({});
+  EXPECT_THROW(vfh.compute(Pose2D{std::nan(""), 0, 0}, s.ranges, s.angles, kMaxRange, 1, 0), InvalidArgument);
+  EXPECT_THROW(vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, kInf, 0), InvalidArgument);
+  EXPECT_THROW(vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, 0.0, 1, 0), InvalidArgument);
+  std::vector<double> short_angles(s.angles.begin(), s.angles.end() - 1);
+  EXPECT_THROW(vfh.compute(Pose2D{0, 0, 0}, s.ranges, short_angles, kMaxRange, 1, 0), InvalidArgument);
+}
