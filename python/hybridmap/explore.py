@@ -18,6 +18,7 @@ import numpy as np
 from . import _core
 from .config import ExplorationConfig
 from .mapping import HybridMap
+from .planning import PatchPlanner, TopologyUpdater
 
 # --------------------------------------------------------------------------- state machine
 
@@ -83,79 +84,6 @@ class Blacklist:
 
 def _wrap(a: float) -> float:
     return (a + math.pi) % (2 * math.pi) - math.pi
-
-
-# --------------------------------------------------------------------------- planning helpers
-
-
-class PatchPlanner:
-    """One C++ LocalPlanner search on a patch; costs and paths to many goals at once."""
-
-    def __init__(
-        self,
-        patch: np.ndarray,
-        origin: tuple[int, int],
-        cell: float,
-        cfg: ExplorationConfig,
-        model: Any,
-        grid_rect: tuple[int, int, int, int] | None,
-        start_cell: tuple[int, int],
-    ) -> None:
-        p = cfg.planner
-        params = _core.PlannerParams()
-        params.robot_radius = cfg.robot.radius
-        params.w_turn = p.w_turn
-        params.w_obstacle = p.w_obstacle
-        params.obstacle_influence = p.obstacle_influence
-        params.w_edge = p.w_edge if grid_rect is not None else 0.0
-        params.edge_margin = p.edge_margin
-        self.origin = origin
-        self.cell = cell
-        self.shape = patch.shape
-        self.planner = _core.LocalPlanner(patch, origin, cell, params, grid_rect, model.p_free, model.p_occupied)
-        self.start = start_cell
-        self.inside = self._inside(start_cell)
-        if self.inside:
-            self.planner.search(start_cell)
-            self.costs = np.asarray(self.planner.costs())
-        else:
-            self.costs = np.full(self.shape, np.inf)
-
-    def _inside(self, c: tuple[int, int]) -> bool:
-        x, y = c[0] - self.origin[0], c[1] - self.origin[1]
-        return 0 <= x < self.shape[1] and 0 <= y < self.shape[0]
-
-    def cost_at(self, cells: np.ndarray) -> np.ndarray:
-        """Costs of global cells (k, 2); inf outside the patch or unreachable."""
-        if len(cells) == 0:
-            return np.zeros(0)
-        cx = cells[:, 0] - self.origin[0]
-        cy = cells[:, 1] - self.origin[1]
-        ok = (cx >= 0) & (cy >= 0) & (cx < self.shape[1]) & (cy < self.shape[0])
-        out = np.full(len(cells), np.inf)
-        out[ok] = self.costs[cy[ok], cx[ok]]
-        return out
-
-    def best_near(self, cell: tuple[int, int], radius_cells: int) -> tuple[float, tuple[int, int] | None]:
-        """Cheapest reachable cell within a disc around `cell` (cost plus distance to it)."""
-        x, y = cell[0] - self.origin[0], cell[1] - self.origin[1]
-        x0, x1 = max(0, x - radius_cells), min(self.shape[1], x + radius_cells + 1)
-        y0, y1 = max(0, y - radius_cells), min(self.shape[0], y + radius_cells + 1)
-        if x0 >= x1 or y0 >= y1:
-            return math.inf, None
-        sub = self.costs[y0:y1, x0:x1]
-        yy, xx = np.mgrid[y0:y1, x0:x1]
-        d = np.hypot(xx - x, yy - y)
-        score = np.where(d <= radius_cells, sub + 2.0 * d * self.cell, np.inf)
-        k = int(np.argmin(score))
-        if not np.isfinite(score.flat[k]):
-            return math.inf, None
-        r, c = divmod(k, score.shape[1])
-        return float(score.flat[k]), (int(c + x0 + self.origin[0]), int(r + y0 + self.origin[1]))
-
-    def path_world(self, goal: tuple[int, int]) -> np.ndarray:
-        cells = np.asarray(self.planner.path(goal), dtype=np.float64).reshape(-1, 2)
-        return (cells + 0.5) * self.cell
 
 
 # --------------------------------------------------------------------------- explorers
@@ -332,12 +260,9 @@ class HybridExplorer(ExplorerBase):
     def __init__(self, hmap: HybridMap, cfg: ExplorationConfig, clock: Callable[[], float]) -> None:
         super().__init__(cfg, clock)
         self.hmap = hmap
+        self.topo = TopologyUpdater(hmap, cfg)
         self.key: tuple[int, int] | None = None
-        n = cfg.map.grid_cells
-        self.n = n
-        need = math.ceil((cfg.crossing_overshoot + cfg.robot.radius + 0.15) / self.cell)
-        self.halo = max(cfg.map.lookahead_cells + 1, need)
-        self.region = (self.halo, self.halo, n, n)
+        self.region = self.topo.region
         self.last_plan = -1e9
         self.visited_gateways: set[str] = set()
         self.orphan_checked: dict[tuple[int, int], float] = {}
@@ -345,62 +270,21 @@ class HybridExplorer(ExplorerBase):
     # -- topology --------------------------------------------------------------
 
     def grid_planner(self, key: tuple[int, int], pose: tuple[float, float, float]) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
-        patch, origin = self.hmap.supergrid.grid_patch(key, self.halo)
-        origin = (int(origin[0]), int(origin[1]))
-        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
-        pl = PatchPlanner(patch, origin, self.cell, self.cfg, self.hmap.model, self.region, (int(start[0]), int(start[1])))
-        return pl, patch, origin
-
-    def gateway_cell(self, node: str, outward: float) -> tuple[int, int]:
-        """The cell at the gateway's centre, `outward` metres across its edge (negative: inside)."""
-        d = self.hmap.graph.graph.nodes[node]
-        x, y = d["x"], d["y"]
-        nx_, ny_ = {"N": (0, 1), "S": (0, -1), "E": (1, 0), "W": (-1, 0)}[d["edge"]]
-        c = self.hmap.supergrid.world_to_cell(x + nx_ * outward, y + ny_ * outward)
-        return int(c[0]), int(c[1])
-
-    def reachable_gateways(self, key: tuple[int, int], planner: PatchPlanner) -> dict[str, bool]:
-        g = self.hmap.graph
-        out: dict[str, bool] = {}
-        for node in g.gateways_in(key):
-            c = np.array([self.gateway_cell(node, -0.5 * self.cell)])
-            cost, cell = planner.best_near((int(c[0, 0]), int(c[0, 1])), 3)
-            out[node] = cell is not None
-        return out
+        return self.topo.grid_planner(key, pose)
 
     def on_grid_change(self, old: tuple[int, int] | None, new: tuple[int, int], pose: tuple[float, float, float]) -> None:
+        _, entrance, left = self.topo.on_grid_change(old, new, pose)
         g = self.hmap.graph
-        if old is not None:
-            self.hmap.update_gateways(old)
-        self.hmap.update_gateways(new)
-        entrance = None
-        if old is not None and abs(old[0] - new[0]) + abs(old[1] - new[1]) == 1:
-            entrance = g.entrance_for(new, old, (pose[0], pose[1]))
-            if entrance is not None:
-                self.visited_gateways.add(entrance)
-                cp = g.counterpart(entrance)
+        for n in (entrance, left):
+            if n is not None:
+                self.visited_gateways.add(n)
+                cp = g.counterpart(n)
                 if cp is not None:
                     self.visited_gateways.add(cp)
-            # the gateway we left through, on the old side
-            olds = [n for n in g.gateways_in(old) if g.graph.nodes[n]["edge"] == _edge_towards(old, new)]
-            near = g.nearest(olds, (pose[0], pose[1]))
-            if near is not None:
-                self.visited_gateways.add(near)
-        planner, _, _ = self.grid_planner(new, pose)
-        reach = self.reachable_gateways(new, planner)
-        area = g.enter_grid(new, (pose[0], pose[1]), entrance, [n for n, ok in reach.items() if ok])
-        g.set_frontiers(area, True)
 
     def reevaluate(self, pose: tuple[float, float, float], planner: PatchPlanner) -> None:
-        """Re-detect the current grid's gateways and its area's reachability (§II-C)."""
         assert self.key is not None
-        g = self.hmap.graph
-        self.hmap.update_gateways(self.key)
-        area = g.current_area
-        if area is None or area not in g.graph:
-            area = g.enter_grid(self.key, (pose[0], pose[1]), None, [])
-        reach = self.reachable_gateways(self.key, planner)
-        g.set_reachability(area, reach)
+        self.topo.reevaluate(self.key, pose, planner)
 
     # -- decisions -------------------------------------------------------------
 
@@ -448,7 +332,7 @@ class HybridExplorer(ExplorerBase):
             for area in g.areas_in(key):
                 ax, ay = g.position(area)
                 planner, _, _ = self.grid_planner(key, (ax, ay, 0.0))
-                reach = {n: ok for n, ok in self.reachable_gateways(key, planner).items() if n in nodes and ok}
+                reach = {n: ok for n, ok in self.topo.reachable_gateways(key, planner).items() if n in nodes and ok}
                 if reach:
                     g.set_reachability(area, reach, merge=False)
                     nodes = [n for n in nodes if n not in reach]
@@ -487,7 +371,7 @@ class HybridExplorer(ExplorerBase):
         node = next((n for n in path[1:] if g.is_gateway(n) and g.grid_of(n) == self.key), None)
         if node is None:
             return False
-        cell = self.gateway_cell(node, self.cfg.crossing_overshoot)
+        cell = self.topo.gateway_cell(node, self.cfg.crossing_overshoot)
         cost, best = planner.best_near(cell, 2)
         if best is None:
             g.set_reachability(cur, {node: False})
@@ -517,7 +401,6 @@ class HybridExplorer(ExplorerBase):
                 self.goals_reached += 1
                 self.goal = None
                 self.set_state(State.GLOBAL_EXPLORATION, "crossed into new grid")
-                tgt = None
             if self.state == State.GLOBAL_EXPLORATION:
                 # A new grid is an unexplored area: explore it locally first (§II-F).
                 self.set_state(State.LOCAL_EXPLORATION, "entered grid")
@@ -616,6 +499,3 @@ class GlobalExplorer(ExplorerBase):
         return self.carrot(pose)
 
 
-def _edge_towards(a: tuple[int, int], b: tuple[int, int]) -> str:
-    dx, dy = b[0] - a[0], b[1] - a[1]
-    return {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}[(dx, dy)]
