@@ -130,7 +130,8 @@ def cmd_explore(a: argparse.Namespace) -> int:
             bar.refresh()
 
     try:
-        result = explore(world, cfg, seed=a.seed, start=tuple(a.start) if a.start else None, progress=progress)
+        result = explore(world, cfg, seed=a.seed, start=tuple(a.start) if a.start else None, progress=progress,
+                         record_scans=a.reference == "octomap")
     finally:
         if bar is not None:
             bar.close()

@@ -226,6 +226,12 @@ class ExplorerBase:
         self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], region: tuple[int, int, int, int] | None,
         model: Any,
     ) -> tuple[tuple[int, int], tuple[float, float]] | None:
+        return self.frontier_goal(planner, patch, origin, region, model, note=True)
+
+    def frontier_goal(
+        self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], region: tuple[int, int, int, int] | None,
+        model: Any, note: bool,
+    ) -> tuple[tuple[int, int], tuple[float, float]] | None:
         """The reachable, non-blacklisted frontier representative of least path cost."""
         groups = _core.extract_frontiers(
             patch, origin, region, self.cfg.frontier_min_size, self.cfg.frontier_k, model.p_free, model.p_occupied
@@ -239,17 +245,19 @@ class ExplorerBase:
         best: tuple[float, tuple[int, int], tuple[float, float]] | None = None
         radius_cells = int(math.ceil((self.cfg.robot.radius + 0.45) / self.cell))
         for rep, ctr in zip(reps_a[keep], centres[keep]):
-            cost, cell = planner.best_near((int(rep[0]), int(rep[1])), radius_cells)
+            # Goals stay inside the region (the current grid): a goal in the halo would take the
+            # robot out of the grid it is exploring.
+            cost, cell = planner.best_near((int(rep[0]), int(rep[1])), radius_cells, region)
             if cell is None:
                 continue
             if best is None or cost < best[0]:
                 best = (cost, cell, (float(ctr[0]), float(ctr[1])))
-        if best is None:
+        if best is None and note:
             # Everything left is unreachable: note it as such (DESIGN: blacklisted).
             for ctr in centres[keep]:
                 self.blacklist.add_point((ctr[0], ctr[1]), "frontier", "unreachable")
             return None
-        return best[1], best[2]
+        return None if best is None else (best[1], best[2])
 
 
 class HybridExplorer(ExplorerBase):
@@ -266,6 +274,9 @@ class HybridExplorer(ExplorerBase):
         self.last_plan = -1e9
         self.visited_gateways: set[str] = set()
         self.orphan_checked: dict[tuple[int, int], float] = {}
+        self.chosen: Counter[str] = Counter()
+        self.global_target: str | None = None
+        self.topology_time = 0.0
 
     # -- topology --------------------------------------------------------------
 
@@ -273,8 +284,11 @@ class HybridExplorer(ExplorerBase):
         return self.topo.grid_planner(key, pose)
 
     def on_grid_change(self, old: tuple[int, int] | None, new: tuple[int, int], pose: tuple[float, float, float]) -> None:
-        _, entrance, left = self.topo.on_grid_change(old, new, pose)
+        area, entrance, left, planner = self.topo.on_grid_change(old, new, pose)
         g = self.hmap.graph
+        # Whether the new area has frontiers is known at once: its reachable frontiers.
+        patch, origin = planner.patch, planner.origin
+        g.set_frontiers(area, self.frontier_goal(planner, patch, origin, self.region, self.hmap.model, note=False) is not None)
         for n in (entrance, left):
             if n is not None:
                 self.visited_gateways.add(n)
@@ -306,15 +320,37 @@ class HybridExplorer(ExplorerBase):
                 g.set_frontiers(area, False)
             self.reevaluate(pose, planner)
             self.set_state(State.GLOBAL_EXPLORATION, "area explored")
-        # Global exploration over the graph.
+        # Global exploration over the graph: keep the candidate chosen until it is reached or
+        # fails (the global path is followed lazily, leg by leg).
         while True:
-            target = self.global_candidate(pose)
+            target = self.global_target if self.still_candidate(self.global_target) else None
+            if target is None:
+                target = self.global_candidate(pose)
+                self.global_target = target
             if target is None:
                 self.set_state(State.DONE, "no candidates")
                 return
+            g = self.hmap.graph
+            # Areas are re-created on every entry, so their budget is kept per grid.
+            budget_key = f"grid{g.grid_of(target)}" if g.is_area(target) else target
+            self.chosen[budget_key] += 1
+            if self.chosen[budget_key] > 6:
+                # Chosen again and again without being resolved: its progress budget is spent.
+                self.blacklist.nodes.add(target)
+                self.blacklist.add_point(self.hmap.graph.position(target), "candidate", "budget")
+                continue
             if self.go_towards(target, pose, planner):
                 return
             self.blacklist.nodes.add(target)
+            self.global_target = None
+
+    def still_candidate(self, node: str | None) -> bool:
+        g = self.hmap.graph
+        if node is None or node not in g.graph or node in self.blacklist.nodes:
+            return False
+        if g.is_gateway(node):
+            return node not in self.visited_gateways and g.counterpart(node) is None
+        return bool(g.graph.nodes[node]["has_frontiers"])
 
     def link_orphans(self) -> None:
         """Gateways detected after their grid's areas were last evaluated have no area link, so
@@ -352,7 +388,10 @@ class HybridExplorer(ExplorerBase):
         gws = [n for n in g.unexplored_gateways() if n in dist and n not in bad]
         if gws:
             return g.nearest(gws, (pose[0], pose[1]))
-        areas = [a for a in g.areas_with_frontiers() if a in dist and a != cur and a not in self.blacklist.nodes]
+        areas = [
+            a for a in g.areas_with_frontiers()
+            if a in dist and a != cur and a not in self.blacklist.nodes and self.chosen[f"grid{g.grid_of(a)}"] <= 6
+        ]
         if areas:
             return g.nearest(areas, (pose[0], pose[1]))
         return None
@@ -390,19 +429,28 @@ class HybridExplorer(ExplorerBase):
         if key != self.key:
             old = self.key
             self.key = key
+            fresh = not self.hmap.graph.areas_in(key)
             t0 = self.clock()
             self.on_grid_change(old, key, pose)
-            self.topology_time = getattr(self, "topology_time", 0.0) + self.clock() - t0
+            self.topology_time += self.clock() - t0
             if self.state == State.MOVING_GATEWAY and self.goal is not None:
                 # Crossed: on to the next leg, planned in the new grid. A crossed gateway is
                 # explored whether or not its other side matched (no second try).
                 if self.goal.node is not None:
                     self.visited_gateways.add(self.goal.node)
+                tgt = self.global_target
+                if tgt is not None and (
+                    tgt == self.goal.node
+                    or tgt not in self.hmap.graph.graph
+                    or (self.hmap.graph.is_area(tgt) and self.hmap.graph.grid_of(tgt) == key)
+                ):
+                    self.global_target = None  # the candidate is reached
                 self.goals_reached += 1
                 self.goal = None
                 self.set_state(State.GLOBAL_EXPLORATION, "crossed into new grid")
-            if self.state == State.GLOBAL_EXPLORATION:
-                # A new grid is an unexplored area: explore it locally first (§II-F).
+            if self.state == State.GLOBAL_EXPLORATION and (fresh or self.global_target is None):
+                # A new grid, or the candidate reached: explore locally first (§II-E/F).
+                self.global_target = None
                 self.set_state(State.LOCAL_EXPLORATION, "entered grid")
         if self.state == State.DONE:
             return None

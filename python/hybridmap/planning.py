@@ -37,6 +37,7 @@ class PatchPlanner:
         params.edge_margin = p.edge_margin
         self.origin = origin
         self.cell = cell
+        self.patch = patch
         self.shape = patch.shape
         self.planner = _core.LocalPlanner(patch, origin, cell, params, grid_rect, model.p_free, model.p_occupied)
         self.start = start_cell
@@ -62,11 +63,17 @@ class PatchPlanner:
         out[ok] = self.costs[cy[ok], cx[ok]]
         return out
 
-    def best_near(self, cell: tuple[int, int], radius_cells: int) -> tuple[float, tuple[int, int] | None]:
-        """Cheapest reachable cell within a disc around `cell` (cost plus distance to it)."""
+    def best_near(
+        self, cell: tuple[int, int], radius_cells: int, region: tuple[int, int, int, int] | None = None
+    ) -> tuple[float, tuple[int, int] | None]:
+        """Cheapest reachable cell within a disc around `cell` (cost plus distance to it),
+        optionally only inside `region` (x0, y0, w, h in patch columns/rows)."""
         x, y = cell[0] - self.origin[0], cell[1] - self.origin[1]
-        x0, x1 = max(0, x - radius_cells), min(self.shape[1], x + radius_cells + 1)
-        y0, y1 = max(0, y - radius_cells), min(self.shape[0], y + radius_cells + 1)
+        bx0, by0, bx1, by1 = 0, 0, self.shape[1], self.shape[0]
+        if region is not None:
+            bx0, by0, bx1, by1 = region[0], region[1], region[0] + region[2], region[1] + region[3]
+        x0, x1 = max(bx0, x - radius_cells), min(bx1, x + radius_cells + 1)
+        y0, y1 = max(by0, y - radius_cells), min(by1, y + radius_cells + 1)
         if x0 >= x1 or y0 >= y1:
             return math.inf, None
         sub = self.costs[y0:y1, x0:x1]
@@ -125,10 +132,11 @@ class TopologyUpdater:
 
     def on_grid_change(
         self, old: tuple[int, int] | None, new: tuple[int, int], pose: tuple[float, float, float]
-    ) -> tuple[str, str | None, str | None]:
+    ) -> tuple[str, str | None, str | None, PatchPlanner]:
         """The robot went from grid `old` (None at the start) into `new`.
 
-        Returns (current area, entrance gateway of `new`, gateway of `old` it left through)."""
+        Returns (current area, entrance gateway of `new`, gateway of `old` it left through, the
+        planner search from the robot in `new`)."""
         g = self.hmap.graph
         if old is not None:
             self.hmap.update_gateways(old)
@@ -142,7 +150,7 @@ class TopologyUpdater:
         reach = self.reachable_gateways(new, planner)
         area = g.enter_grid(new, (pose[0], pose[1]), entrance, [n for n, ok in reach.items() if ok])
         g.set_frontiers(area, True)
-        return area, entrance, left
+        return area, entrance, left, planner
 
     def reevaluate(self, key: tuple[int, int], pose: tuple[float, float, float], planner: PatchPlanner | None = None) -> str:
         """Re-detect a grid's gateways and the current area's reachability (§II-C)."""

@@ -42,6 +42,7 @@ class Result:
     world: World
     config: ExplorationConfig
     log: list[tuple[float, str, str, str]] = field(default_factory=list)
+    scans: list[tuple[tuple[float, float, float], np.ndarray]] | None = None
 
     def save(self, out: str | os.PathLike[str]) -> Path:
         """Write every output file of DESIGN §5 into the folder `out`."""
@@ -146,9 +147,13 @@ def explore(
     start: tuple[float, float, float] | None = None,
     progress: Callable[[dict[str, Any]], None] | None = None,
     progress_every: float = 5.0,
+    record_scans: bool = False,
 ) -> Result:
     """Explore `world` from `start` (default: the free point of greatest clearance) until no
-    candidate remains, the time limit, or the robot is stuck."""
+    candidate remains, the time limit, or the robot is stuck.
+
+    With `record_scans`, `Result.scans` keeps every (pose, ranges) fed to the map, so a reference
+    map (OctoMap) can be built from the very same scans afterwards."""
     cfg = config or ExplorationConfig()
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
         raise ConfigError(f"seed = {seed!r} is invalid; accepted: an integer >= 0")
@@ -199,6 +204,7 @@ def explore(
     next_progress = progress_every
     blocked_steps = 0
     step = 0
+    scans: list[tuple[tuple[float, float, float], np.ndarray]] | None = [] if record_scans else None
     for step in range(steps_max):
         pose = robot.pose
         p = (pose.x, pose.y, pose.theta)
@@ -207,6 +213,8 @@ def explore(
         b = pc()
         hmap.integrate(ranges, p, drop_invalid=True)
         c = pc()
+        if scans is not None:
+            scans.append((p, ranges))
         explorer.t = t
         target = explorer.step(p)
         d = pc()
@@ -281,7 +289,9 @@ def explore(
     }
     if getattr(hmap, "graph", None) is not None:
         stats["topology_events"] = dict(sorted(hmap.graph.event_counts().items()))
-    return Result(stats=stats, map=hmap, trajectory=trajectory, world=world, config=cfg, log=list(explorer.log))
+    return Result(
+        stats=stats, map=hmap, trajectory=trajectory, world=world, config=cfg, log=list(explorer.log), scans=scans
+    )
 
 
 def _grids(hmap: Any) -> int:

@@ -269,7 +269,7 @@ class World:
         if not isinstance(spec, (str, os.PathLike)):
             raise WorldError(f"world {spec!r} is invalid; accepted: {_ACCEPTED_WORLDS}")
         text = os.fspath(spec)
-        if isinstance(spec, str) and text in BUILTIN_WORLDS:
+        if text in BUILTIN_WORLDS and (isinstance(spec, str) or not Path(text).exists()):
             if size is not None or resolution is not None:
                 raise WorldError(
                     f"size/resolution were given for built-in world {text!r}; accepted: them only "
