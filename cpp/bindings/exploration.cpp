@@ -198,7 +198,7 @@ void register_exploration(py::module_& m) {
                        double tau_low, double tau_high, int wide_valley_sectors, double mu1, double mu2, double mu3,
                        double v_max, double w_max, double turn_gain, double turn_in_place_angle,
                        double min_turn_radius, double density_max, double slow_distance, double arrival_distance,
-                       bool ignore_beyond_target) {
+                       bool ignore_beyond_target, bool remember_unseen) {
              VfhParams p;
              p.robot_radius = robot_radius;
              p.safety_distance = safety_distance;
@@ -220,6 +220,7 @@ void register_exploration(py::module_& m) {
              p.slow_distance = slow_distance;
              p.arrival_distance = arrival_distance;
              p.ignore_beyond_target = ignore_beyond_target;
+             p.remember_unseen = remember_unseen;
              p.validate();
              return p;
            }),
@@ -231,7 +232,7 @@ void register_exploration(py::module_& m) {
            py::arg("turn_gain") = d.turn_gain, py::arg("turn_in_place_angle") = d.turn_in_place_angle,
            py::arg("min_turn_radius") = d.min_turn_radius, py::arg("density_max") = d.density_max,
            py::arg("slow_distance") = d.slow_distance, py::arg("arrival_distance") = d.arrival_distance,
-           py::arg("ignore_beyond_target") = d.ignore_beyond_target)
+           py::arg("ignore_beyond_target") = d.ignore_beyond_target, py::arg("remember_unseen") = d.remember_unseen)
       .def_readwrite("robot_radius", &VfhParams::robot_radius, "robot radius r_r (m)")
       .def_readwrite("safety_distance", &VfhParams::safety_distance, "d_s; obstacles enlarged by r_r + d_s (m)")
       .def_readwrite("window_radius", &VfhParams::window_radius, "active region radius d_max (m)")
@@ -255,6 +256,8 @@ void register_exploration(py::module_& m) {
       .def_readwrite("arrival_distance", &VfhParams::arrival_distance, "slow-down distance near the target (m)")
       .def_readwrite("ignore_beyond_target", &VfhParams::ignore_beyond_target,
                      "ignore points farther than target distance + r_r + d_s in the histograms")
+      .def_readwrite("remember_unseen", &VfhParams::remember_unseen,
+                     "remember scan points (within the window) while they are outside the field of view")
       .def("validate", &VfhParams::validate, "Raises ValueError naming the first bad field.");
 
   py::class_<VfhCommand>(m, "VfhCommand", "Output of one VFH+ step.")
@@ -273,8 +276,8 @@ void register_exploration(py::module_& m) {
 
   py::class_<VfhPlus>(m, "VfhPlus",
                       "VFH+ obstacle avoidance driven by a laser scan, with state (previous binary histogram,\n"
-                      "direction and speed). Histograms are in world-fixed sectors; directions the laser does not\n"
-                      "see count as free; the robot never drives backwards.")
+                      "direction, speed, and obstacle points remembered while outside the field of view).\n"
+                      "Histograms are in world-fixed sectors; the robot never drives backwards.")
       .def(py::init<const VfhParams&>(), py::arg("params") = VfhParams())
       .def(
           "compute",
@@ -293,7 +296,8 @@ void register_exploration(py::module_& m) {
           "    target: (x, y) in the world frame.\n\n"
           "Returns:\n"
           "    VfhCommand(v, w, blocked, direction, obstacle_distance).")
-      .def("reset", &VfhPlus::reset, "Forgets the previous binary histogram, direction and speed.")
+      .def("reset", &VfhPlus::reset, "Forgets the previous binary histogram, direction, speed and remembered points.")
+      .def_property_readonly("memory_size", &VfhPlus::memory_size, "number of remembered obstacle points")
       .def_property_readonly("params", &VfhPlus::params)
       .def_property_readonly("sectors", &VfhPlus::sectors, "number of sectors (360 / sector_deg)")
       .def("sector_angle", &VfhPlus::sector_angle, py::arg("k"), "world angle of the centre of sector k")

@@ -16,4 +16,5 @@ PYBIND11_MODULE(_core, m) {
   hybridmap::bindings::register_planning(m);
   hybridmap::bindings::register_exploration(m);
   hybridmap::bindings::register_reference(m);
+  hybridmap::bindings::register_simulation(m);
 }

@@ -8,4 +8,5 @@ void register_motion(pybind11::module_& m);       // motion.cpp: Robot
 void register_planning(pybind11::module_& m);     // planning.cpp: gateways, distance transform, local planner
 void register_exploration(pybind11::module_& m);  // exploration.cpp: frontiers, VFH+
 void register_reference(pybind11::module_& m);    // reference.cpp: OctoMap reference
+void register_simulation(pybind11::module_& m);   // simulation.cpp: the C++ step loop
 }  // namespace hybridmap::bindings

@@ -143,6 +143,18 @@ Immutable.
             return py::make_tuple(p.first, p.second);
           },
           "(x, y) world centre of the free pixel of greatest clearance; ValueError if nothing is free")
+      .def(py::pickle(
+          [](py::handle self) {
+            const auto& w = self.cast<const WorldRaster&>();
+            py::array occ = readonly_view(w.occupancy().data(), w.height(), w.width(), self);
+            return py::make_tuple(occ.attr("copy")(), w.res_x(), w.res_y(), w.origin_x(), w.origin_y());
+          },
+          [](const py::tuple& t) {
+            if (t.size() != 5) throw InvalidArgument("WorldRaster state has " + std::to_string(t.size()) +
+                                                     " items; accepted: (occupancy, res_x, res_y, x0, y0)");
+            return WorldRaster(to_occupancy(t[0].cast<py::array>()), t[1].cast<double>(), t[2].cast<double>(),
+                               t[3].cast<double>(), t[4].cast<double>());
+          }))
       .def("__repr__", [](const WorldRaster& w) {
         return "WorldRaster(" + std::to_string(w.width()) + " x " + std::to_string(w.height()) + " px, " +
                py::repr(py::float_(w.width_m())).cast<std::string>() + " x " +
@@ -190,6 +202,9 @@ beam returns NaN.
           "One whole scan from the sensor pose (Pose2D or (x, y, theta)): float64 array of n_beams ranges")
       .def_static("cast", &LaserSimulator::cast, py::arg("world"), py::arg("x"), py::arg("y"), py::arg("angle"),
                   py::arg("max_range"), "noise-free range of one ray at world angle `angle`, capped at max_range")
+      .def_static("cast_pixelwise", &LaserSimulator::cast_pixelwise, py::arg("world"), py::arg("x"), py::arg("y"),
+                  py::arg("angle"), py::arg("max_range"),
+                  "cast() by a plain pixel-by-pixel walk (reference for tests and benchmarks)")
       .def_property_readonly(
           "angles",
           [](py::handle self) {

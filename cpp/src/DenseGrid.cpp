@@ -63,6 +63,7 @@ void DenseGrid::ensure(Cell lo, Cell hi) {
 
 std::size_t DenseGrid::integrate(const Pose2D& sensor, const ScanView& scan, InvalidBeams policy) {
   validate_scan(sensor, scan, policy);
+  validate_extent(sensor, scan.max_range, cell_);
   const double sx = sensor.x / cell_, sy = sensor.y / cell_;
   const CellIndex reach = static_cast<CellIndex>(std::ceil(scan.max_range / cell_)) + 1;
   const CellIndex cx = static_cast<CellIndex>(std::floor(sx)), cy = static_cast<CellIndex>(std::floor(sy));

@@ -20,28 +20,96 @@ std::string fmt(double v) {
   return s.str();
 }
 
-// Noise-free range along one ray; inputs already validated.
-double trace(const WorldRaster& world, double x, double y, double angle, double max_range) {
-  // Work in pixel units, where pixel (i, j) is the unit square [i, i+1) x [j, j+1). The map from
-  // world to pixel coordinates is affine, so the fraction t of the segment at which the ray enters a
-  // pixel is the same in both frames: the metric range is t * max_range even with anisotropic pixels.
-  const double u0 = (x - world.origin_x()) / world.res_x();
-  const double v0 = (y - world.origin_y()) / world.res_y();
-  const double u1 = (x + max_range * std::cos(angle) - world.origin_x()) / world.res_x();
-  const double v1 = (y + max_range * std::sin(angle) - world.origin_y()) / world.res_y();
+// Pixel coordinates of a ray: pixel (i, j) is the unit square [i, i+1) x [j, j+1). The map from
+// world to pixel coordinates is affine, so the fraction t of the segment at which the ray enters a
+// pixel is the same in both frames: the metric range is t * max_range even with anisotropic pixels.
+struct PixelRay {
+  double u0, v0, u1, v1;
+};
+
+PixelRay to_pixels(const WorldRaster& world, double x, double y, double angle, double max_range) {
+  return {(x - world.origin_x()) / world.res_x(), (y - world.origin_y()) / world.res_y(),
+          (x + max_range * std::cos(angle) - world.origin_x()) / world.res_x(),
+          (y + max_range * std::sin(angle) - world.origin_y()) / world.res_y()};
+}
+
+double range_of(double t_hit, double max_range) {
+  // No hit, or a hit only at the very end of the segment: nothing before the cap ("no return").
+  return (t_hit < 0.0 || t_hit >= 1.0) ? max_range : t_hit * max_range;
+}
+
+// Reference traversal: every pixel along the ray.
+double trace_pixels(const WorldRaster& world, double x, double y, double angle, double max_range) {
+  const PixelRay r = to_pixels(world, x, y, angle, max_range);
   const std::int64_t w = world.width();
   const std::int64_t h = world.height();
   const std::uint8_t* occ = world.occupancy().data();
   double t_hit = -1.0;
-  walk_ray(u0, v0, u1, v1, [&](std::int64_t ix, std::int64_t iy, double t_enter) {
+  walk_ray(r.u0, r.v0, r.u1, r.v1, [&](std::int64_t ix, std::int64_t iy, double t_enter) {
     if (ix < 0 || iy < 0 || ix >= w || iy >= h || occ[iy * w + ix] != 0) {
       t_hit = t_enter;
       return false;
     }
     return true;
   });
-  if (t_hit < 0.0 || t_hit >= 1.0) return max_range;  // nothing before the cap: "no return"
-  return t_hit * max_range;
+  return range_of(t_hit, max_range);
+}
+
+// Two-level traversal (same result): walk_ray over blocks of kBlockSide^2 pixels, skipping blocks
+// that are entirely free, and walk_ray over the pixels of the other blocks from where the ray
+// enters them. Blocks beyond the raster are solid, and their boundary is the raster's edge.
+double trace_blocks(const WorldRaster& world, double x, double y, double angle, double max_range) {
+  const PixelRay r = to_pixels(world, x, y, angle, max_range);
+  constexpr std::int64_t B = WorldRaster::kBlockSide;
+  constexpr double inv_b = 1.0 / static_cast<double>(B);
+  const std::int64_t w = world.width();
+  const std::int64_t h = world.height();
+  const std::int64_t bw = world.blocks().cols();
+  const std::int64_t bh = world.blocks().rows();
+  const std::uint8_t* occ = world.occupancy().data();
+  const std::uint8_t* blocks = world.blocks().data();
+  const double du = r.u1 - r.u0;
+  const double dv = r.v1 - r.v0;
+  double t_hit = -1.0;
+  walk_ray(r.u0 * inv_b, r.v0 * inv_b, r.u1 * inv_b, r.v1 * inv_b, [&](std::int64_t bx, std::int64_t by, double tb) {
+    if (bx < 0 || by < 0 || bx >= bw || by >= bh) {
+      t_hit = tb;  // a block wholly outside: the ray meets the solid border on entering it
+      return false;
+    }
+    if (blocks[by * bw + bx] == 0) return true;
+    const std::int64_t px_lo = bx * B, py_lo = by * B;
+    const double us = r.u0 + tb * du;
+    const double vs = r.v0 + tb * dv;
+    const double span = 1.0 - tb;
+    bool entered = false;
+    bool hit = false;
+    walk_ray(us, vs, r.u1, r.v1, [&](std::int64_t ix, std::int64_t iy, double tl) {
+      if (ix < px_lo || iy < py_lo || ix >= px_lo + B || iy >= py_lo + B) {
+        // Outside the block: either the entry point rounded onto the neighbouring pixel (skip it),
+        // or the ray has left the block without a hit.
+        return !entered && tl == 0.0;
+      }
+      entered = true;
+      if (ix >= w || iy >= h || occ[iy * w + ix] != 0) {
+        t_hit = tb + tl * span;
+        hit = true;
+        return false;
+      }
+      return true;
+    });
+    return !hit;
+  });
+  return range_of(t_hit, max_range);
+}
+
+void check_ray(double x, double y, double angle, double max_range) {
+  if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(angle))) {
+    throw InvalidArgument("ray (x = " + fmt(x) + ", y = " + fmt(y) + ", angle = " + fmt(angle) +
+                          ") is invalid; accepted: finite values");
+  }
+  if (!(std::isfinite(max_range) && max_range > 0.0)) {
+    throw InvalidArgument("max_range = " + fmt(max_range) + " is invalid; accepted: a finite number > 0");
+  }
 }
 
 }  // namespace
@@ -74,14 +142,13 @@ void LaserSimulator::reseed(std::uint64_t seed) {
 }
 
 double LaserSimulator::cast(const WorldRaster& world, double x, double y, double angle, double max_range) {
-  if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(angle))) {
-    throw InvalidArgument("ray (x = " + fmt(x) + ", y = " + fmt(y) + ", angle = " + fmt(angle) +
-                          ") is invalid; accepted: finite values");
-  }
-  if (!(std::isfinite(max_range) && max_range > 0.0)) {
-    throw InvalidArgument("max_range = " + fmt(max_range) + " is invalid; accepted: a finite number > 0");
-  }
-  return trace(world, x, y, angle, max_range);
+  check_ray(x, y, angle, max_range);
+  return trace_blocks(world, x, y, angle, max_range);
+}
+
+double LaserSimulator::cast_pixelwise(const WorldRaster& world, double x, double y, double angle, double max_range) {
+  check_ray(x, y, angle, max_range);
+  return trace_pixels(world, x, y, angle, max_range);
 }
 
 void LaserSimulator::scan_into(const WorldRaster& world, const Pose2D& pose, double* out) {
@@ -94,7 +161,7 @@ void LaserSimulator::scan_into(const WorldRaster& world, const Pose2D& pose, dou
   std::normal_distribution<double> noise(0.0, params_.noise_sigma > 0.0 ? params_.noise_sigma : 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
   for (std::size_t i = 0; i < angles_.size(); ++i) {
-    double r = trace(world, pose.x, pose.y, pose.theta + angles_[i], R);
+    double r = trace_blocks(world, pose.x, pose.y, pose.theta + angles_[i], R);
     const bool hit = r < R;
     if (params_.dropout > 0.0 && uniform(rng_) < params_.dropout) {
       out[i] = std::numeric_limits<double>::quiet_NaN();

@@ -40,6 +40,18 @@ std::size_t validate_scan(const Pose2D& sensor, const ScanView& scan, InvalidBea
   return usable;
 }
 
+void validate_extent(const Pose2D& sensor, double max_range, double cell_size) {
+  const double limit = kMaxCellCoordinate * cell_size;
+  if (!(max_range <= limit) || !(std::fabs(sensor.x) + max_range <= limit) ||
+      !(std::fabs(sensor.y) + max_range <= limit)) {
+    std::ostringstream os;
+    os << "pose = (" << sensor.x << ", " << sensor.y << ") with max_range = " << max_range
+       << " is outside the map; accepted: |x| + max_range and |y| + max_range <= " << limit
+       << " m (2^30 cells of " << cell_size << " m)";
+    throw InvalidArgument(os.str());
+  }
+}
+
 void BeamDirections::compute(const ScanView& scan, double theta, std::vector<double>& cx, std::vector<double>& cy) {
   const std::size_t n = scan.size;
   if (angles_.size() != n || (n > 0 && std::memcmp(angles_.data(), scan.angles, n * sizeof(double)) != 0)) {

@@ -12,6 +12,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
+/// Heading errors beyond this keep the previous turning sense (150 deg).
+constexpr double kReverseTurnAngle = 5.0 * kPi / 6.0;
+/// Bound on remembered obstacle points.
+constexpr std::size_t kMaxMemory = 8192;
 
 /// Angle wrapped to (-pi, pi].
 double wrap(double a) {
@@ -91,6 +95,9 @@ void VfhPlus::reset() {
   has_previous_ = false;
   previous_direction_ = 0.0;
   previous_v_ = 0.0;
+  previous_w_ = 0.0;
+  mem_x_.clear();
+  mem_y_.clear();
 }
 
 double VfhPlus::sector_angle(int k) const { return wrap(alpha_ * positive_mod(k, n_)); }
@@ -135,22 +142,20 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   VfhCommand cmd;
   cmd.obstacle_distance = kInf;
 
-  // 1. Primary polar histogram (VFH+ eqs. 2-6) and the straight-ahead free travel.
+  // 1. Primary polar histogram (VFH+ eqs. 2-6) and the straight-ahead free travel, from the
+  //    scan's end points plus remembered points in directions the scan does not cover.
   std::fill(primary_.begin(), primary_.end(), 0.0);
   px_.clear();
   py_.clear();
   double free_travel = kInf;
-  for (std::size_t i = 0; i < scan.size; ++i) {
-    const double d = scan.ranges[i];
-    if (!beam_valid(d) || d >= scan.max_range) continue;
-    cmd.obstacle_distance = std::min(cmd.obstacle_distance, d);
-    const double rel = scan.angles[i];
+  auto add_point = [&](double dx, double dy, double d) {  // offset from the robot, world axes
+    const double rel = wrap(std::atan2(dy, dx) - theta);
     const double fx = d * std::cos(rel), fy = d * std::sin(rel);  // robot frame
     if (fx > 0.0 && std::abs(fy) < rs) free_travel = std::min(free_travel, fx - std::sqrt(rs * rs - fy * fy));
-    if (d > reach) continue;
+    if (d > reach) return;
     const double beta = theta + rel;
-    px_.push_back(d * std::cos(beta));
-    py_.push_back(d * std::sin(beta));
+    px_.push_back(dx);
+    py_.push_back(dy);
     const double m = P.a - b * d * d;
     const double gamma = d <= rs ? 0.5 * kPi : std::asin(rs / d);
     // Sectors whose interval [k alpha - alpha/2, k alpha + alpha/2] meets [beta - gamma, beta + gamma].
@@ -161,6 +166,48 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     } else {
       for (long long k = k_lo; k <= k_hi; ++k) primary_[positive_mod(k, n_)] += m;
     }
+  };
+  double fov_lo = kInf, fov_hi = -kInf;  // directions the scan covers, relative to the heading
+  for (std::size_t i = 0; i < scan.size; ++i) {
+    const double rel = wrap(scan.angles[i]);
+    fov_lo = std::min(fov_lo, rel);
+    fov_hi = std::max(fov_hi, rel);
+  }
+  if (P.remember_unseen) {
+    // Remembered points outside the field of view stay (the world is static); those inside it are
+    // replaced by what the scan sees now. Points beyond the window are forgotten.
+    std::size_t kept = 0;
+    const double fov_margin = 1e-9;
+    for (std::size_t i = 0; i < mem_x_.size(); ++i) {
+      const double dx = mem_x_[i] - pose.x, dy = mem_y_[i] - pose.y;
+      const double d = std::hypot(dx, dy);
+      if (d > P.window_radius || d <= 0.0) continue;
+      const double rel = wrap(std::atan2(dy, dx) - theta);
+      if (rel >= fov_lo - fov_margin && rel <= fov_hi + fov_margin) continue;
+      add_point(dx, dy, d);
+      mem_x_[kept] = mem_x_[i];
+      mem_y_[kept] = mem_y_[i];
+      ++kept;
+    }
+    mem_x_.resize(kept);
+    mem_y_.resize(kept);
+  }
+  for (std::size_t i = 0; i < scan.size; ++i) {
+    const double d = scan.ranges[i];
+    if (!beam_valid(d) || d >= scan.max_range) continue;
+    cmd.obstacle_distance = std::min(cmd.obstacle_distance, d);
+    const double beta = theta + scan.angles[i];
+    const double dx = d * std::cos(beta), dy = d * std::sin(beta);
+    add_point(dx, dy, d);
+    if (P.remember_unseen && d <= P.window_radius) {
+      mem_x_.push_back(pose.x + dx);
+      mem_y_.push_back(pose.y + dy);
+    }
+  }
+  if (mem_x_.size() > kMaxMemory) {  // oldest first: keep the newest kMaxMemory points
+    const std::size_t drop = mem_x_.size() - kMaxMemory;
+    mem_x_.erase(mem_x_.begin(), mem_x_.begin() + static_cast<std::ptrdiff_t>(drop));
+    mem_y_.erase(mem_y_.begin(), mem_y_.begin() + static_cast<std::ptrdiff_t>(drop));
   }
   free_travel = std::max(0.0, free_travel);
 
@@ -175,31 +222,45 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   }
 
   // 3. Masked histogram (VFH+ §3): obstacles on the turning circles limit the directions.
-  const double radius = std::max(P.min_turn_radius, previous_v_ / P.w_max);
+  //    A robot that can turn in place (min_turn_radius = 0) can always stop first, so the
+  //    directions it may choose are masked with its own radius only (circles of radius 0), and
+  //    a choice that the circles of its current speed (radius v_prev / w_max) would mask makes
+  //    it stop this step (v = 0) and turn in place. With min_turn_radius > 0 the mask uses
+  //    max(min_turn_radius, v_prev / w_max), as in the paper.
+  const bool turns_in_place = P.min_turn_radius <= 0.0;
+  const double speed_radius = std::max(P.min_turn_radius, previous_v_ / P.w_max);
   const double st = std::sin(theta), ct = std::cos(theta);
-  const double rcx = radius * st, rcy = -radius * ct;   // right turning-circle centre
-  const double lcx = -radius * st, lcy = radius * ct;   // left turning-circle centre
-  const double reach2 = (radius + rs) * (radius + rs);
-  double phi_right = -kPi, phi_left = kPi;  // relative to the heading
-  for (std::size_t i = 0; i < px_.size(); ++i) {
-    const double rel = wrap(std::atan2(py_[i], px_[i]) - theta);
-    if (rel < 0.0) {
-      if (rel > phi_right) {
-        const double dx = px_[i] - rcx, dy = py_[i] - rcy;
-        if (dx * dx + dy * dy < reach2) phi_right = rel;
+  auto turning_limits = [&](double radius, double& phi_right, double& phi_left) {
+    const double rcx = radius * st, rcy = -radius * ct;  // right turning-circle centre
+    const double lcx = -radius * st, lcy = radius * ct;  // left turning-circle centre
+    const double reach2 = (radius + rs) * (radius + rs);
+    phi_right = -kPi;  // relative to the heading; -pi / +pi = no limit
+    phi_left = kPi;
+    for (std::size_t i = 0; i < px_.size(); ++i) {
+      const double rel = wrap(std::atan2(py_[i], px_[i]) - theta);
+      if (rel < 0.0) {
+        if (rel > phi_right) {
+          const double dx = px_[i] - rcx, dy = py_[i] - rcy;
+          if (dx * dx + dy * dy < reach2) phi_right = rel;
+        }
+      } else if (rel < phi_left) {
+        const double dx = px_[i] - lcx, dy = py_[i] - lcy;
+        if (dx * dx + dy * dy < reach2) phi_left = rel;
       }
-    } else if (rel < phi_left) {
-      const double dx = px_[i] - lcx, dy = py_[i] - lcy;
-      if (dx * dx + dy * dy < reach2) phi_left = rel;
     }
-  }
+  };
   const double half = 0.5 * alpha_;
+  auto beyond_limits = [&](double rel_lo, double rel_hi, double phi_right, double phi_left) {
+    return (phi_right > -kPi && rel_lo < phi_right) || (phi_left < kPi && rel_hi > phi_left);
+  };
+  double mask_right = -kPi, mask_left = kPi;
+  turning_limits(turns_in_place ? 0.0 : speed_radius, mask_right, mask_left);
+  double speed_right = mask_right, speed_left = mask_left;
+  if (turns_in_place && speed_radius > 0.0) turning_limits(speed_radius, speed_right, speed_left);
   int free_count = 0;
   for (int k = 0; k < n_; ++k) {
     const double rel = wrap(alpha_ * k - theta);
-    const bool beyond_right = phi_right > -kPi && rel - half < phi_right;
-    const bool beyond_left = phi_left < kPi && rel + half > phi_left;
-    masked_[k] = (binary_[k] != 0 || beyond_right || beyond_left) ? 1 : 0;
+    masked_[k] = (binary_[k] != 0 || beyond_limits(rel - half, rel + half, mask_right, mask_left)) ? 1 : 0;
     free_count += masked_[k] == 0 ? 1 : 0;
   }
 
@@ -211,6 +272,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     cmd.w = (err >= 0.0 ? 0.5 : -0.5) * P.w_max;
     cmd.direction = wrap(target_dir);
     previous_v_ = 0.0;
+    previous_w_ = cmd.w;
     return cmd;
   }
 
@@ -250,10 +312,15 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   }
 
   // 5. Speed and turn rate.
-  const double err = wrap(best_dir - theta);
+  double err = wrap(best_dir - theta);
+  // Near +-180 deg the shorter way flips with small changes of the direction: keep turning the
+  // way the previous step turned.
+  if (std::abs(err) > kReverseTurnAngle && previous_w_ * err < 0.0) err -= std::copysign(kTwoPi, err);
   cmd.direction = wrap(best_dir);
   cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
-  if (std::abs(err) > P.turn_in_place_angle) {
+  const double rel_dir = wrap(best_dir - theta);
+  const bool stop_to_turn = turns_in_place && beyond_limits(rel_dir, rel_dir, speed_right, speed_left);
+  if (std::abs(err) > P.turn_in_place_angle || stop_to_turn) {
     cmd.v = 0.0;
   } else {
     const double h_c = std::min(primary_[sector_of(theta)], P.density_max);
@@ -265,6 +332,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   has_previous_ = true;
   previous_direction_ = cmd.direction;
   previous_v_ = cmd.v;
+  previous_w_ = cmd.w;
   return cmd;
 }
 

@@ -30,11 +30,22 @@ int Window::min_side(double max_range, double cell_size) {
     os << "max_range = " << max_range << ", cell_size = " << cell_size << " are invalid; accepted: finite values > 0";
     throw InvalidArgument(os.str());
   }
-  return 2 * static_cast<int>(std::ceil(max_range / cell_size)) + 1;
+  // Bounded before the cast: a larger ratio would overflow int (and a window that big could not
+  // be allocated anyway).
+  constexpr double kMaxHalfSide = 1.0e8;
+  const double half = std::ceil(max_range / cell_size);
+  if (!(half <= kMaxHalfSide)) {
+    std::ostringstream os;
+    os << "max_range = " << max_range << " is " << half << " cells of " << cell_size
+       << " m; accepted: max_range / cell_size <= " << kMaxHalfSide;
+    throw InvalidArgument(os.str());
+  }
+  return 2 * static_cast<int>(half) + 1;
 }
 
 std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, InvalidBeams policy) {
   validate_scan(sensor, scan, policy);
+  validate_extent(sensor, scan.max_range, cell_);
   if (min_side(scan.max_range, cell_) > side_) {
     std::ostringstream os;
     os << "max_range = " << scan.max_range << " does not fit a window of " << side_ << " cells of " << cell_

@@ -153,13 +153,26 @@ def cmd_explore(a: argparse.Namespace) -> int:
 
 
 def _check_out(out: Path) -> None:
+    """Fail before the (long) run, not after it: --out must be a folder we can create."""
     if out.exists() and not out.is_dir():
         raise UsageError(f"--out = '{out}' is a file; accepted: a folder (created if missing)")
+    try:
+        out.mkdir(parents=True, exist_ok=True)
+    except OSError as e:
+        raise UsageError(
+            f"--out = '{out}' cannot be created ({e.strerror or e}); accepted: a folder path that can "
+            "be created or written"
+        ) from None
 
 
 def cmd_map_log(a: argparse.Namespace) -> int:
-    from .logmap import map_log
+    from .config import ExplorationConfig, LaserConfig, MapConfig
+    from .logmap import _check_range, map_log
 
+    # The parameters are checked before the (possibly long) log is read.
+    _check_range("--max-range", a.max_range, a.cell_size, "the cell size, in metres")
+    ExplorationConfig(map=MapConfig(cell_size=a.cell_size, grid_cells=a.grid_cells),
+                      laser=LaserConfig(max_range=a.max_range, noise_sigma=0.0))
     out = Path(a.out)
     _check_out(out)
     result = map_log(a.log, cell_size=a.cell_size, grid_cells=a.grid_cells, max_range=a.max_range,
@@ -182,6 +195,23 @@ def cmd_sweep(a: argparse.Namespace) -> int:
     return 0
 
 
+_OS_ACCEPTED = {
+    FileNotFoundError: "an existing file",
+    IsADirectoryError: "a file, not a folder",
+    NotADirectoryError: "a path whose parents are folders",
+    PermissionError: "a path you may read and write",
+}
+
+
+def _os_error(e: OSError) -> str:
+    """One line naming the path, the reason and what is accepted."""
+    accepted = next((v for k, v in _OS_ACCEPTED.items() if isinstance(e, k)), "a usable path")
+    if e.filename is not None:
+        return f"'{e.filename}': {e.strerror or e}; accepted: {accepted}"
+    text = str(e).strip().splitlines()
+    return f"{text[0] if text else type(e).__name__}; accepted: {accepted}"
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     try:
@@ -199,10 +229,13 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UsageError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
-    except (ValueError, FileNotFoundError, IsADirectoryError, PermissionError) as e:
+    except ValueError as e:
         # Every user-facing error of the package is a ValueError subclass naming the value.
         msg = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
         print(f"{PROG}: error: {msg}", file=sys.stderr)
+        return 2
+    except (FileNotFoundError, IsADirectoryError, NotADirectoryError, PermissionError) as e:
+        print(f"{PROG}: error: {_os_error(e)}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
         print(f"{PROG}: interrupted", file=sys.stderr)

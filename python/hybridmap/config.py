@@ -81,6 +81,16 @@ class MapConfig:
         _int_at_least("window_cells", self.window_cells, 0)
         if self.window_cells and self.window_cells % 2 == 0:
             raise ConfigError(f"window_cells = {self.window_cells} is invalid; accepted: an odd integer, or 0 for auto")
+        # A grid must be wide enough for gateway detection: its edge has to hold the narrowest
+        # gateway, and the look-ahead past an edge must stay within the neighbouring grid.
+        need = max(self.min_width_cells, self.lookahead_cells + 1)
+        if self.grid_cells < need:
+            raise ConfigError(
+                f"grid_cells = {self.grid_cells} with cell_size = {self.cell_size} m gives grids of "
+                f"{self.grid_size_m:.3g} m; accepted: grid_cells >= {need} at this cell size (a grid "
+                f"must hold gateway_min_width = {self.gateway_min_width} m and gateway_lookahead = "
+                f"{self.gateway_lookahead} m)"
+            )
 
     @property
     def grid_size_m(self) -> float:
@@ -171,6 +181,11 @@ class ExplorationConfig:
     stuck_time: float = 8.0
 
     def __post_init__(self) -> None:
+        for name, typ in _SECTIONS.items():
+            if not isinstance(getattr(self, name), typ):
+                raise ConfigError(
+                    f"{name} = {getattr(self, name)!r} is invalid; accepted: a {typ.__name__}"
+                )
         if self.mapper not in ("hybrid", "global"):
             raise ConfigError(f"mapper = {self.mapper!r} is invalid; accepted: 'hybrid' or 'global'")
         _positive("dt", self.dt)
@@ -182,8 +197,6 @@ class ExplorationConfig:
         _positive("goal_timeout", self.goal_timeout)
         _non_negative("crossing_overshoot", self.crossing_overshoot)
         _positive("stuck_time", self.stuck_time)
-        if self.map.cell_size * 3 > self.map.grid_size_m + 1e-12:
-            raise ConfigError("grid_cells too small")
         if self.map.cell_size >= self.laser.max_range:
             raise ConfigError(
                 f"cell_size = {self.map.cell_size} is invalid; accepted: smaller than the laser range "
@@ -200,17 +213,33 @@ class ExplorationConfig:
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> ExplorationConfig:
+        """The inverse of :meth:`to_dict`; unknown keys raise ConfigError naming them."""
+        if not isinstance(d, dict):
+            raise ConfigError(f"config = {d!r} is invalid; accepted: a dict as written by to_dict()")
         d = dict(d)
-        sub = {
-            "map": MapConfig,
-            "laser": LaserConfig,
-            "robot": RobotConfig,
-            "planner": PlannerConfig,
-        }
-        for k, typ in sub.items():
+        _check_keys("config", d, cls)
+        for k, typ in _SECTIONS.items():
             if k in d and isinstance(d[k], dict):
+                _check_keys(k, d[k], typ)
                 d[k] = typ(**d[k])
         return cls(**d)
 
     def replace(self, **changes: Any) -> ExplorationConfig:
         return dataclasses.replace(self, **changes)
+
+
+_SECTIONS: dict[str, type] = {
+    "map": MapConfig,
+    "laser": LaserConfig,
+    "robot": RobotConfig,
+    "planner": PlannerConfig,
+}
+
+
+def _check_keys(where: str, d: dict[str, Any], typ: type) -> None:
+    names = [f.name for f in dataclasses.fields(typ)]
+    unknown = sorted(str(k) for k in d if k not in names)
+    if unknown:
+        raise ConfigError(
+            f"{where} has unknown key(s) {', '.join(map(repr, unknown))}; accepted: {', '.join(names)}"
+        )

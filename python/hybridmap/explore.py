@@ -82,8 +82,8 @@ class Blacklist:
         return [{"x": round(a, 3), "y": round(b, 3), "kind": k, "reason": r} for a, b, k, r in self.points]
 
 
-def _wrap(a: float) -> float:
-    return (a + math.pi) % (2 * math.pi) - math.pi
+def _same_place(a: Goal, b: Goal) -> bool:
+    return a.kind == b.kind and math.hypot(a.xy[0] - b.xy[0], a.xy[1] - b.xy[1]) < 0.5
 
 
 # --------------------------------------------------------------------------- explorers
@@ -116,6 +116,8 @@ class ExplorerBase:
         self.last_pose: tuple[float, float] | None = None
         self.visits: Counter[tuple[int, int]] = Counter()
         self.replan_period = 1.0
+        self.command: tuple[float, float, float] | None = None
+        self.keep_progress = False
 
     def set_state(self, new: State, why: str = "") -> None:
         if new != self.state:
@@ -123,20 +125,59 @@ class ExplorerBase:
             self.log.append((round(self.t, 2), self.state.value, new.value, why))
             self.state = new
 
-    # -- goal following ------------------------------------------------------
+    # -- events from the C++ loop ------------------------------------------------
 
-    def carrot(self, pose: tuple[float, float, float]) -> tuple[float, float]:
-        """A point on the path ~0.6 m ahead of the robot (pure-pursuit style target for VFH+)."""
-        g = self.goal
-        assert g is not None
-        pts = g.path
-        if len(pts) == 0:
-            return g.xy
-        d = np.hypot(pts[:, 0] - pose[0], pts[:, 1] - pose[1])
-        i = int(np.argmin(d))
-        ahead = np.nonzero(d[i:] >= 0.6)[0]
-        j = i + int(ahead[0]) if len(ahead) else len(pts) - 1
-        return float(pts[j, 0]), float(pts[j, 1])
+    def on_grid(self, key: tuple[int, int], pose: tuple[float, float, float]) -> None:
+        """Hook: the robot entered another grid (hybrid map only)."""
+
+    def redecide(self, pose: tuple[float, float, float]) -> None:
+        raise NotImplementedError
+
+    def decide(self, pose: tuple[float, float, float]) -> None:
+        raise NotImplementedError
+
+    def react(self, event: str, pose: tuple[float, float, float], key: tuple[int, int] | None = None) -> None:
+        """One decision, on an event of the step loop (names of _core.SimEvent, lower case).
+
+        Afterwards `self.goal` is the goal to follow (None: none), or `self.command` a fixed
+        (v, w, seconds) to drive, or the state is DONE."""
+        self.note_motion(pose)
+        self.command = None
+        old_goal = self.goal
+        if event == "grid_changed" and key is not None:
+            self.on_grid(key, pose)
+        elif event == "arrived" and self.goal is not None:
+            self.note_arrival()
+            self.set_state(State.LOCAL_EXPLORATION, "goal reached")
+        elif event in ("no_progress", "timeout") and self.goal is not None:
+            self.give_up(event)
+            self.set_state(State.LOCAL_EXPLORATION, f"goal given up ({event})")
+        elif event == "blocked":
+            self.recoveries += 1
+            self.recovery_phase = "turn"
+            self.set_state(State.RECOVERY, "no opening")
+            self.command = (0.0, math.radians(self.cfg.robot.w_max_deg) * 0.6, 1.5)
+            return
+        elif event == "command_done":
+            if self.recovery_phase == "turn":
+                self.recovery_phase = "back"
+                self.command = (-0.1, 0.0, 1.0)
+                return
+            self.recovery_phase = ""
+            self.goal = None
+            self.set_state(State.LOCAL_EXPLORATION, "recovered")
+        elif event == "replan_due" and self.goal is not None and self.goal.kind == "frontier":
+            self.timed_plan(lambda: self.redecide(pose))
+            self.keep_progress = self.goal is not None and old_goal is not None and _same_place(self.goal, old_goal)
+            return
+        if self.is_stuck():
+            self.stuck = True
+            self.goal = None
+            self.set_state(State.DONE, "stuck")
+            return
+        if self.goal is None and self.state != State.DONE:
+            self.timed_plan(lambda: self.decide(pose))
+        self.keep_progress = False
 
     def give_up(self, reason: str) -> None:
         g = self.goal
@@ -149,39 +190,11 @@ class ExplorerBase:
         self.goal = None
         self.failed_in_row += 1
 
-    def check_progress(self, pose: tuple[float, float, float]) -> bool:
-        """False when the goal must be given up (timeout or no progress)."""
-        g = self.goal
-        assert g is not None
-        d = math.hypot(g.xy[0] - pose[0], g.xy[1] - pose[1])
-        if d < g.best_dist - 0.1:
-            g.best_dist = d
-            g.best_time = self.t
-        if self.t - g.started > self.cfg.goal_timeout:
-            self.give_up("timeout")
-            return False
-        if self.t - g.best_time > self.cfg.stuck_time:
-            self.give_up("no_progress")
-            return False
-        return True
-
     def note_motion(self, pose: tuple[float, float, float]) -> None:
         if self.last_pose is None or math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1]) > 0.3:
             self.last_pose = (pose[0], pose[1])
             self.last_moved = self.t
             self.failed_in_row = 0
-
-    def start_recovery(self) -> None:
-        self.recoveries += 1
-        self.recovery_until = self.t + 2.5
-        self.set_state(State.RECOVERY, "no opening / no progress")
-
-    def recovery_command(self) -> tuple[float, float]:
-        """Turn in place for 1.5 s, then back off slowly for 1 s."""
-        left = self.recovery_until - self.t
-        if left > 1.0:
-            return 0.0, math.radians(self.cfg.robot.w_max_deg) * 0.6
-        return -0.1, 0.0
 
     def is_stuck(self) -> bool:
         """No 0.3 m of motion for many stuck windows while goals keep failing."""
@@ -214,11 +227,6 @@ class ExplorerBase:
             if self.visits[k] >= 2:
                 self.blacklist.add_point(la, "frontier", "unresolved")
         self.goal = None
-
-    def arrived(self, pose: tuple[float, float, float]) -> bool:
-        g = self.goal
-        assert g is not None
-        return math.hypot(g.xy[0] - pose[0], g.xy[1] - pose[1]) < self.cfg.goal_tolerance
 
     # -- frontier goals (shared by both explorers) --------------------------------
 
@@ -422,72 +430,37 @@ class HybridExplorer(ExplorerBase):
 
     # -- per step ----------------------------------------------------------------
 
-    def step(self, pose: tuple[float, float, float]) -> tuple[float, float] | None:
-        """Returns the VFH+ target for this step, or None when exploration is over."""
-        key = self.hmap.key_at(pose[0], pose[1])
-        self.note_motion(pose)
-        if key != self.key:
-            old = self.key
-            self.key = key
-            fresh = not self.hmap.graph.areas_in(key)
-            t0 = self.clock()
-            self.on_grid_change(old, key, pose)
-            self.topology_time += self.clock() - t0
-            if self.state == State.MOVING_GATEWAY and self.goal is not None:
-                # Crossed: on to the next leg, planned in the new grid. A crossed gateway is
-                # explored whether or not its other side matched (no second try).
-                if self.goal.node is not None:
-                    self.visited_gateways.add(self.goal.node)
-                tgt = self.global_target
-                if tgt is not None and (
-                    tgt == self.goal.node
-                    or tgt not in self.hmap.graph.graph
-                    or (self.hmap.graph.is_area(tgt) and self.hmap.graph.grid_of(tgt) == key)
-                ):
-                    self.global_target = None  # the candidate is reached
-                self.goals_reached += 1
-                self.goal = None
-                self.set_state(State.GLOBAL_EXPLORATION, "crossed into new grid")
-            if self.state == State.GLOBAL_EXPLORATION and (fresh or self.global_target is None):
-                # A new grid, or the candidate reached: explore locally first (§II-E/F).
-                self.global_target = None
-                self.set_state(State.LOCAL_EXPLORATION, "entered grid")
-        if self.state == State.DONE:
-            return None
-        if self.state == State.RECOVERY:
-            if self.t < self.recovery_until:
-                return None
-            self.set_state(State.LOCAL_EXPLORATION, "recovered")
-        if self.is_stuck():
-            self.stuck = True
-            self.set_state(State.DONE, "stuck")
-            return None
-        if self.goal is not None:
-            if self.arrived(pose):
-                self.note_arrival()
-                self.set_state(State.LOCAL_EXPLORATION, "goal reached")
-            elif not self.check_progress(pose):
-                self.set_state(State.LOCAL_EXPLORATION, "goal given up")
-            elif self.t - self.last_plan >= self.replan_period and self.goal.kind == "frontier":
-                # Re-decide with what the map learnt (the goal may be explored already).
-                self.timed_plan(lambda: self.redecide(pose))
-        if self.goal is None:
-            self.timed_plan(lambda: self.decide(pose))
-            if self.state == State.DONE:
-                return None
-            if self.goal is None:
-                return None
-        return self.carrot(pose)
+    def on_grid(self, key: tuple[int, int], pose: tuple[float, float, float]) -> None:
+        """The robot entered grid `key` (or started in it): the topology update of §II-C."""
+        old = self.key
+        self.key = key
+        fresh = not self.hmap.graph.areas_in(key)
+        t0 = self.clock()
+        self.on_grid_change(old, key, pose)
+        self.topology_time += self.clock() - t0
+        if self.state == State.MOVING_GATEWAY and self.goal is not None:
+            # Crossed: on to the next leg, planned in the new grid. A crossed gateway is
+            # explored whether or not its other side matched (no second try).
+            if self.goal.node is not None:
+                self.visited_gateways.add(self.goal.node)
+            tgt = self.global_target
+            g = self.hmap.graph
+            if tgt is not None and (
+                tgt == self.goal.node or tgt not in g.graph or (g.is_area(tgt) and g.grid_of(tgt) == key)
+            ):
+                self.global_target = None  # the candidate is reached
+            self.goals_reached += 1
+            self.goal = None
+            self.set_state(State.GLOBAL_EXPLORATION, "crossed into new grid")
+        if self.state == State.GLOBAL_EXPLORATION and (fresh or self.global_target is None):
+            # A new grid, or the candidate reached: explore locally first (§II-E/F).
+            self.global_target = None
+            self.set_state(State.LOCAL_EXPLORATION, "entered grid")
 
     def redecide(self, pose: tuple[float, float, float]) -> None:
-        old = self.goal
         self.goal = None
         self.state = State.LOCAL_EXPLORATION
         self.decide(pose)
-        if self.goal is not None and old is not None and self.goal.kind == old.kind:
-            # Keep the timers of a goal that is still the same place.
-            if math.hypot(self.goal.xy[0] - old.xy[0], self.goal.xy[1] - old.xy[1]) < 0.5:
-                self.goal.started, self.goal.best_dist, self.goal.best_time = old.started, old.best_dist, old.best_time
 
 
 class GlobalExplorer(ExplorerBase):
@@ -516,34 +489,9 @@ class GlobalExplorer(ExplorerBase):
         self.goal = self.goal_from_path("frontier", planner.path_world(cell), look_at=look)
         self.set_state(State.MOVING_LOCAL, "nearest frontier")
 
-    def step(self, pose: tuple[float, float, float]) -> tuple[float, float] | None:
-        self.note_motion(pose)
-        if self.state == State.DONE:
-            return None
-        if self.state == State.RECOVERY:
-            if self.t < self.recovery_until:
-                return None
-            self.set_state(State.LOCAL_EXPLORATION, "recovered")
-        if self.is_stuck():
-            self.stuck = True
-            self.set_state(State.DONE, "stuck")
-            return None
-        if self.goal is not None:
-            if self.arrived(pose):
-                self.note_arrival()
-                self.set_state(State.LOCAL_EXPLORATION, "goal reached")
-            elif not self.check_progress(pose):
-                self.set_state(State.LOCAL_EXPLORATION, "goal given up")
-            elif self.t - self.last_plan >= self.replan_period:
-                old = self.goal
-                self.goal = None
-                self.timed_plan(lambda: self.decide(pose))
-                if self.goal is not None and math.hypot(self.goal.xy[0] - old.xy[0], self.goal.xy[1] - old.xy[1]) < 0.5:
-                    self.goal.started, self.goal.best_dist, self.goal.best_time = old.started, old.best_dist, old.best_time
-        if self.goal is None and self.state != State.DONE:
-            self.timed_plan(lambda: self.decide(pose))
-            if self.goal is None:
-                return None
-        return self.carrot(pose)
+    def redecide(self, pose: tuple[float, float, float]) -> None:
+        self.goal = None
+        self.decide(pose)
+
 
 

@@ -150,12 +150,16 @@ def load_hybrid_map(path: str | os.PathLike[str]) -> tuple[dict[tuple[int, int],
     if version != FORMAT_VERSION:
         raise MapFileError(f"'{path}' has format version {version}; accepted: {FORMAT_VERSION}")
     start = len(MAGIC) + 12
+    if hlen > len(body) - start:
+        raise MapFileError(f"'{path}' declares a {hlen}-byte header in a {len(body)}-byte file")
     try:
         head = json.loads(body[start : start + hlen].decode("utf-8"))
     except (UnicodeDecodeError, json.JSONDecodeError) as e:
         raise MapFileError(f"'{path}' has a damaged header: {e}") from None
-    n = int(head["grid_cells_stored"])
-    keys = [tuple(k) for k in head["grids"]]
+    try:
+        n, keys = _grid_layout(head)
+    except (KeyError, TypeError, ValueError) as e:
+        raise MapFileError(f"'{path}' has an inconsistent header ({e}); accepted: a file written by HybridMap.save") from None
     offset = start + hlen
     need = offset + len(keys) * n * n * 4
     if need != len(body):
@@ -163,6 +167,29 @@ def load_hybrid_map(path: str | os.PathLike[str]) -> tuple[dict[tuple[int, int],
     grids: dict[tuple[int, int], np.ndarray] = {}
     for k in keys:
         a = np.frombuffer(body, dtype="<f4", count=n * n, offset=offset).reshape(n, n).astype(np.float32)
-        grids[(int(k[0]), int(k[1]))] = a
+        grids[k] = a
         offset += n * n * 4
     return grids, head
+
+
+def _grid_layout(head: Any) -> tuple[int, list[tuple[int, int]]]:
+    """(cells per grid side, grid keys) from a header, checked for type and consistency."""
+    if not isinstance(head, dict):
+        raise TypeError(f"header is a {type(head).__name__}, not an object")
+    n = head["grid_cells_stored"]
+    if isinstance(n, bool) or not isinstance(n, int) or n < 0:
+        raise ValueError(f"grid_cells_stored = {n!r}")
+    raw = head["grids"]
+    if not isinstance(raw, list):
+        raise TypeError("grids is not a list")
+    keys: list[tuple[int, int]] = []
+    for k in raw:
+        if (not isinstance(k, list) or len(k) != 2
+                or not all(isinstance(v, int) and not isinstance(v, bool) for v in k)):  # fmt: skip
+            raise ValueError(f"grid key {k!r}")
+        keys.append((k[0], k[1]))
+    if len(set(keys)) != len(keys):
+        raise ValueError("duplicate grid keys")
+    if keys and n == 0:
+        raise ValueError("grids of 0 cells")
+    return n, keys

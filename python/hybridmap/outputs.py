@@ -1,5 +1,7 @@
 """The files one run writes (DESIGN §5): stats.json, map.png, topology.png, topology.graphml,
-map.pgm + map.yaml and the saved hybrid map."""
+map.pgm + map.yaml and the saved hybrid map (plus octomap.bt and reference.png when the run
+carries an OctoMap reference). A map-log result has no world (``world = None``): no ground-truth
+outlines are drawn."""
 
 from __future__ import annotations
 
@@ -48,6 +50,9 @@ def write_outputs(result: Any, out: Path) -> Path:
         m.save(out / "map.hmap")
         files.append("map.hmap")
     stats = dict(result.stats)
+    ref = stats.get("reference")
+    if isinstance(ref, dict):  # written by reference.attach_octomap_reference
+        files += [f for f in ref.get("files", []) if (out / f).is_file()]
     stats["files"] = sorted(files)
     write_json(out / "stats.json", stats)
     return out

@@ -31,6 +31,7 @@ __all__ = [
     "LABELS",
     "OCCUPIED",
     "UNKNOWN",
+    "attach_octomap_reference",
     "classify",
     "compare_maps",
     "plot_difference",
@@ -306,3 +307,117 @@ def plot_difference(
     out = Path(path)
     fig.savefig(out, dpi=dpi)
     return out
+
+
+def _union_rectangle(
+    a: tuple[np.ndarray, tuple[int, int]], bounds: Any
+) -> tuple[tuple[int, int], int, int]:
+    """(origin, width, height) of the cells covered by a dense map and/or OctoMap's bounds."""
+    arr, (ox, oy) = a
+    boxes = []
+    if arr.size:
+        boxes.append((ox, oy, ox + arr.shape[1] - 1, oy + arr.shape[0] - 1))
+    if bounds is not None:
+        (bx0, by0), (bx1, by1) = bounds
+        boxes.append((int(bx0), int(by0), int(bx1), int(by1)))
+    if not boxes:
+        return (0, 0), 0, 0
+    x0 = min(b[0] for b in boxes)
+    y0 = min(b[1] for b in boxes)
+    x1 = max(b[2] for b in boxes)
+    y1 = max(b[3] for b in boxes)
+    return (x0, y0), x1 - x0 + 1, y1 - y0 + 1
+
+
+def _embed(arr: np.ndarray, origin: tuple[int, int], rect: tuple[tuple[int, int], int, int]) -> np.ndarray:
+    (rx, ry), w, h = rect
+    out = np.zeros((h, w), dtype=np.float32)
+    if arr.size:
+        dx, dy = origin[0] - rx, origin[1] - ry
+        out[dy : dy + arr.shape[0], dx : dx + arr.shape[1]] = arr
+    return out
+
+
+def attach_octomap_reference(result: Any, out: str | PathLike[str] | None = None) -> dict[str, Any]:
+    """Build the OctoMap reference from the scans a run integrated and compare it with its map.
+
+    The scans come from ``result.scans``: ``(pose, ranges)`` pairs (``explore(...,
+    record_scans=True)``; beam angles and max range from ``result.config.laser``) or
+    ``(pose, ranges, angles)`` triples (``map_log``; max range from the config as well). Each
+    goes through ``OctomapReference.insert_scan`` at the map's cell size with the map's sensor
+    model; only those calls are timed.
+
+    Sets ``result.stats['reference']`` (the comparison of :func:`compare_maps` over the union of
+    the cells either map observed, plus time per scan and memory of each map) and, when ``out``
+    is given, writes ``out/octomap.bt`` (for octovis) and ``out/reference.png``
+    (:func:`plot_difference`). Returns the reference block.
+
+    Raises:
+        ValueError: the result holds no recorded scans.
+    """
+    import time
+
+    from . import _core
+    from .mapping import beam_angles
+
+    scans = getattr(result, "scans", None)
+    if not scans:
+        raise ValueError(
+            "result.scans is empty; accepted: a result of explore(..., record_scans=True) or "
+            "map_log, which record the scans they integrate"
+        )
+    m = result.map
+    cfg = result.config
+    model = m.model
+    cell = float(m.config.cell_size)
+    max_range = float(cfg.laser.max_range)
+    default_angles = beam_angles(cfg.laser)
+    ref = _core.OctomapReference(cell, model=model)
+    pc = time.perf_counter
+    spent = 0.0
+    for item in scans:
+        pose, ranges = item[0], item[1]
+        angles = item[2] if len(item) > 2 else default_angles
+        a = pc()
+        ref.insert_scan(pose, ranges, angles, max_range)
+        spent += pc() - a
+    dense = m.dense()
+    rect = _union_rectangle(dense, ref.bounds())
+    origin, width, height = rect
+    mine = _embed(dense[0], dense[1], rect)
+    theirs = np.asarray(ref.slice(origin, width, height), dtype=np.float32)
+    block: dict[str, Any] = {"kind": "octomap", "map": result.stats.get("mapper", "hybrid")}
+    block.update(compare_maps(mine, theirs, model=model))
+    n = len(scans)
+    mapper = block["map"]
+    map_time = float(result.stats.get("timings_s", {}).get("mapping", float("nan")))
+    block.update(
+        {
+            "rectangle": {"origin": [int(origin[0]), int(origin[1])], "width": int(width), "height": int(height)},
+            "scans": n,
+            "resolution_m": cell,
+            "max_range_m": max_range,
+            "time_per_scan_s": {mapper: map_time / n, "octomap": spent / n},
+            "time_total_s": {mapper: map_time, "octomap": spent},
+            "time_note": "insert calls only: the run's window + transfer (mapping timing) vs "
+            "OctomapReference.insert_scan on the same scans",
+            "memory_bytes": {mapper: int(m.memory_bytes()), "octomap": int(ref.memory_bytes())},
+            "octomap_leaves": int(ref.leaf_count()),
+            "octomap_nodes": int(ref.node_count()),
+            "files": [],
+        }
+    )
+    if out is not None:
+        folder = Path(out)
+        folder.mkdir(parents=True, exist_ok=True)
+        ref.write_bt(folder / "octomap.bt")
+        name = result.stats.get("world", "")
+        rate = "n/a" if block["agreement"] is None else f"{100.0 * block['agreement']:.2f} %"
+        plot_difference(
+            folder / "reference.png", mine, theirs, origin, cell, model=model,
+            title=f"{name}: {mapper} map vs OctoMap, agreement {rate} of "
+            f"{block['cells_compared']} cells observed by either",
+        )  # fmt: skip
+        block["files"] = ["octomap.bt", "reference.png"]
+    result.stats["reference"] = block
+    return block

@@ -180,7 +180,6 @@ def explore(
         cfg.laser.beams, math.radians(cfg.laser.fov_deg), cfg.laser.max_range,
         cfg.laser.noise_sigma, cfg.laser.dropout, seed,
     )  # fmt: skip
-    angles = beam_angles(cfg.laser)
     robot = _core.Robot(start, cfg.robot.radius, cfg.robot.v_max, math.radians(cfg.robot.w_max_deg))
     vp = _core.VfhParams()
     vp.robot_radius = cfg.robot.radius
@@ -188,70 +187,67 @@ def explore(
     vp.v_max = cfg.robot.v_max
     vp.w_max = math.radians(cfg.robot.w_max_deg)
     vfh = _core.VfhPlus(vp)
+    loop = _core.Simulation(raster, laser, robot, vfh, cfg.dt)
     if cfg.mapper == "hybrid":
         hmap: Any = HybridMap(cfg.map, cfg.laser)
         explorer: Any = HybridExplorer(hmap, cfg, cpu)
+        loop.attach_supergrid(hmap.supergrid, hmap.window)
     else:
         hmap = GlobalGridMap(cfg)
         explorer = GlobalExplorer(hmap.grid, hmap.model, cfg, cpu)
-    timings = {"laser": 0.0, "mapping": 0.0, "explorer": 0.0, "vfh": 0.0, "robot": 0.0}
-    traj = [start]
-    dt = cfg.dt
-    steps_max = int(math.ceil(cfg.max_sim_time / dt))
-    t = 0.0
+        loop.attach_dense(hmap.grid)
+    follow = {
+        kind: _core.FollowParams(cfg.goal_tolerance, 0.6, explorer.replan_period if kind == "frontier" else 0.0,
+                                 cfg.stuck_time, cfg.goal_timeout)
+        for kind in ("frontier", "gateway")
+    }
+    steps_max = int(math.ceil(cfg.max_sim_time / cfg.dt - 1e-9))
     termination = "time_limit"
-    pc = time.perf_counter
+    explorer_time = 0.0
     next_progress = progress_every
-    blocked_steps = 0
-    step = 0
-    scans: list[tuple[tuple[float, float, float], np.ndarray]] | None = [] if record_scans else None
-    for step in range(steps_max):
-        pose = robot.pose
-        p = (pose.x, pose.y, pose.theta)
-        a = pc()
-        ranges = laser.scan(raster, p)
-        b = pc()
-        hmap.integrate(ranges, p, drop_invalid=True)
-        c = pc()
-        if scans is not None:
-            scans.append((p, ranges))
-        explorer.t = t
-        target = explorer.step(p)
-        d = pc()
-        timings["laser"] += b - a
-        timings["mapping"] += c - b
-        timings["explorer"] += d - c
+    loop.recording = record_scans
+    chunk = max(1, int(round(progress_every / cfg.dt))) if progress is not None else steps_max
+    event = "idle"
+    while True:
+        left = steps_max - loop.steps
+        if left <= 0:
+            break
+        ev = loop.run(min(left, chunk))
+        event = ev.name.lower()
+        if progress is not None and loop.time >= next_progress:
+            next_progress += progress_every
+            progress({"sim_time": loop.time, "grids": _grids(hmap), "nodes": _nodes(hmap)})
+        if ev == _core.SimEvent.STEP_LIMIT:
+            continue
+        t0 = time.perf_counter()
+        explorer.t = loop.time
+        before = explorer.goal
+        explorer.react(event, loop.pose, tuple(loop.key) if cfg.mapper == "hybrid" else None)
         if explorer.state == State.DONE:
             termination = "stuck" if explorer.stuck else "complete"
+            explorer_time += time.perf_counter() - t0
             break
-        if explorer.state == State.RECOVERY:
-            v, w = explorer.recovery_command()
-        elif target is None:
-            v, w = 0.0, 0.0
-        else:
-            cmd = vfh.compute(p, ranges, angles, cfg.laser.max_range, target)
-            v, w = cmd.v, cmd.w
-            if cmd.blocked:
-                blocked_steps += 1
-                if blocked_steps * dt > cfg.stuck_time / 2:
-                    blocked_steps = 0
-                    explorer.start_recovery()
-            else:
-                blocked_steps = 0
-        e = pc()
-        robot.step(raster, v, w, dt)
-        f = pc()
-        timings["vfh"] += e - d
-        timings["robot"] += f - e
-        t += dt
-        q = robot.pose
-        traj.append((q.x, q.y, q.theta))
-        if progress is not None and t >= next_progress:
-            next_progress += progress_every
-            progress({"sim_time": t, "grids": _grids(hmap), "nodes": _nodes(hmap)})
+        if explorer.command is not None:
+            loop.set_command(*explorer.command)
+        elif explorer.goal is None:
+            loop.clear_path()
+        elif explorer.goal is not before or event == "replan_due":
+            g = explorer.goal
+            loop.set_path(g.path if len(g.path) else np.array([g.xy]), follow["frontier" if g.kind == "frontier" else "gateway"],
+                          explorer.keep_progress)
+        explorer_time += time.perf_counter() - t0
+    t = loop.time
     sim_time = round(t, 6)
     wall = time.perf_counter() - wall0
-    trajectory = np.asarray(traj, dtype=np.float64)
+    trajectory = np.asarray(loop.trajectory(), dtype=np.float64)
+    scans = None
+    if record_scans:
+        poses, ranges = loop.recorded_scans()
+        scans = [(tuple(float(v) for v in p), r) for p, r in zip(poses, ranges)]
+    timings = dict(loop.timings())
+    timings["explorer"] = explorer_time
+    timings["topology"] = getattr(explorer, "topology_time", 0.0)
+    timings["planning"] = explorer.planning_time
     states, sorigin = hmap.states()
     ref, rorigin = reference_free(world, cfg.map.cell_size, cfg.robot.radius, (start[0], start[1]))
     cov = coverage(states, sorigin, ref, rorigin)
@@ -264,16 +260,16 @@ def explore(
         "sim_time_s": sim_time,
         "wall_time_s": round(wall, 4),
         "real_time_factor": round(sim_time / wall, 1) if wall > 0 else None,
-        "path_length_m": round(robot.path_length, 4),
+        "path_length_m": round(loop.path_length, 4),
         "coverage": round(cov, 5),
-        "collisions": int(robot.collisions),
+        "collisions": int(loop.collisions),
         "grids": _grids(hmap),
         "area_nodes": counts.get("area_nodes", 0),
         "gateway_nodes": counts.get("gateway_nodes", 0),
         "area_gateway_edges": counts.get("area_gateway_edges", 0),
         "passage_edges": counts.get("passage_edges", 0),
         "map_memory_bytes": hmap.memory_bytes(),
-        "steps": step + 1,
+        "steps": int(loop.steps),
         "scans": hmap.scans,
         "planning_cpu_s": round(explorer.planning_time, 6),
         "plans": explorer.plans,

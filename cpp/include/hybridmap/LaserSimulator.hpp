@@ -48,7 +48,13 @@ class LaserSimulator {
   /// (max_range exactly when nothing is hit before it). A start inside an occupied pixel or outside
   /// the raster gives 0.
   /// @throws InvalidArgument for non-finite inputs or max_range <= 0.
+  /// The ray is walked with walk_ray over the raster's blocks (WorldRaster::blocks()), entirely free
+  /// blocks skipped, and with walk_ray over the pixels of the others: the same first occupied pixel
+  /// and entry point as a pixel-by-pixel walk, several times faster in open space.
   static double cast(const WorldRaster& world, double x, double y, double angle, double max_range);
+
+  /// The same range by a plain pixel-by-pixel walk_ray (reference for tests and benchmarks).
+  static double cast_pixelwise(const WorldRaster& world, double x, double y, double angle, double max_range);
 
   /// Beam angles relative to the heading, radians, ascending.
   const std::vector<double>& angles() const { return angles_; }

@@ -54,12 +54,15 @@ struct GridRect {
 /// standing too close to a wall can leave.
 ///
 /// With w_turn > 0 the search state is (cell, incoming direction), so the zigzag penalty is exact
-/// (not a per-cell approximation); with w_turn == 0 it is a plain cell Dijkstra, about 4-5x
-/// faster. Heading changes of more than 90 degrees are never expanded: such a step always has a
-/// strictly cheaper 4-connected shortcut, so optimal costs are unchanged.
+/// (not a per-cell approximation); with w_turn == 0 it is a plain cell Dijkstra, about 2-2.5x
+/// faster. Two exact reductions keep the direction state cheap: heading changes of more than
+/// 90 degrees are never expanded (such a step always has a strictly cheaper 4-connected shortcut),
+/// and a label (v, d) is dropped when another heading d' at v is no dearer even after turning
+/// to d (turn costs obey the triangle inequality). Both are checked against an exhaustive
+/// Bellman-Ford over all (cell, direction) states in LocalPlannerTest.
 class LocalPlanner {
  public:
-  /// @param[in] patch      log-odds with its global origin (e.g. SuperGrid::grid_patch); copied as needed
+  /// @param[in] patch      log-odds with its global origin (e.g. SuperGrid::grid_patch); read once, not kept
   /// @param[in] model      decides free / occupied / unknown
   /// @param[in] cell_size  metres per cell (> 0, finite)
   /// @param[in] params     cost weights (validated)

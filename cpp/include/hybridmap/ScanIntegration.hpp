@@ -31,6 +31,16 @@ struct ScanView {
 /// @throws InvalidArgument naming the bad value (a beam by index) and what is accepted.
 std::size_t validate_scan(const Pose2D& sensor, const ScanView& scan, InvalidBeams policy);
 
+/// Largest |coordinate| / cell_size (in cells) a sensor pose plus its max range may reach: every
+/// touched cell index and grid key then fits the integer types of the core (GridKey is int32).
+inline constexpr double kMaxCellCoordinate = 1073741824.0;  // 2^30 cells (75,000 km at 7 cm)
+
+/// Checks that the scan stays inside the representable lattice of cells of size cell_size:
+/// (|x| + max_range) / cell_size and (|y| + max_range) / cell_size <= kMaxCellCoordinate.
+/// Call after validate_scan (pose and max_range finite).
+/// @throws InvalidArgument naming the pose or the max range and the accepted extent.
+void validate_extent(const Pose2D& sensor, double max_range, double cell_size);
+
 /// Unit direction vectors of a scan's beam angles, recomputed only when the angles change
 /// (a laser's angles are fixed, so the trigonometry is paid once, not per scan).
 class BeamDirections {

@@ -59,6 +59,12 @@ struct VfhParams {
   /// the straight segment to the target keeps r_{r+s} from them, so a target just in front of a
   /// wall stays reachable. The straight-ahead slow-down still sees every point.
   bool ignore_beyond_target = true;
+  /// When true, scan end points are remembered (world frame, within the window) and used while
+  /// their direction lies outside the scan's field of view: a 180 deg laser does not see behind,
+  /// and forgetting what it saw there makes a robot turning in place flip between two directions.
+  /// Points are replaced by the current scan wherever the scan looks. When false, unseen
+  /// directions count as free.
+  bool remember_unseen = true;
 
   /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
   double b() const { return (a - 1.0) / (window_radius * window_radius); }
@@ -76,14 +82,17 @@ struct VfhCommand {
 };
 
 /// VFH+ with state: the previous binary histogram (hysteresis), the previous direction (cost
-/// term mu3) and the previous speed (turning radius of the mask).
+/// term mu3), the previous speed (turning radius of the mask) and turn sense, and remembered
+/// obstacle points for directions outside the laser's field of view. VFH+ builds its histograms
+/// from a certainty grid that keeps what left the sensor's view; the memory plays that part.
 ///
 /// Per step (VFH+ §2-4), all histograms in world-fixed sectors k (centre k * alpha):
-/// 1. Primary polar histogram: each beam end point i at distance d_i < min(d_max, max_range)
-///    adds m_i = a - b d_i^2 to every sector whose angular interval meets
-///    [beta_i - gamma_i, beta_i + gamma_i], gamma_i = asin(r_{r+s} / d_i) (pi/2 when d_i <= r_{r+s}).
-///    Beams at max range, NaN, infinite or <= 0 are no obstacle; directions the laser does not
-///    see (behind a 180 deg scanner) therefore count as free.
+/// 1. Primary polar histogram: each obstacle point i at distance d_i <= d_max (beam end points
+///    below max range, plus remembered points outside the field of view) adds m_i = a - b d_i^2
+///    to every sector whose angular interval meets [beta_i - gamma_i, beta_i + gamma_i],
+///    gamma_i = asin(r_{r+s} / d_i) (pi/2 when d_i <= r_{r+s}). Beams at max range, NaN,
+///    infinite or <= 0 are no obstacle; a direction neither seen nor remembered counts as free.
+///    The field of view is [min, max] of the beam angles wrapped to (-pi, pi].
 /// 2. Binary histogram by hysteresis on the previous one (tau_low, tau_high).
 /// 3. Masked histogram: obstacles within r + r_{r+s} of the right/left turning circle centres
 ///    (radius r = max(min_turn_radius, v_prev / w_max)) limit the reachable directions to
@@ -91,7 +100,8 @@ struct VfhCommand {
 /// 4. Valleys = runs of free masked sectors. Narrow (<= s_max sectors): candidate at the centre;
 ///    wide: candidates s_max / 2 sectors inside each border, plus the target direction if it lies
 ///    between them; no blocked sector at all: the target direction.
-/// 5. The candidate of least cost is the direction; w = clamp(turn_gain * error); v = 0 when
+/// 5. The candidate of least cost is the direction; w = clamp(turn_gain * error) (beyond 150 deg
+///    of error the previous turn sense is kept, so the robot does not flip at +-180); v = 0 when
 ///    |error| > turn_in_place_angle, else v = v_max (1 - min(h_c, h_m) / h_m) (1 - |w| / w_max)
 ///    scaled down near obstacles ahead (slow_distance) and near the target (arrival_distance).
 class VfhPlus {
@@ -112,8 +122,11 @@ class VfhPlus {
   VfhCommand compute(const Pose2D& pose, const std::vector<double>& ranges, const std::vector<double>& angles,
                      double max_range, double target_x, double target_y);
 
-  /// Forgets the previous binary histogram, direction and speed.
+  /// Forgets the previous binary histogram, direction, speed and remembered points.
   void reset();
+
+  /// Number of remembered obstacle points (see VfhParams::remember_unseen).
+  std::size_t memory_size() const { return mem_x_.size(); }
 
   const VfhParams& params() const { return params_; }
   /// Number of sectors n = 360 / sector_deg.
@@ -136,10 +149,12 @@ class VfhPlus {
   std::vector<double> primary_;
   std::vector<std::uint8_t> binary_;
   std::vector<std::uint8_t> masked_;
-  std::vector<double> px_, py_;  // obstacle points relative to the robot, world axes
+  std::vector<double> px_, py_;      // obstacle points of this step, offsets from the robot (world axes)
+  std::vector<double> mem_x_, mem_y_;  // remembered points, world coordinates, oldest first
   bool has_previous_ = false;
   double previous_direction_ = 0.0;
   double previous_v_ = 0.0;
+  double previous_w_ = 0.0;
 };
 
 }  // namespace hybridmap

@@ -1,0 +1,123 @@
+/// @file Simulation.hpp
+/// @brief The per-step simulation loop in C++: laser -> map -> path following with VFH+ ->
+///        robot, run until something needs a decision (an event), so that Python orchestrates
+///        decisions and never runs per step.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "hybridmap/DenseGrid.hpp"
+#include "hybridmap/LaserSimulator.hpp"
+#include "hybridmap/Robot.hpp"
+#include "hybridmap/SuperGrid.hpp"
+#include "hybridmap/Vfh.hpp"
+#include "hybridmap/Window.hpp"
+#include "hybridmap/WorldRaster.hpp"
+
+namespace hybridmap {
+
+/// Why Simulation::run returned.
+enum class SimEvent : std::uint8_t {
+  StepLimit = 0,    ///< ran the steps it was asked for
+  GridChanged = 1,  ///< the robot entered another grid of the super grid
+  Arrived = 2,      ///< within the goal tolerance of the path's end
+  ReplanDue = 3,    ///< the replan period since the path was set has passed
+  NoProgress = 4,   ///< no 0.1 m of progress towards the goal within the stuck time
+  Timeout = 5,      ///< the goal's time budget is spent
+  Blocked = 6,      ///< VFH+ found no opening for half the stuck time
+  CommandDone = 7,  ///< a fixed (v, w) command has run its duration
+  Idle = 8,         ///< no path and no command: nothing to do
+};
+
+/// Per-stage wall time in seconds, accumulated over every step.
+struct SimTimings {
+  double laser = 0.0, mapping = 0.0, vfh = 0.0, robot = 0.0;
+};
+
+/// Parameters of path following.
+struct FollowParams {
+  double goal_tolerance = 0.25;  ///< m: arrival radius
+  double lookahead = 0.6;        ///< m: the VFH+ target is the first path point this far ahead
+  double replan_period = 0.0;    ///< s: raise ReplanDue this long after set_path (0: never)
+  double stuck_time = 8.0;       ///< s without 0.1 m of progress -> NoProgress
+  double goal_timeout = 60.0;    ///< s after set_path -> Timeout
+};
+
+class Simulation {
+ public:
+  /// @param[in] world the raster (kept by reference: it must outlive the simulation)
+  /// @param[in] dt simulation step, seconds (> 0)
+  Simulation(const WorldRaster& world, const LaserSimulator& laser, const Robot& robot, const VfhPlus& vfh, double dt);
+
+  /// Feed scans to a super grid through a window (the hybrid map). Pointers are kept.
+  void attach_supergrid(SuperGrid* map, Window* window);
+  /// Feed scans to a dense grid (the global-grid baseline). The pointer is kept.
+  void attach_dense(DenseGrid* map);
+
+  /// Follow a path of world points (k x 2, row-major) to its last point. With keep_progress the
+  /// goal's time budget and best distance carry over (a replanned path to the same goal).
+  void set_path(const std::vector<double>& xy, const FollowParams& params, bool keep_progress = false);
+  void clear_path();
+  /// Drive a fixed (v, w) for `duration` seconds (recovery), then raise CommandDone.
+  void set_command(double v, double w, double duration);
+
+  /// Steps until an event or `max_steps` steps. Each step: scan at the current pose, integrate
+  /// it, check events, compute (v, w), move the robot, advance time.
+  SimEvent run(std::int64_t max_steps);
+
+  /// Keep every scan fed to the map with its pose (for a reference map built afterwards).
+  void set_recording(bool on) { recording_ = on; }
+  /// Recorded sensor poses (x, y, theta triples) and ranges (n_beams per scan).
+  const std::vector<double>& recorded_poses() const { return rec_poses_; }
+  const std::vector<double>& recorded_ranges() const { return rec_ranges_; }
+
+  double time() const { return t_; }
+  std::int64_t steps() const { return steps_; }
+  const Robot& robot() const { return robot_; }
+  Robot& robot() { return robot_; }
+  const LaserSimulator& laser() const { return laser_; }
+  const std::vector<double>& last_ranges() const { return ranges_; }
+  /// Poses after every step (x, y, theta triples), starting with the initial pose.
+  const std::vector<double>& trajectory() const { return traj_; }
+  const SimTimings& timings() const { return timings_; }
+  std::int64_t scans() const { return scans_; }
+  std::int64_t blocked_steps() const { return blocked_total_; }
+  GridKey current_key() const { return key_; }
+  bool has_path() const { return !path_.empty(); }
+
+ private:
+  void scan_and_map();
+  bool target(double& tx, double& ty);
+
+  const WorldRaster& world_;
+  LaserSimulator laser_;
+  Robot robot_;
+  VfhPlus vfh_;
+  double dt_;
+  SuperGrid* sg_ = nullptr;
+  Window* window_ = nullptr;
+  DenseGrid* dense_ = nullptr;
+  std::vector<double> ranges_;
+  std::vector<double> traj_;
+  std::vector<double> path_;  // x0, y0, x1, y1, ...
+  std::size_t path_index_ = 0;
+  FollowParams follow_;
+  double path_set_time_ = 0.0, best_dist_ = 0.0, best_time_ = 0.0, replan_from_ = 0.0;
+  bool replan_raised_ = false;
+  bool command_ = false;
+  double cmd_v_ = 0.0, cmd_w_ = 0.0, cmd_until_ = 0.0;
+  double blocked_time_ = 0.0;
+  std::int64_t blocked_total_ = 0;
+  double t_ = 0.0;
+  std::int64_t steps_ = 0, scans_ = 0;
+  GridKey key_{0, 0};
+  bool key_valid_ = false;
+  bool scanned_ = false;
+  bool recording_ = false;
+  std::vector<double> rec_poses_, rec_ranges_;
+  SimTimings timings_;
+};
+
+}  // namespace hybridmap

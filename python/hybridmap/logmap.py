@@ -1,0 +1,401 @@
+"""Build the hybrid map along a recorded CARMEN laser log (``hybridmap map-log``).
+
+Every FLASER scan is integrated at its recorded (corrected) laser pose: window update, then
+block-wise transfer onto the super grid, exactly as during exploration. The topology follows the
+recorded trajectory the way it follows the simulated robot (paper §II-C): whenever the recorded
+pose changes grid, :meth:`TopologyUpdater.on_grid_change` runs for the grid left and the grid
+entered; the current grid is re-evaluated (:meth:`TopologyUpdater.reevaluate`) every few scans,
+just before the trajectory leaves it and at the end.
+
+Recorded poses are sparse (a corrected log keeps a scan every ~0.5-1 m), so two consecutive poses
+may lie several grids apart, or in diagonal grids. The robot drove through every grid between
+them, so the grid change is replayed for each grid the straight segment between the two poses
+crosses, in order, with edge-neighbour steps only: an entrance gateway is then always known and
+the graph stays connected as it does for a continuously moving robot.
+
+The log's frame is the world frame: the map, the trajectory and the exported ``map.yaml`` origin
+are all in it.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+import sys
+import time
+from collections import Counter
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from .config import ConfigError, ExplorationConfig, LaserConfig, MapConfig
+from .logs import NO_RETURN_RANGE, LaserLog, read_carmen
+from .mapping import HybridMap
+from .planning import TopologyUpdater
+from .topology import as_gateway_info
+from .sim import Result, _version
+
+__all__ = ["LogResult", "grid_steps", "map_log"]
+
+#: Scans between two re-evaluations of the current grid while the pose stays in it.
+REEVALUATE_EVERY = 10
+
+
+@dataclass
+class LogResult(Result):
+    """What ``map_log`` produced: a :class:`~hybridmap.sim.Result` with ``world = None`` and the
+    scans as integrated (``(pose, ranges, angles)``; no-returns set to the max range), which
+    :func:`hybridmap.reference.attach_octomap_reference` replays into OctoMap."""
+
+    scans: list[tuple[tuple[float, float, float], np.ndarray, np.ndarray]] = field(default_factory=list)
+
+
+def _check_range(name: str, value: Any, low: float, what: str) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise ConfigError(f"{name} = {value!r} is invalid; accepted: a finite number > {what}")
+    if value <= low:
+        raise ConfigError(f"{name} = {value!r} is invalid; accepted: a finite number > {what}")
+    return float(value)
+
+
+def grid_steps(
+    p0: tuple[float, float],
+    p1: tuple[float, float],
+    grid_size: float,
+    start_key: tuple[int, int] | None = None,
+    end_key: tuple[int, int] | None = None,
+) -> list[tuple[tuple[int, int], tuple[float, float], tuple[float, float]]]:
+    """The grids the straight segment p0 -> p1 enters after p0's grid, in order.
+
+    Each entry is (grid key, point of the segment inside that grid: the middle of the part that
+    lies in it, or p1 for p1's own grid, point where the segment crosses into it). Consecutive keys are edge neighbours: a segment through
+    a grid corner enters one of the two side grids first (the x one on an exact tie). This walks
+    grids (a handful per call), not cells. ``start_key`` / ``end_key`` override the grids of
+    p0 / p1 (the super grid's own key computation, which rounds differently right at a boundary),
+    so the walk always ends in the end grid.
+    """
+    x0, y0 = p0[0] / grid_size, p0[1] / grid_size
+    x1, y1 = p1[0] / grid_size, p1[1] / grid_size
+    ix, iy = start_key if start_key is not None else (math.floor(x0), math.floor(y0))
+    ex, ey = end_key if end_key is not None else (math.floor(x1), math.floor(y1))
+    dx, dy = x1 - x0, y1 - y0
+    sx = 1 if ex > ix else -1
+    sy = 1 if ey > iy else -1
+    tdx = abs(1.0 / dx) if dx != 0 else math.inf
+    tdy = abs(1.0 / dy) if dy != 0 else math.inf
+    tmx = ((ix + 1 - x0) if dx > 0 else (x0 - ix)) * tdx if dx != 0 else math.inf
+    tmy = ((iy + 1 - y0) if dy > 0 else (y0 - iy)) * tdy if dy != 0 else math.inf
+    nx, ny = abs(ex - ix), abs(ey - iy)
+    steps: list[tuple[tuple[int, int], float]] = []
+    while nx > 0 or ny > 0:
+        if ny == 0 or (nx > 0 and tmx <= tmy):
+            t, tmx = tmx, tmx + tdx
+            ix += sx
+            nx -= 1
+        else:
+            t, tmy = tmy, tmy + tdy
+            iy += sy
+            ny -= 1
+        steps.append(((ix, iy), min(max(t, 0.0), 1.0)))
+    def at(t: float) -> tuple[float, float]:
+        return (float(p0[0] + t * (p1[0] - p0[0])), float(p0[1] + t * (p1[1] - p0[1])))
+
+    out = []
+    for k, (key, t_in) in enumerate(steps):
+        inside = (float(p1[0]), float(p1[1])) if k + 1 == len(steps) else at(0.5 * (t_in + steps[k + 1][1]))
+        out.append((key, inside, at(t_in)))
+    return out
+
+
+def _progress(enabled: bool, total: int) -> Any:
+    if not enabled or not sys.stderr.isatty():
+        return None
+    from tqdm import tqdm
+
+    return tqdm(total=total, unit="scan", dynamic_ncols=True, file=sys.stderr, desc="map-log")
+
+
+def _consolidate(topo: TopologyUpdater) -> dict[str, int]:
+    """Bring the graph of every entered grid in line with the final map.
+
+    With a long range the scans keep changing grids long after the trajectory left them, so a
+    grid's gateways (detected when it was last entered or left) go stale and no longer match
+    their counterparts across the edge. At the end the gateways of every grid holding a node are
+    re-detected (which re-links the passages against the fresh neighbours), then each area node
+    re-runs the local path-finding from its own position (§II-C), merging areas of a grid that
+    reach a common gateway (rule (d)).
+    """
+    g = topo.hmap.graph
+    keys = sorted(g.grids())
+    for key in keys:
+        topo.hmap.update_gateways(key)
+    areas = 0
+    for key in keys:
+        for area in g.areas_in(key):
+            if area not in g.graph:  # merged into an earlier area of this grid
+                continue
+            ax, ay = g.position(area)
+            planner, _, _ = topo.grid_planner(key, (ax, ay, 0.0))
+            g.set_reachability(area, topo.reachable_gateways(key, planner), merge=True)
+            areas += 1
+    return {"grids": len(keys), "areas": areas}
+
+
+_STEP_EDGE = {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}
+_FACING = {"N": "S", "S": "N", "E": "W", "W": "E"}
+
+
+def _passage_between(g: Any, ours: list[str], theirs: list[str]) -> bool:
+    return any(g.graph.has_edge(a, b) and g.graph.edges[a, b]["kind"] == "passage" for a in ours for b in theirs)
+
+
+def _has_passage(g: Any, node: str) -> bool:
+    return any(d["kind"] == "passage" for d in g.graph[node].values())
+
+
+def _crossed_passages(
+    topo: TopologyUpdater, crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]]
+) -> list[tuple[str, str]]:
+    """Gateway pairs the trajectory crossed between that the span rule did not pair.
+
+    Passages pair a gateway with the one across the edge when both ends of their spans agree
+    within the match tolerance. In a real building a wall that ends within the look-ahead depth
+    on one side only (a corridor not square to the grid, a door frame) shifts one end of one span
+    by a few cells, and the two gateways stay unpaired although the robot drove through them. The
+    recorded crossing is direct evidence of the passage, so for each crossed edge with no passage
+    the gateways on both sides that hold the crossing point (within the tolerance), overlap each
+    other and have no passage yet are paired.
+    """
+    g = topo.hmap.graph
+    n = topo.hmap.config.grid_cells
+    tol = g.match_tolerance
+    used: set[str] = set()
+    pairs: list[tuple[str, str]] = []
+    for old, new, at in crossings:
+        edge = _STEP_EDGE[(new[0] - old[0], new[1] - old[1])]
+        ours = [x for x in g.gateways_in(old) if g.graph.nodes[x]["edge"] == edge]
+        theirs = [x for x in g.gateways_in(new) if g.graph.nodes[x]["edge"] == _FACING[edge]]
+        if _passage_between(g, ours, theirs) or any((a, b) in pairs or (b, a) in pairs for a in ours for b in theirs):
+            continue
+        cell = topo.hmap.supergrid.world_to_cell(at[0], at[1])
+        along = int(cell[0] if edge in ("N", "S") else cell[1]) % n
+
+        def holds(x: str) -> bool:
+            d = g.graph.nodes[x]
+            return d["first"] - tol <= along <= d["last"] + tol and x not in used and not _has_passage(g, x)
+
+        a = g.nearest([x for x in ours if holds(x)], at)
+        b = g.nearest([x for x in theirs if holds(x)], at)
+        if a is None or b is None:
+            continue
+        da, db = g.graph.nodes[a], g.graph.nodes[b]
+        if min(da["last"], db["last"]) < max(da["first"], db["first"]):
+            continue  # the spans do not overlap: not one opening
+        pairs.append((a, b))
+        used.update((a, b))
+    return pairs
+
+
+def _finish_graph(
+    topo: TopologyUpdater, crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]]
+) -> dict[str, int]:
+    """Crossed passages (see ``_crossed_passages``), then drop the gateways no area reaches.
+
+    A gateway that, on the final map, no area node of its grid reaches by local path-finding, and
+    no passage ties to one that is reached, lies in space the trajectory never connected to
+    (typically the sparse fan of long free beams through a doorway, where 1-degree beams 8 m out
+    are two cells apart and leave no drivable path). It cannot be part of a route built from this
+    log, so it is left out of the saved graph, through a fresh detection of its grid without it
+    (the public update rule). Gateways are derived from the grids: entering that grid again (e.g.
+    exploring on from the loaded map) detects it again.
+    """
+    import networkx as nx
+
+    g = topo.hmap.graph
+    pairs = _crossed_passages(topo, crossings)
+    joined = g.graph.copy()
+    joined.add_edges_from(pairs)
+    orphans: dict[tuple[int, int], set[tuple[str, int, int]]] = {}
+    for comp in nx.connected_components(joined):
+        if any(g.is_area(x) for x in comp):
+            continue
+        for x in comp:
+            d = g.graph.nodes[x]
+            orphans.setdefault(g.grid_of(x), set()).add((d["edge"], d["first"], d["last"]))
+    dropped = 0
+    for key, spans in sorted(orphans.items()):
+        kept = []
+        for det in topo.hmap.detect_gateways(key):
+            info = as_gateway_info(det)
+            if (info.edge, info.first, info.last) not in spans:
+                kept.append(det)
+        before = len(g.gateways_in(key))
+        g.update_gateways(key, kept)
+        dropped += before - len(g.gateways_in(key))
+    added = 0
+    for a, b in pairs:
+        if a in g.graph and b in g.graph and not g.graph.has_edge(a, b):
+            w = math.hypot(g.graph.nodes[a]["x"] - g.graph.nodes[b]["x"], g.graph.nodes[a]["y"] - g.graph.nodes[b]["y"])
+            g.graph.add_edge(a, b, kind="passage", weight=w)
+            g.log.append({"event": "passage_crossed", "gateways": (a, b)})
+            added += 1
+    return {"crossed_passages_added": added, "unreached_gateways_dropped": dropped}
+
+
+def map_log(
+    path: str | os.PathLike[str],
+    cell_size: float = 0.07,
+    grid_cells: int = 49,
+    max_range: float = 8.0,
+    progress: bool = True,
+    reference: str | None = None,
+    out: str | os.PathLike[str] | None = None,
+    *,
+    no_return_range: float = NO_RETURN_RANGE,
+    reevaluate_every: int = REEVALUATE_EVERY,
+) -> LogResult:
+    """Build the hybrid map (super grid + topological graph) along a CARMEN log's trajectory.
+
+    Args:
+        path: CARMEN log (FLASER lines), plain or gzip.
+        cell_size: cell edge in metres.
+        grid_cells: grid side in cells.
+        max_range: range cap in metres: a range >= max_range, or flagged by the log as a
+            no-return (>= ``no_return_range``), marks free space up to max_range and no obstacle.
+        progress: a tqdm bar over the scans on stderr (only when stderr is a terminal).
+        reference: None, or 'octomap' to build the OctoMap reference from the same scans and
+            add the comparison (``stats['reference']``; ``octomap.bt`` and ``reference.png`` into
+            ``out`` when given).
+        out: output folder for the reference files (the map files are written by ``.save(out)``).
+        no_return_range: the log's no-return value (CARMEN: 80 m).
+        reevaluate_every: scans between two re-evaluations of the current grid.
+
+    Returns:
+        A LogResult: ``.stats``, ``.map`` (HybridMap), ``.trajectory`` ((N, 3) recorded poses),
+        ``.world`` (None), ``.scans`` and ``.save(out)``.
+
+    Raises:
+        ConfigError (a ValueError) naming a bad parameter; FileNotFoundError;
+        LogFormatError (a ValueError) naming the file and line of a malformed log.
+    """
+    wall0 = time.perf_counter()
+    pc = time.perf_counter
+    max_range = _check_range("max_range", max_range, cell_size if isinstance(cell_size, (int, float)) else 0.0,
+                             "the cell size, in metres")  # fmt: skip
+    if reference not in (None, "octomap"):
+        raise ConfigError(f"reference = {reference!r} is invalid; accepted: None or 'octomap'")
+    if isinstance(reevaluate_every, bool) or not isinstance(reevaluate_every, int) or reevaluate_every < 1:
+        raise ConfigError(f"reevaluate_every = {reevaluate_every!r} is invalid; accepted: an integer >= 1")
+    a = pc()
+    log: LaserLog = read_carmen(path, no_return_range)
+    t_read = pc() - a
+    beam_counts = log.beam_counts
+    beams = int(Counter(beam_counts.tolist()).most_common(1)[0][0])
+    cfg = ExplorationConfig(
+        map=MapConfig(cell_size=cell_size, grid_cells=grid_cells),
+        laser=LaserConfig(beams=beams, fov_deg=180.0, max_range=max_range, noise_sigma=0.0),
+    )
+    hmap = HybridMap(cfg.map, cfg.laser)
+    topo = TopologyUpdater(hmap, cfg)
+    grid_size = cfg.map.grid_size_m
+    timings = {"read": t_read, "mapping": 0.0, "topology": 0.0}
+    scans: list[tuple[tuple[float, float, float], np.ndarray, np.ndarray]] = []
+    key: tuple[int, int] | None = None
+    crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]] = []
+    last_pose: tuple[float, float, float] | None = None
+    since_eval = 0
+    beams_used = no_returns = 0
+    grid_changes = 0
+    bar = _progress(progress, len(log))
+    try:
+        for rec in log:
+            pose = (float(rec.pose[0]), float(rec.pose[1]), float(rec.pose[2]))
+            # The log's own no-return flag becomes a range at the cap, which the window reads as
+            # "free up to max_range"; ranges <= 0 are dropped by the window (drop_invalid).
+            ranges = np.where(rec.no_return, max_range, rec.ranges)
+            no_returns += int(np.count_nonzero(ranges >= max_range))
+            a = pc()
+            beams_used += hmap.integrate(ranges, pose, angles=rec.angles, max_range=max_range, drop_invalid=True)
+            b = pc()
+            timings["mapping"] += b - a
+            scans.append((pose, ranges, rec.angles))
+            new = hmap.key_at(pose[0], pose[1])
+            if key is None:
+                topo.on_grid_change(None, new, pose)
+                key, since_eval = new, 0
+            elif new != key:
+                assert last_pose is not None
+                topo.reevaluate(key, last_pose)  # the grid as last seen from inside it
+                for step_key, xy, at in grid_steps(last_pose[:2], pose[:2], grid_size, key, new):
+                    topo.on_grid_change(key, step_key, (xy[0], xy[1], pose[2]))
+                    crossings.append((key, step_key, at))
+                    key = step_key
+                    grid_changes += 1
+                since_eval = 0
+            else:
+                since_eval += 1
+                if since_eval >= reevaluate_every:
+                    topo.reevaluate(key, pose)
+                    since_eval = 0
+            last_pose = pose
+            timings["topology"] += pc() - b
+            if bar is not None:
+                bar.update(1)
+                bar.set_postfix(grids=int(hmap.supergrid.grid_count), nodes=hmap.graph.graph.number_of_nodes(),
+                                refresh=False)  # fmt: skip
+        a = pc()
+        if key is not None and last_pose is not None:
+            topo.reevaluate(key, last_pose)
+        final = _consolidate(topo)
+        final.update(_finish_graph(topo, crossings))
+        timings["topology"] += pc() - a
+    finally:
+        if bar is not None:
+            bar.close()
+    poses = log.poses
+    stamps = log.timestamps
+    counts = hmap.graph.counts()
+    wall = pc() - wall0
+    name = Path(path).name
+    stats: dict[str, Any] = {
+        "world": name,
+        "mapper": "hybrid",
+        "start": [round(v, 6) for v in poses[0].tolist()],
+        "scans": len(log),
+        "beams": int(beam_counts.sum()),
+        "beams_per_scan": beams if np.all(beam_counts == beams) else sorted(set(beam_counts.tolist())),
+        "beams_used": beams_used,
+        "no_return_beams": no_returns,
+        "sim_time_s": round(float(stamps[-1] - stamps[0]), 6),
+        "wall_time_s": round(wall, 4),
+        "path_length_m": round(float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()), 4),
+        "grids": int(hmap.supergrid.grid_count),
+        "area_nodes": counts["area_nodes"],
+        "gateway_nodes": counts["gateway_nodes"],
+        "area_gateway_edges": counts["area_gateway_edges"],
+        "passage_edges": counts["passage_edges"],
+        "grid_changes": grid_changes,
+        "final_graph": final,
+        "map_memory_bytes": hmap.memory_bytes(),
+        "timings_s": {k: round(v, 6) for k, v in timings.items()},
+        "topology_events": dict(sorted(hmap.graph.event_counts().items())),
+        "parameters": {
+            **cfg.to_dict(),
+            "log": {
+                "path": str(path),
+                "max_range": max_range,
+                "no_return_range": float(no_return_range),
+                "reevaluate_every": reevaluate_every,
+                "drop_invalid": True,
+            },
+        },
+        "version": _version(),
+    }
+    result = LogResult(stats=stats, map=hmap, trajectory=poses, world=None, config=cfg, scans=scans)
+    if reference == "octomap":
+        from .reference import attach_octomap_reference
+
+        attach_octomap_reference(result, out)
+    return result
