@@ -172,7 +172,7 @@ void register_grid(py::module_& m) {
              const py::ssize_t n = w.side();
              return py::array_t<std::uint8_t>({n, n}, {n, static_cast<py::ssize_t>(1)}, w.marks(), self);
            },
-           "zero-copy view of the last scan's marks: 0 untouched, 1 pass-through (miss), 2 hit");
+           "zero-copy view of the last scan's marks: 0 untouched, 1 pass-through (miss), 2 or 3 hit");
 
   py::class_<DenseGrid>(m, "DenseGrid", "Global-grid baseline: one dense grid grown over what is observed.")
       .def(py::init<double, SensorModel, int>(), py::arg("cell_size") = 0.07, py::arg("model") = SensorModel(),

@@ -107,7 +107,7 @@ std::size_t DenseGrid::integrate(const Pose2D& sensor, const ScanView& scan, Inv
     if (!beam_valid(r)) continue;
     const bool is_hit = r < scan.max_range;
     const double len = (is_hit ? r : scan.max_range) * inv_cell;
-    walk_ray(sx, sy, sx + len * cx_[i], sy + len * cy_[i], [&](std::int64_t gx, std::int64_t gy, double) {
+    walk_line(sx, sy, sx + len * cx_[i], sy + len * cy_[i], [&](std::int64_t gx, std::int64_t gy, double) {
       const std::size_t k = static_cast<std::size_t>((gy - oy) * w + (gx - ox));
       if (st[k] != id) {
         st[k] = id;

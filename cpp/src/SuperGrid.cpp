@@ -114,7 +114,22 @@ void add_blockwise(SuperGrid& sg, Cell origin, const T* data, CellIndex width, C
       for (CellIndex cy = first_row; cy < cy1; ++cy) {
         const T* src = data + (cy - origin.y) * stride + (cx0 - origin.x);
         float* dst = g.row(static_cast<int>(cy - static_cast<CellIndex>(gy) * n)) + lx0;
-        for (CellIndex i = 0; i < len; ++i) {
+        CellIndex i = 0;
+        if constexpr (sizeof(T) == 1) {
+          // Skip runs of untouched cells eight at a time.
+          for (; i + 8 <= len; i += 8) {
+            std::uint64_t word;
+            std::memcpy(&word, src + i, 8);
+            if (word == 0) continue;
+            for (CellIndex j = i; j < i + 8; ++j) {
+              if (src[j] != T(0)) {
+                const float v = dst[j] + update(src[j]);
+                dst[j] = v < lo ? lo : (v > hi ? hi : v);
+              }
+            }
+          }
+        }
+        for (; i < len; ++i) {
           if (src[i] != T(0)) {
             const float v = dst[i] + update(src[i]);
             dst[i] = v < lo ? lo : (v > hi ? hi : v);

@@ -19,9 +19,9 @@ constexpr std::size_t kMaxMemory = 8192;
 
 /// Angle wrapped to (-pi, pi].
 double wrap(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a <= -kPi) a += kTwoPi;
-  if (a > kPi) a -= kTwoPi;
+  if (a > 4.0 * kPi || a < -4.0 * kPi) a = std::fmod(a, kTwoPi);
+  while (a > kPi) a -= kTwoPi;
+  while (a <= -kPi) a += kTwoPi;
   return a;
 }
 /// Angle wrapped to [0, 2 pi).
@@ -147,15 +147,19 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   std::fill(primary_.begin(), primary_.end(), 0.0);
   px_.clear();
   py_.clear();
+  pr_.clear();
   double free_travel = kInf;
-  auto add_point = [&](double dx, double dy, double d) {  // offset from the robot, world axes
-    const double rel = wrap(std::atan2(dy, dx) - theta);
-    const double fx = d * std::cos(rel), fy = d * std::sin(rel);  // robot frame
+  const double st = std::sin(theta), ct = std::cos(theta);
+  // One obstacle point: offset (dx, dy) from the robot in world axes, distance d, direction rel
+  // relative to the heading with its cosine and sine.
+  auto add_point = [&](double dx, double dy, double d, double rel, double cr, double sr) {
+    const double fx = d * cr, fy = d * sr;  // robot frame
     if (fx > 0.0 && std::abs(fy) < rs) free_travel = std::min(free_travel, fx - std::sqrt(rs * rs - fy * fy));
     if (d > reach) return;
     const double beta = theta + rel;
     px_.push_back(dx);
     py_.push_back(dy);
+    pr_.push_back(rel);
     const double m = P.a - b * d * d;
     const double gamma = d <= rs ? 0.5 * kPi : std::asin(rs / d);
     // Sectors whose interval [k alpha - alpha/2, k alpha + alpha/2] meets [beta - gamma, beta + gamma].
@@ -164,14 +168,29 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     if (k_hi - k_lo + 1 >= n_) {
       for (double& h : primary_) h += m;
     } else {
-      for (long long k = k_lo; k <= k_hi; ++k) primary_[positive_mod(k, n_)] += m;
+      int k = positive_mod(k_lo, n_);
+      for (long long c = k_hi - k_lo + 1; c > 0; --c) {
+        primary_[k] += m;
+        if (++k == n_) k = 0;
+      }
     }
   };
+  // Beam directions rarely change between calls: their cosines and sines are cached.
+  if (beam_angles_.size() != scan.size || !std::equal(beam_angles_.begin(), beam_angles_.end(), scan.angles)) {
+    beam_angles_.assign(scan.angles, scan.angles + scan.size);
+    beam_rel_.resize(scan.size);
+    beam_cos_.resize(scan.size);
+    beam_sin_.resize(scan.size);
+    for (std::size_t i = 0; i < scan.size; ++i) {
+      beam_rel_[i] = wrap(scan.angles[i]);
+      beam_cos_[i] = std::cos(beam_rel_[i]);
+      beam_sin_[i] = std::sin(beam_rel_[i]);
+    }
+  }
   double fov_lo = kInf, fov_hi = -kInf;  // directions the scan covers, relative to the heading
   for (std::size_t i = 0; i < scan.size; ++i) {
-    const double rel = wrap(scan.angles[i]);
-    fov_lo = std::min(fov_lo, rel);
-    fov_hi = std::max(fov_hi, rel);
+    fov_lo = std::min(fov_lo, beam_rel_[i]);
+    fov_hi = std::max(fov_hi, beam_rel_[i]);
   }
   if (P.remember_unseen) {
     // Remembered points outside the field of view stay (the world is static); those inside it are
@@ -184,7 +203,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       if (d > P.window_radius || d <= 0.0) continue;
       const double rel = wrap(std::atan2(dy, dx) - theta);
       if (rel >= fov_lo - fov_margin && rel <= fov_hi + fov_margin) continue;
-      add_point(dx, dy, d);
+      add_point(dx, dy, d, rel, std::cos(rel), std::sin(rel));
       mem_x_[kept] = mem_x_[i];
       mem_y_[kept] = mem_y_[i];
       ++kept;
@@ -196,9 +215,9 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     const double d = scan.ranges[i];
     if (!beam_valid(d) || d >= scan.max_range) continue;
     cmd.obstacle_distance = std::min(cmd.obstacle_distance, d);
-    const double beta = theta + scan.angles[i];
-    const double dx = d * std::cos(beta), dy = d * std::sin(beta);
-    add_point(dx, dy, d);
+    const double cr = beam_cos_[i], sr = beam_sin_[i];
+    const double dx = d * (ct * cr - st * sr), dy = d * (st * cr + ct * sr);
+    add_point(dx, dy, d, beam_rel_[i], cr, sr);
     if (P.remember_unseen && d <= P.window_radius) {
       mem_x_.push_back(pose.x + dx);
       mem_y_.push_back(pose.y + dy);
@@ -229,7 +248,6 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   //    max(min_turn_radius, v_prev / w_max), as in the paper.
   const bool turns_in_place = P.min_turn_radius <= 0.0;
   const double speed_radius = std::max(P.min_turn_radius, previous_v_ / P.w_max);
-  const double st = std::sin(theta), ct = std::cos(theta);
   auto turning_limits = [&](double radius, double& phi_right, double& phi_left) {
     const double rcx = radius * st, rcy = -radius * ct;  // right turning-circle centre
     const double lcx = -radius * st, lcy = radius * ct;  // left turning-circle centre
@@ -237,7 +255,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     phi_right = -kPi;  // relative to the heading; -pi / +pi = no limit
     phi_left = kPi;
     for (std::size_t i = 0; i < px_.size(); ++i) {
-      const double rel = wrap(std::atan2(py_[i], px_[i]) - theta);
+      const double rel = pr_[i];
       if (rel < 0.0) {
         if (rel > phi_right) {
           const double dx = px_[i] - rcx, dy = py_[i] - rcy;

@@ -19,9 +19,11 @@ Window::Window(int side, double cell_size, SensorModel model) : side_(side), cel
     throw InvalidArgument(os.str());
   }
   marks_.assign(static_cast<std::size_t>(side) * side, 0);
+  // Marks are bit sets: 1 = passed through, 2 = a beam ended here; a hit wins (3 -> hit).
   lut_[0] = 0.0f;
   lut_[1] = model_.miss();
   lut_[2] = model_.hit();
+  lut_[3] = model_.hit();
 }
 
 int Window::min_side(double max_range, double cell_size) {
@@ -81,16 +83,15 @@ std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, Invali
     const double ex = sx + len * cx_[i];
     const double ey = sy + len * cy_[i];
     CellIndex lastx = 0, lasty = 0;
-    walk_ray(sx, sy, ex, ey, [&](std::int64_t gx, std::int64_t gy, double) {
+    walk_line(sx, sy, ex, ey, [&](std::int64_t gx, std::int64_t gy, double) {
       // In the window by construction: |end - sensor| <= max_range and side >= min_side(max_range).
       const std::int64_t ix = gx - ox, iy = gy - oy;
-      std::uint8_t& c = d[iy * side + ix];
-      c = c == 0 ? 1 : c;
+      d[iy * side + ix] |= 1;
       lastx = ix;
       lasty = iy;
       return true;
     });
-    if (is_hit) d[lasty * side + lastx] = 2;
+    if (is_hit) d[lasty * side + lastx] |= 2;
     const int ex0 = static_cast<int>(static_cast<CellIndex>(std::floor(std::min(sx, ex))) - ox);
     const int ex1 = static_cast<int>(static_cast<CellIndex>(std::floor(std::max(sx, ex))) - ox);
     const int ey0 = static_cast<int>(static_cast<CellIndex>(std::floor(std::min(sy, ey))) - oy);

@@ -1,6 +1,8 @@
 // Gateway detection (paper §II-C) on super grids built cell by cell.
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "hybridmap/GatewayDetector.hpp"
 #include "hybridmap/SuperGrid.hpp"
 
@@ -247,4 +249,67 @@ TEST(GatewayDetector, RejectsInvalidParamsAndTooSmallPatches) {
   } catch (const InvalidArgument& e) {
     EXPECT_NE(std::string(e.what()).find("lookahead_cells = 0"), std::string::npos);
   }
+}
+
+TEST(GatewayDetector, MatchesTheDefinitionCellByCellOnRandomMaps) {
+  // Reference: read every checked cell through SuperGrid::get and apply the definition literally.
+  std::mt19937 rng(31);
+  const int n = 12;
+  std::size_t found = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    SuperGrid sg(n, 0.1);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    for (CellIndex y = -n; y < 2 * n; ++y)
+      for (CellIndex x = -n; x < 2 * n; ++x) {
+        const double v = u(rng);
+        if (v < 0.03) sg.set(Cell{x, y}, sg.model().clamp_max());
+        else if (v < 0.05) sg.set(Cell{x, y}, 0.0f);
+        else if (v < 0.06) sg.set(Cell{x, y}, 0.05f);
+        else sg.set(Cell{x, y}, sg.model().clamp_min());
+      }
+    GatewayParams p;
+    p.lookahead_cells = 1 + static_cast<int>(rng() % 3);
+    p.min_width_cells = 1 + static_cast<int>(rng() % 4);
+    const GridKey key{0, 0};
+    std::vector<Gateway> want;
+    for (Edge e : {Edge::North, Edge::East, Edge::South, Edge::West}) {
+      std::vector<bool> ok(n);
+      for (int i = 0; i < n; ++i) {
+        bool all = true;
+        for (int t = -p.lookahead_cells; t <= p.lookahead_cells; ++t) {
+          Cell c;
+          switch (e) {
+            case Edge::North: c = Cell{i, n - 1 + t}; break;
+            case Edge::South: c = Cell{i, -t}; break;
+            case Edge::East: c = Cell{n - 1 + t, i}; break;
+            case Edge::West: c = Cell{-t, i}; break;
+          }
+          all = all && sg.model().is_free(sg.get(c));
+        }
+        ok[i] = all;
+      }
+      for (int i = 0; i < n;) {
+        if (!ok[i]) {
+          ++i;
+          continue;
+        }
+        int j = i;
+        while (j + 1 < n && ok[j + 1]) ++j;
+        if (j - i + 1 >= p.min_width_cells) {
+          Gateway g;
+          g.key = key;
+          g.edge = e;
+          g.first = i;
+          g.last = j;
+          want.push_back(g);
+        }
+        i = j + 1;
+      }
+    }
+    const auto got = detect_gateways(sg, key, p);
+    ASSERT_EQ(got, want) << "trial " << trial;
+    for (const auto& g : got) EXPECT_NEAR(g.width, 0.1 * g.cells(), 1e-12);
+    found += got.size();
+  }
+  EXPECT_GT(found, 40u);  // the maps are not trivially blocked
 }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <random>
 
 using hybridmap::InvalidArgument;
 using hybridmap::LaserParams;
@@ -272,4 +273,36 @@ TEST(LaserSimulator, SensorInsideAnObstacleOrOutsideTheWorldReadsZero) {
   EXPECT_EQ(LaserSimulator::cast(world, -1.0, 0.5, 0.0, 4.0), 0.0);
   // The solid border stops beams: from x = 0.25 looking left the border is 0.25 m away.
   EXPECT_NEAR(LaserSimulator::cast(world, 0.25, 0.15, kPi, 4.0), 0.25, 1e-12);
+}
+
+TEST(LaserSimulator, BlockTraversalGivesThePixelWalkRange) {
+  // Sizes that are and are not multiples of the block side, sparse and dense obstacles,
+  // anisotropic pixels, starts inside, on block edges and outside the raster.
+  std::mt19937 rng(17);
+  for (int trial = 0; trial < 12; ++trial) {
+    const int w = 20 + 13 * trial, h = 16 + 7 * trial;
+    const double rx = 0.03 + 0.01 * (trial % 3), ry = 0.05 - 0.01 * (trial % 2);
+    std::bernoulli_distribution occ(trial % 2 == 0 ? 0.002 : 0.03);
+    StateArray a(h, w);
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) a(r, c) = occ(rng) ? 1 : 0;
+    const WorldRaster world(a, rx, ry, -0.7, 0.3);
+    std::uniform_real_distribution<double> ux(-0.9, -0.7 + w * rx + 0.2);
+    std::uniform_real_distribution<double> uy(0.1, 0.3 + h * ry + 0.2);
+    std::uniform_real_distribution<double> ua(-kPi, kPi);
+    for (int k = 0; k < 400; ++k) {
+      double x = ux(rng), y = uy(rng);
+      if (k % 10 == 0) x = -0.7 + 8 * rx * (k % 3);  // exactly on a block boundary
+      if (k % 10 == 1) y = 0.3 + 8 * ry;
+      double ang = ua(rng);
+      if (k % 7 == 0) ang = (k % 4) * kPi / 2;  // axis-aligned
+      const double max_range = 0.5 + 3.5 * (k % 5) / 4.0;
+      const double fast = LaserSimulator::cast(world, x, y, ang, max_range);
+      const double reference = LaserSimulator::cast_pixelwise(world, x, y, ang, max_range);
+      ASSERT_NEAR(fast, reference, 1e-9) << "trial " << trial << " ray (" << x << ", " << y << ", " << ang << ")";
+      if (reference == max_range) {
+        ASSERT_EQ(fast, max_range);
+      }
+    }
+  }
 }

@@ -163,6 +163,15 @@ std::vector<Config> configs() {
   e.w_edge = 0.0;
   e.w_turn = 0.01;
   out.push_back({"radius 0, only turns", 0.07, e, false});
+  PlannerParams f;
+  f.robot_radius = 0.0;
+  f.w_turn = 2.0;
+  f.w_edge = 3.0;
+  out.push_back({"turns dominate", 0.07, f, true});
+  PlannerParams g = f;
+  g.w_turn = 1e-4;
+  g.w_obstacle = 10.0;
+  out.push_back({"tiny turn weight, obstacles dominate", 0.07, g, true});
   return out;
 }
 

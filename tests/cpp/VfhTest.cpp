@@ -367,3 +367,72 @@ TEST(Vfh, InvalidArgumentsThrow) {
   std::vector<double> short_angles(s.angles.begin(), s.angles.end() - 1);
   EXPECT_THROW(vfh.compute(Pose2D{0, 0, 0}, s.ranges, short_angles, kMaxRange, 1, 0), InvalidArgument);
 }
+
+TEST(Vfh, UnseenDirectionsAreFreeByDefault) {
+  // A return at 0.9 m, 80 deg left; then the robot turns right by 60 deg and the scan is empty:
+  // the obstacle is now 140 deg left, outside the 180 deg field of view.
+  VfhPlus vfh;
+  const Scan seen = sparse_scan({{80, 0.9}});
+  vfh.compute(Pose2D{0, 0, 0}, seen.ranges, seen.angles, kMaxRange, 5.0, 0.0);
+  const int k = vfh.sector_of(deg(80));
+  EXPECT_EQ(vfh.binary_histogram()[k], 1);
+  const Scan empty = sparse_scan({});
+  vfh.compute(Pose2D{0, 0, deg(-60)}, empty.ranges, empty.angles, kMaxRange, 5.0, 0.0);
+  EXPECT_EQ(vfh.binary_histogram()[k], 0);
+  EXPECT_EQ(vfh.memory_size(), 0u);
+}
+
+TEST(Vfh, RememberedPointsBlockDirectionsOutsideTheFieldOfViewUntilSeenAgain) {
+  VfhParams p;
+  p.remember_unseen = true;
+  VfhPlus vfh(p);
+  const Scan seen = sparse_scan({{80, 0.9}});
+  const Scan empty = sparse_scan({});
+  vfh.compute(Pose2D{0, 0, 0}, seen.ranges, seen.angles, kMaxRange, 5.0, 0.0);
+  const int k = vfh.sector_of(deg(80));
+  EXPECT_EQ(vfh.memory_size(), 1u);
+  // Turned away: the point is outside the field of view and still blocks.
+  vfh.compute(Pose2D{0, 0, deg(-60)}, empty.ranges, empty.angles, kMaxRange, 5.0, 0.0);
+  EXPECT_EQ(vfh.binary_histogram()[k], 1);
+  EXPECT_EQ(vfh.memory_size(), 1u);
+  // Looking there again with nothing seen: the scan wins, the point is forgotten.
+  vfh.compute(Pose2D{0, 0, deg(60)}, empty.ranges, empty.angles, kMaxRange, 5.0, 0.0);
+  EXPECT_EQ(vfh.memory_size(), 0u);
+  EXPECT_EQ(vfh.binary_histogram()[k], 0);
+}
+
+TEST(Vfh, RememberedPointsAreForgottenBeyondTheWindowAndByReset) {
+  VfhParams p;
+  p.remember_unseen = true;
+  VfhPlus vfh(p);
+  const Scan seen = sparse_scan({{80, 0.9}, {-80, 0.9}});
+  const Scan empty = sparse_scan({});
+  vfh.compute(Pose2D{0, 0, 0}, seen.ranges, seen.angles, kMaxRange, 5.0, 0.0);
+  EXPECT_EQ(vfh.memory_size(), 2u);
+  vfh.compute(Pose2D{-0.2, 0, 0}, empty.ranges, empty.angles, kMaxRange, 5.0, 0.0);  // both now ahead-left/right: seen
+  EXPECT_EQ(vfh.memory_size(), 0u);
+  vfh.compute(Pose2D{0, 0, 0}, seen.ranges, seen.angles, kMaxRange, 5.0, 0.0);
+  vfh.compute(Pose2D{3.0, 0, 0}, empty.ranges, empty.angles, kMaxRange, 5.0, 0.0);  // behind and > 2 m away
+  EXPECT_EQ(vfh.memory_size(), 0u);
+  vfh.compute(Pose2D{0, 0, 0}, seen.ranges, seen.angles, kMaxRange, 5.0, 0.0);
+  vfh.reset();
+  EXPECT_EQ(vfh.memory_size(), 0u);
+}
+
+TEST(Vfh, TurningAroundKeepsItsSenseNearHalfATurn) {
+  // Open space, target straight behind: whichever way the first step turns, later steps whose
+  // shorter way would flip keep turning the same way.
+  VfhPlus vfh;
+  const Scan s = sparse_scan({});
+  Pose2D pose{0, 0, 0};
+  const VfhCommand first = vfh.compute(pose, s.ranges, s.angles, kMaxRange, -5.0, 0.01);
+  ASSERT_NE(first.w, 0.0);
+  for (int i = 0; i < 4; ++i) {
+    pose = integrate(pose, first.v, first.w, kDt);
+    // The target moves to the other side of the back direction as the robot turns.
+    const double side = first.w > 0 ? -1.0 : 1.0;
+    const VfhCommand c = vfh.compute(pose, s.ranges, s.angles, kMaxRange, -5.0 * std::cos(pose.theta),
+                                     side * 0.3 - 5.0 * std::sin(pose.theta));
+    EXPECT_GT(c.w * first.w, 0.0) << "step " << i;
+  }
+}

@@ -57,6 +57,30 @@ TEST(RayWalker, EndsInTheEndPointsCellAndStepsToNeighbours) {
   }
 }
 
+TEST(RayWalker, LineEndsInTheEndPointsCellWithOneCellPerMajorStep) {
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-20, 20);
+  for (int t = 0; t < 2000; ++t) {
+    double x0 = u(rng), y0 = u(rng), x1 = u(rng), y1 = u(rng);
+    std::int64_t px = 0, py = 0, n = 0;
+    const std::int64_t ex = static_cast<std::int64_t>(std::floor(x1)), ey = static_cast<std::int64_t>(std::floor(y1));
+    const std::int64_t sx = static_cast<std::int64_t>(std::floor(x0)), sy = static_cast<std::int64_t>(std::floor(y0));
+    walk_line(x0, y0, x1, y1, [&](std::int64_t ix, std::int64_t iy, double) {
+      if (n == 0) {
+        EXPECT_EQ(ix, sx);
+        EXPECT_EQ(iy, sy);
+      }
+      px = ix;
+      py = iy;
+      ++n;
+      return true;
+    });
+    EXPECT_EQ(px, ex);
+    EXPECT_EQ(py, ey);
+    EXPECT_EQ(n, std::max(std::abs(ex - sx), std::abs(ey - sy)) + 1);
+  }
+}
+
 TEST(Window, MinSideHoldsTheRange) {
   EXPECT_EQ(Window::min_side(4.0, 0.07), 2 * 58 + 1);
   EXPECT_THROW(Window(120, 0.07), InvalidArgument);

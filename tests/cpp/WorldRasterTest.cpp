@@ -243,3 +243,20 @@ TEST(WorldRaster, ReachableFreeIsTheSweptFreeSpaceOfTheStartRoom) {
         EXPECT_FALSE(world.occupied(c, r));
       }
 }
+
+TEST(WorldRaster, BlocksMarkEveryBlockHoldingAnObstacleOrOutsidePixels) {
+  const int h = 21, w = 35;  // not multiples of the block side
+  const WorldRaster world(random_raster(h, w, 0.01, 5), 0.1, 0.1);
+  const std::int64_t b = WorldRaster::kBlockSide;
+  const auto& blocks = world.blocks();
+  ASSERT_EQ(blocks.rows(), (h + b - 1) / b);
+  ASSERT_EQ(blocks.cols(), (w + b - 1) / b);
+  for (std::int64_t by = 0; by < blocks.rows(); ++by) {
+    for (std::int64_t bx = 0; bx < blocks.cols(); ++bx) {
+      bool any = false;
+      for (std::int64_t py = by * b; py < (by + 1) * b; ++py)
+        for (std::int64_t px = bx * b; px < (bx + 1) * b; ++px) any = any || world.occupied(px, py);
+      EXPECT_EQ(blocks(by, bx) != 0, any) << "block (" << bx << ", " << by << ")";
+    }
+  }
+}

@@ -60,4 +60,62 @@ inline std::int64_t walk_ray(double x0, double y0, double x1, double y1, Visit&&
   return count;
 }
 
+/// Which cells a walk visits.
+enum class Connectivity : std::uint8_t {
+  Four,   ///< every cell the segment passes through (exact, Amanatides–Woo): the laser simulator
+  Eight,  ///< one cell per step along the major axis (8-connected line): the map updates
+};
+
+namespace detail {
+/// Rounds to the nearest integer without a libm call (|v| < 2^62).
+inline std::int64_t round_fixed(double v) { return static_cast<std::int64_t>(v >= 0.0 ? v + 0.5 : v - 0.5); }
+
+template <bool XMajor, class Visit>
+inline std::int64_t line_steps(std::int64_t ia, std::int64_t sa, std::int64_t steps, std::int64_t b_fp,
+                               std::int64_t step_fp, std::int64_t ea, std::int64_t eb, Visit& visit) {
+  const double inv = 1.0 / static_cast<double>(steps);
+  double t = 0.0;
+  for (std::int64_t k = 1; k < steps; ++k) {
+    ia += sa;
+    t += inv;
+    const std::int64_t ib = b_fp >> 32;  // arithmetic shift: floor, also for negative cells
+    b_fp += step_fp;
+    if (!(XMajor ? visit(ia, ib, t) : visit(ib, ia, t))) return k + 1;
+  }
+  XMajor ? visit(ea, eb, 1.0) : visit(eb, ea, 1.0);
+  return steps + 1;
+}
+}  // namespace detail
+
+/// 8-connected variant of walk_ray: one cell per column (x-major) or row (y-major), the cell
+/// holding the segment at that column's (row's) centre line, from the start point's cell to the
+/// end point's cell. About 1.4x fewer cells than the exact walk, in a branch-free loop (the
+/// minor coordinate is a 32.32 fixed-point accumulator), which is what the per-scan map update
+/// needs. t_enter is the fraction of the major-axis distance.
+template <class Visit>
+inline std::int64_t walk_line(double x0, double y0, double x1, double y1, Visit&& visit) {
+  const std::int64_t ix0 = static_cast<std::int64_t>(std::floor(x0));
+  const std::int64_t iy0 = static_cast<std::int64_t>(std::floor(y0));
+  const std::int64_t ex = static_cast<std::int64_t>(std::floor(x1));
+  const std::int64_t ey = static_cast<std::int64_t>(std::floor(y1));
+  const std::int64_t nx = ex > ix0 ? ex - ix0 : ix0 - ex;
+  const std::int64_t ny = ey > iy0 ? ey - iy0 : iy0 - ey;
+  if (!visit(ix0, iy0, 0.0)) return 1;
+  if (nx == 0 && ny == 0) return 1;
+  constexpr double kOne = 4294967296.0;  // 2^32
+  if (nx >= ny) {
+    const std::int64_t sa = x1 > x0 ? 1 : -1;
+    const double slope = (y1 - y0) / (x1 - x0);
+    // y at the centre line of the first stepped column, then one slope per column.
+    const double b_first = y0 + (static_cast<double>(ix0 + sa) + 0.5 - x0) * slope;
+    return detail::line_steps<true>(ix0, sa, nx, detail::round_fixed(b_first * kOne),
+                                    detail::round_fixed(slope * static_cast<double>(sa) * kOne), ex, ey, visit);
+  }
+  const std::int64_t sa = y1 > y0 ? 1 : -1;
+  const double slope = (x1 - x0) / (y1 - y0);
+  const double b_first = x0 + (static_cast<double>(iy0 + sa) + 0.5 - y0) * slope;
+  return detail::line_steps<false>(iy0, sa, ny, detail::round_fixed(b_first * kOne),
+                                   detail::round_fixed(slope * static_cast<double>(sa) * kOne), ey, ex, visit);
+}
+
 }  // namespace hybridmap

@@ -45,8 +45,11 @@ struct VfhParams {
   double turn_gain = 1.5;
   /// Above this heading error the robot turns in place (v = 0); in (0, pi].
   double turn_in_place_angle = 1.04719755119659774615;
-  /// Smallest turning radius for the masked histogram (VFH+ §3); the radius used is
-  /// max(min_turn_radius, v_previous / w_max). 0 = differential drive that can turn in place.
+  /// Smallest turning radius for the masked histogram (VFH+ §3). > 0: the mask uses turning
+  /// circles of radius max(min_turn_radius, v_previous / w_max), as in the paper. 0 (default):
+  /// a differential drive that can stop and turn in place; directions are masked only by
+  /// obstacles within r_{r+s} of the robot, and a direction the circles of radius
+  /// v_previous / w_max would mask is taken by stopping first (v = 0 for that step).
   double min_turn_radius = 0.0;
   /// h_m: the primary-histogram value in the heading sector at which speed falls to 0 (VFH eq.).
   double density_max = 10.0;
@@ -60,11 +63,10 @@ struct VfhParams {
   /// wall stays reachable. The straight-ahead slow-down still sees every point.
   bool ignore_beyond_target = true;
   /// When true, scan end points are remembered (world frame, within the window) and used while
-  /// their direction lies outside the scan's field of view: a 180 deg laser does not see behind,
-  /// and forgetting what it saw there makes a robot turning in place flip between two directions.
-  /// Points are replaced by the current scan wherever the scan looks. When false, unseen
-  /// directions count as free.
-  bool remember_unseen = true;
+  /// their direction lies outside the scan's field of view (VFH+ keeps obstacles in its
+  /// certainty grid); the scan replaces them wherever it looks. When false (default, the
+  /// design's rule), directions a 180 deg laser does not see count as free.
+  bool remember_unseen = false;
 
   /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
   double b() const { return (a - 1.0) / (window_radius * window_radius); }
@@ -95,8 +97,9 @@ struct VfhCommand {
 ///    The field of view is [min, max] of the beam angles wrapped to (-pi, pi].
 /// 2. Binary histogram by hysteresis on the previous one (tau_low, tau_high).
 /// 3. Masked histogram: obstacles within r + r_{r+s} of the right/left turning circle centres
-///    (radius r = max(min_turn_radius, v_prev / w_max)) limit the reachable directions to
-///    [phi_right, phi_left] around the heading.
+///    limit the reachable directions to [phi_right, phi_left] around the heading; radius
+///    r = max(min_turn_radius, v_prev / w_max), or r = 0 for a robot that turns in place
+///    (min_turn_radius = 0), which instead stops (v = 0) when its choice is masked at speed.
 /// 4. Valleys = runs of free masked sectors. Narrow (<= s_max sectors): candidate at the centre;
 ///    wide: candidates s_max / 2 sectors inside each border, plus the target direction if it lies
 ///    between them; no blocked sector at all: the target direction.
@@ -149,7 +152,9 @@ class VfhPlus {
   std::vector<double> primary_;
   std::vector<std::uint8_t> binary_;
   std::vector<std::uint8_t> masked_;
-  std::vector<double> px_, py_;      // obstacle points of this step, offsets from the robot (world axes)
+  std::vector<double> px_, py_, pr_;  // obstacle points of this step: offsets from the robot (world
+                                      // axes) and directions relative to the heading
+  std::vector<double> beam_angles_, beam_rel_, beam_cos_, beam_sin_;  // cached beam trigonometry
   std::vector<double> mem_x_, mem_y_;  // remembered points, world coordinates, oldest first
   bool has_previous_ = false;
   double previous_direction_ = 0.0;

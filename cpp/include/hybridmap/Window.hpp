@@ -21,7 +21,8 @@ class Window {
   /// Smallest odd side that holds every beam of a sensor at the centre: 2 * ceil(range / cell) + 1.
   static int min_side(double max_range, double cell_size);
 
-  /// Integrates one scan into the (cleared) window, centred on the sensor's cell.
+  /// Integrates one scan into the (cleared) window, centred on the sensor's cell. Beams are
+  /// traced with the 8-connected walk_line (one cell per major-axis step).
   /// Each cell gets at most one update: the hit log-odds if any beam ends in it, else the miss
   /// log-odds if any beam passes through it. Beams with range >= max_range mark free space
   /// only, up to max_range.
@@ -36,9 +37,10 @@ class Window {
   double cell_size() const { return cell_; }
   /// Global cell of window cell (0, 0).
   Cell origin() const { return origin_; }
-  /// The last scan's marks (side x side, row-major, rows = y): 0 untouched, 1 pass-through, 2 hit.
+  /// The last scan's marks (side x side, row-major, rows = y): bit 0 passed through, bit 1 hit
+  /// (0 untouched, 1 pass-through, 2 or 3 hit: a hit wins).
   const std::uint8_t* marks() const { return marks_.data(); }
-  /// Log-odds update of a mark: {0, miss, hit}.
+  /// Log-odds update of a mark: {0, miss, hit, hit}.
   const float* mark_updates() const { return lut_; }
   /// Inclusive window-cell bounds touched by the last scan (empty when x1 < x0).
   void touched(int& x0, int& y0, int& x1, int& y1) const {
@@ -54,7 +56,7 @@ class Window {
   SensorModel model_;
   Cell origin_;
   std::vector<std::uint8_t> marks_;  // one byte per cell keeps the window in L1 cache
-  float lut_[3];
+  float lut_[4];
   int tx0_ = 0, ty0_ = 0, tx1_ = -1, ty1_ = -1;
   BeamDirections dirs_;
   std::vector<double> cx_, cy_;
