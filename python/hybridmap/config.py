@@ -172,13 +172,14 @@ class ExplorationConfig:
     mapper: str = "hybrid"
     dt: float = 0.1
     max_sim_time: float = 3600.0
-    safety_distance: float = 0.1
+    safety_distance: float = 0.05
     frontier_min_size: int = 3
     frontier_k: int = 1
     goal_tolerance: float = 0.25
     goal_timeout: float = 60.0
     crossing_overshoot: float = 0.3
     stuck_time: float = 8.0
+    candidate_distance: str = "graph"
 
     def __post_init__(self) -> None:
         for name, typ in _SECTIONS.items():
@@ -197,6 +198,10 @@ class ExplorationConfig:
         _positive("goal_timeout", self.goal_timeout)
         _non_negative("crossing_overshoot", self.crossing_overshoot)
         _positive("stuck_time", self.stuck_time)
+        if self.candidate_distance not in ("graph", "euclidean"):
+            raise ConfigError(
+                f"candidate_distance = {self.candidate_distance!r} is invalid; accepted: 'graph' or 'euclidean'"
+            )
         if self.map.cell_size >= self.laser.max_range:
             raise ConfigError(
                 f"cell_size = {self.map.cell_size} is invalid; accepted: smaller than the laser range "

@@ -19,6 +19,7 @@ from . import _core
 from .config import ExplorationConfig
 from .mapping import HybridMap
 from .planning import PatchPlanner, TopologyUpdater
+from .topology import neighbour_key
 
 # --------------------------------------------------------------------------- state machine
 
@@ -147,6 +148,10 @@ class ExplorerBase:
         if event == "grid_changed" and key is not None:
             self.on_grid(key, pose)
         elif event == "arrived" and self.goal is not None:
+            if self.goal.kind == "gateway" and self.goal.node is not None:
+                # At the crossing point without having changed grid: this gateway does not
+                # take the robot across (no second try).
+                self.visited_gateways.add(self.goal.node)
             self.note_arrival()
             self.set_state(State.LOCAL_EXPLORATION, "goal reached")
         elif event in ("no_progress", "timeout") and self.goal is not None:
@@ -284,6 +289,8 @@ class HybridExplorer(ExplorerBase):
         self.orphan_checked: dict[tuple[int, int], float] = {}
         self.chosen: Counter[str] = Counter()
         self.global_target: str | None = None
+        self.frontier_cache: dict[tuple[int, int], tuple[float, bool]] = {}
+        self.revived: Counter[tuple[int, int]] = Counter()
         self.topology_time = 0.0
 
     # -- topology --------------------------------------------------------------
@@ -332,21 +339,26 @@ class HybridExplorer(ExplorerBase):
         # fails (the global path is followed lazily, leg by leg).
         while True:
             target = self.global_target if self.still_candidate(self.global_target) else None
-            if target is None:
+            fresh = target is None
+            if fresh:
                 target = self.global_candidate(pose)
                 self.global_target = target
+            if target is None and self.revive_frontier_grids():
+                continue
             if target is None:
                 self.set_state(State.DONE, "no candidates")
                 return
             g = self.hmap.graph
-            # Areas are re-created on every entry, so their budget is kept per grid.
-            budget_key = f"grid{g.grid_of(target)}" if g.is_area(target) else target
-            self.chosen[budget_key] += 1
-            if self.chosen[budget_key] > 6:
-                # Chosen again and again without being resolved: its progress budget is spent.
-                self.blacklist.nodes.add(target)
-                self.blacklist.add_point(self.hmap.graph.position(target), "candidate", "budget")
-                continue
+            if fresh:
+                # Areas are re-created on every entry, so their budget is kept per grid.
+                budget_key = f"grid{g.grid_of(target)}" if g.is_area(target) else target
+                self.chosen[budget_key] += 1
+                if self.chosen[budget_key] > 6:
+                    # Chosen again and again without being resolved: its progress budget is spent.
+                    self.blacklist.nodes.add(target)
+                    self.blacklist.add_point(g.position(target), "candidate", "budget")
+                    self.global_target = None
+                    continue
             if self.go_towards(target, pose, planner):
                 return
             self.blacklist.nodes.add(target)
@@ -357,7 +369,7 @@ class HybridExplorer(ExplorerBase):
         if node is None or node not in g.graph or node in self.blacklist.nodes:
             return False
         if g.is_gateway(node):
-            return node not in self.visited_gateways and g.counterpart(node) is None
+            return node not in self.visited_gateways and g.counterpart(node) is None and self.leads_somewhere(node)
         return bool(g.graph.nodes[node]["has_frontiers"])
 
     def link_orphans(self) -> None:
@@ -393,16 +405,83 @@ class HybridExplorer(ExplorerBase):
         self.link_orphans()
         dist, _ = g.shortest_paths_from(cur)
         bad = self.blacklist.nodes | self.visited_gateways
-        gws = [n for n in g.unexplored_gateways() if n in dist and n not in bad]
+        gws = [n for n in g.unexplored_gateways() if n in dist and n not in bad and self.leads_somewhere(n)]
         if gws:
-            return g.nearest(gws, (pose[0], pose[1]))
+            return self.closest(gws, dist, pose)
         areas = [
             a for a in g.areas_with_frontiers()
             if a in dist and a != cur and a not in self.blacklist.nodes and self.chosen[f"grid{g.grid_of(a)}"] <= 6
         ]
         if areas:
-            return g.nearest(areas, (pose[0], pose[1]))
+            return self.closest(areas, dist, pose)
         return None
+
+    def closest(self, nodes: list[str], dist: dict[str, float], pose: tuple[float, float, float]) -> str | None:
+        """The candidate closest to the robot: in a straight line (the paper), or along the
+        graph (config.candidate_distance == 'graph')."""
+        g = self.hmap.graph
+        if self.cfg.candidate_distance == "graph":
+            return min(nodes, key=lambda n: (dist[n], math.hypot(g.position(n)[0] - pose[0], g.position(n)[1] - pose[1])))
+        return g.nearest(nodes, (pose[0], pose[1]))
+
+    def revive_frontier_grids(self) -> bool:
+        """Before declaring the exploration complete, look for frontiers in every grid: the graph
+        can miss some (an area left early, a gateway seen but never crossed). Their areas get
+        their frontier flag back and the gateways into them become candidates again. Returns
+        whether anything was revived (each grid at most a few times: the budget)."""
+        g = self.hmap.graph
+        m = self.hmap.model
+        n = self.cfg.map.grid_cells
+        revived = False
+        for key in self.hmap.supergrid.keys():
+            key = (int(key[0]), int(key[1]))
+            if self.revived[key] >= 3:
+                continue
+            patch, origin = self.hmap.supergrid.grid_patch(key, 1)
+            groups = _core.extract_frontiers(patch, (int(origin[0]), int(origin[1])), (1, 1, n, n),
+                                             self.cfg.frontier_min_size, 1, m.p_free, m.p_occupied)
+            reps = [np.asarray(gr.representatives).reshape(-1, 2) for gr in groups]
+            if not reps:
+                continue
+            centres = (np.concatenate(reps) + 0.5) * self.cell
+            if self.blacklist.near(centres).all():
+                continue
+            self.revived[key] += 1
+            self.chosen[f"grid{key}"] = 0
+            areas = [a for a in g.areas_in(key) if a not in self.blacklist.nodes]
+            for a in areas:
+                g.set_frontiers(a, True)
+            into = [
+                gw for nb_edge, nb in (("S", (key[0], key[1] + 1)), ("N", (key[0], key[1] - 1)),
+                                       ("W", (key[0] + 1, key[1])), ("E", (key[0] - 1, key[1])))
+                for gw in g.gateways_in(nb) if g.graph.nodes[gw]["edge"] == nb_edge
+            ]
+            for gw in into:
+                self.visited_gateways.discard(gw)
+                self.frontier_cache.pop(key, None)
+            revived = revived or bool(areas) or bool(into)
+        return revived
+
+    def leads_somewhere(self, gateway: str) -> bool:
+        """Whether an unexplored gateway may lead to unexplored space: the grid across it still
+        holds frontier cells. A gateway whose far side the laser has already seen whole leads
+        nowhere new and is marked explored ("seen"), so the robot is not sent through it."""
+        g = self.hmap.graph
+        key = neighbour_key(g.grid_of(gateway), g.graph.nodes[gateway]["edge"])
+        when, has = self.frontier_cache.get(key, (-1e9, True))
+        if self.t - when > 2.0:
+            # The far grid plus a band around it: an unobserved far grid has its frontier on
+            # our side of the edge.
+            halo = self.cfg.map.lookahead_cells + 2
+            patch, origin = self.hmap.supergrid.grid_patch(key, halo)
+            n = self.cfg.map.grid_cells + 2 * halo
+            m = self.hmap.model
+            has = bool(_core.extract_frontiers(patch, (int(origin[0]), int(origin[1])), (1, 1, n - 2, n - 2),
+                                               self.cfg.frontier_min_size, 1, m.p_free, m.p_occupied))
+            self.frontier_cache[key] = (self.t, has)
+        if not has:
+            self.visited_gateways.add(gateway)
+        return has
 
     def go_towards(self, target: str, pose: tuple[float, float, float], planner: PatchPlanner) -> bool:
         """Follow the global path lazily: plan only to the next gateway of the current grid."""
@@ -438,9 +517,14 @@ class HybridExplorer(ExplorerBase):
         t0 = self.clock()
         self.on_grid_change(old, key, pose)
         self.topology_time += self.clock() - t0
-        if self.state == State.MOVING_GATEWAY and self.goal is not None:
+        across = None
+        if self.goal is not None and self.goal.node is not None and self.goal.node in self.hmap.graph.graph:
+            g0 = self.hmap.graph
+            across = neighbour_key(g0.grid_of(self.goal.node), g0.graph.nodes[self.goal.node]["edge"])
+        if self.state == State.MOVING_GATEWAY and self.goal is not None and key == across:
             # Crossed: on to the next leg, planned in the new grid. A crossed gateway is
-            # explored whether or not its other side matched (no second try).
+            # explored whether or not its other side matched (no second try). Any other grid
+            # change on the way (a path along a grid edge) keeps the path being followed.
             if self.goal.node is not None:
                 self.visited_gateways.add(self.goal.node)
             tgt = self.global_target

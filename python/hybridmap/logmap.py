@@ -5,7 +5,10 @@ block-wise transfer onto the super grid, exactly as during exploration. The topo
 recorded trajectory the way it follows the simulated robot (paper §II-C): whenever the recorded
 pose changes grid, :meth:`TopologyUpdater.on_grid_change` runs for the grid left and the grid
 entered; the current grid is re-evaluated (:meth:`TopologyUpdater.reevaluate`) every few scans,
-just before the trajectory leaves it and at the end.
+just before the trajectory leaves it and at the end. At the end, every entered grid's gateways
+are re-detected on the final map and its area nodes re-evaluated (``_consolidate``), edges the
+trajectory crossed but the span rule left unpaired get their passage, and gateways no area
+reaches are left out (``_finish_graph``).
 
 Recorded poses are sparse (a corrected log keeps a scan every ~0.5-1 m), so two consecutive poses
 may lie several grids apart, or in diagonal grids. The robot drove through every grid between
@@ -34,8 +37,8 @@ from .config import ConfigError, ExplorationConfig, LaserConfig, MapConfig
 from .logs import NO_RETURN_RANGE, LaserLog, read_carmen
 from .mapping import HybridMap
 from .planning import TopologyUpdater
-from .topology import as_gateway_info
 from .sim import Result, _version
+from .topology import as_gateway_info
 
 __all__ = ["LogResult", "grid_steps", "map_log"]
 
@@ -49,7 +52,8 @@ class LogResult(Result):
     scans as integrated (``(pose, ranges, angles)``; no-returns set to the max range), which
     :func:`hybridmap.reference.attach_octomap_reference` replays into OctoMap."""
 
-    scans: list[tuple[tuple[float, float, float], np.ndarray, np.ndarray]] = field(default_factory=list)
+    # (pose, ranges, angles) triples; Any because Result declares explore's (pose, ranges) pairs.
+    scans: Any = field(default_factory=list)
 
 
 def _check_range(name: str, value: Any, low: float, what: str) -> float:
@@ -70,11 +74,12 @@ def grid_steps(
     """The grids the straight segment p0 -> p1 enters after p0's grid, in order.
 
     Each entry is (grid key, point of the segment inside that grid: the middle of the part that
-    lies in it, or p1 for p1's own grid, point where the segment crosses into it). Consecutive keys are edge neighbours: a segment through
-    a grid corner enters one of the two side grids first (the x one on an exact tie). This walks
-    grids (a handful per call), not cells. ``start_key`` / ``end_key`` override the grids of
-    p0 / p1 (the super grid's own key computation, which rounds differently right at a boundary),
-    so the walk always ends in the end grid.
+    lies in it, or p1 for p1's own grid, point where the segment crosses into it). Consecutive
+    keys are edge neighbours: a segment through a grid corner enters one of the two side grids
+    first (the x one on an exact tie). This walks grids (a handful per call), not cells.
+    ``start_key`` / ``end_key`` override the grids of p0 / p1 (the super grid's own key
+    computation, which may round differently right at a boundary), so the walk always ends in
+    the end grid.
     """
     x0, y0 = p0[0] / grid_size, p0[1] / grid_size
     x1, y1 = p1[0] / grid_size, p1[1] / grid_size
@@ -99,12 +104,17 @@ def grid_steps(
             iy += sy
             ny -= 1
         steps.append(((ix, iy), min(max(t, 0.0), 1.0)))
+
     def at(t: float) -> tuple[float, float]:
         return (float(p0[0] + t * (p1[0] - p0[0])), float(p0[1] + t * (p1[1] - p0[1])))
 
     out = []
     for k, (key, t_in) in enumerate(steps):
-        inside = (float(p1[0]), float(p1[1])) if k + 1 == len(steps) else at(0.5 * (t_in + steps[k + 1][1]))
+        inside = (
+            (float(p1[0]), float(p1[1]))
+            if k + 1 == len(steps)
+            else at(0.5 * (t_in + steps[k + 1][1]))
+        )
         out.append((key, inside, at(t_in)))
     return out
 
@@ -148,7 +158,11 @@ _FACING = {"N": "S", "S": "N", "E": "W", "W": "E"}
 
 
 def _passage_between(g: Any, ours: list[str], theirs: list[str]) -> bool:
-    return any(g.graph.has_edge(a, b) and g.graph.edges[a, b]["kind"] == "passage" for a in ours for b in theirs)
+    return any(
+        g.graph.has_edge(a, b) and g.graph.edges[a, b]["kind"] == "passage"
+        for a in ours
+        for b in theirs
+    )
 
 
 def _has_passage(g: Any, node: str) -> bool:
@@ -156,7 +170,8 @@ def _has_passage(g: Any, node: str) -> bool:
 
 
 def _crossed_passages(
-    topo: TopologyUpdater, crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]]
+    topo: TopologyUpdater,
+    crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]],
 ) -> list[tuple[str, str]]:
     """Gateway pairs the trajectory crossed between that the span rule did not pair.
 
@@ -177,14 +192,20 @@ def _crossed_passages(
         edge = _STEP_EDGE[(new[0] - old[0], new[1] - old[1])]
         ours = [x for x in g.gateways_in(old) if g.graph.nodes[x]["edge"] == edge]
         theirs = [x for x in g.gateways_in(new) if g.graph.nodes[x]["edge"] == _FACING[edge]]
-        if _passage_between(g, ours, theirs) or any((a, b) in pairs or (b, a) in pairs for a in ours for b in theirs):
+        if _passage_between(g, ours, theirs) or any(
+            (a, b) in pairs or (b, a) in pairs for a in ours for b in theirs
+        ):
             continue
         cell = topo.hmap.supergrid.world_to_cell(at[0], at[1])
         along = int(cell[0] if edge in ("N", "S") else cell[1]) % n
 
-        def holds(x: str) -> bool:
+        def holds(x: str, along: int = along) -> bool:
             d = g.graph.nodes[x]
-            return d["first"] - tol <= along <= d["last"] + tol and x not in used and not _has_passage(g, x)
+            return (
+                d["first"] - tol <= along <= d["last"] + tol
+                and x not in used
+                and not _has_passage(g, x)
+            )
 
         a = g.nearest([x for x in ours if holds(x)], at)
         b = g.nearest([x for x in theirs if holds(x)], at)
@@ -199,7 +220,8 @@ def _crossed_passages(
 
 
 def _finish_graph(
-    topo: TopologyUpdater, crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]]
+    topo: TopologyUpdater,
+    crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]],
 ) -> dict[str, int]:
     """Crossed passages (see ``_crossed_passages``), then drop the gateways no area reaches.
 
@@ -237,7 +259,10 @@ def _finish_graph(
     added = 0
     for a, b in pairs:
         if a in g.graph and b in g.graph and not g.graph.has_edge(a, b):
-            w = math.hypot(g.graph.nodes[a]["x"] - g.graph.nodes[b]["x"], g.graph.nodes[a]["y"] - g.graph.nodes[b]["y"])
+            w = math.hypot(
+                g.graph.nodes[a]["x"] - g.graph.nodes[b]["x"],
+                g.graph.nodes[a]["y"] - g.graph.nodes[b]["y"],
+            )
             g.graph.add_edge(a, b, kind="passage", weight=w)
             g.log.append({"event": "passage_crossed", "gateways": (a, b)})
             added += 1
@@ -282,20 +307,30 @@ def map_log(
     """
     wall0 = time.perf_counter()
     pc = time.perf_counter
-    max_range = _check_range("max_range", max_range, cell_size if isinstance(cell_size, (int, float)) else 0.0,
-                             "the cell size, in metres")  # fmt: skip
+    low = float(cell_size) if isinstance(cell_size, (int, float)) else 0.0
+    max_range = _check_range("max_range", max_range, low, "the cell size, in metres")
     if reference not in (None, "octomap"):
         raise ConfigError(f"reference = {reference!r} is invalid; accepted: None or 'octomap'")
-    if isinstance(reevaluate_every, bool) or not isinstance(reevaluate_every, int) or reevaluate_every < 1:
-        raise ConfigError(f"reevaluate_every = {reevaluate_every!r} is invalid; accepted: an integer >= 1")
+    if (
+        isinstance(reevaluate_every, bool)
+        or not isinstance(reevaluate_every, int)
+        or reevaluate_every < 1
+    ):
+        raise ConfigError(
+            f"reevaluate_every = {reevaluate_every!r} is invalid; accepted: an integer >= 1"
+        )
+    # Every parameter is checked before the (possibly long) log is read.
+    cfg = ExplorationConfig(
+        map=MapConfig(cell_size=cell_size, grid_cells=grid_cells),
+        laser=LaserConfig(fov_deg=180.0, max_range=max_range, noise_sigma=0.0),
+    )
     a = pc()
     log: LaserLog = read_carmen(path, no_return_range)
     t_read = pc() - a
     beam_counts = log.beam_counts
     beams = int(Counter(beam_counts.tolist()).most_common(1)[0][0])
-    cfg = ExplorationConfig(
-        map=MapConfig(cell_size=cell_size, grid_cells=grid_cells),
-        laser=LaserConfig(beams=beams, fov_deg=180.0, max_range=max_range, noise_sigma=0.0),
+    cfg = cfg.replace(
+        laser=LaserConfig(beams=beams, fov_deg=180.0, max_range=max_range, noise_sigma=0.0)
     )
     hmap = HybridMap(cfg.map, cfg.laser)
     topo = TopologyUpdater(hmap, cfg)
@@ -317,7 +352,9 @@ def map_log(
             ranges = np.where(rec.no_return, max_range, rec.ranges)
             no_returns += int(np.count_nonzero(ranges >= max_range))
             a = pc()
-            beams_used += hmap.integrate(ranges, pose, angles=rec.angles, max_range=max_range, drop_invalid=True)
+            beams_used += hmap.integrate(
+                ranges, pose, angles=rec.angles, max_range=max_range, drop_invalid=True
+            )
             b = pc()
             timings["mapping"] += b - a
             scans.append((pose, ranges, rec.angles))
@@ -343,8 +380,8 @@ def map_log(
             timings["topology"] += pc() - b
             if bar is not None:
                 bar.update(1)
-                bar.set_postfix(grids=int(hmap.supergrid.grid_count), nodes=hmap.graph.graph.number_of_nodes(),
-                                refresh=False)  # fmt: skip
+                nodes = hmap.graph.graph.number_of_nodes()
+                bar.set_postfix(grids=int(hmap.supergrid.grid_count), nodes=nodes, refresh=False)
         a = pc()
         if key is not None and last_pose is not None:
             topo.reevaluate(key, last_pose)
@@ -365,7 +402,9 @@ def map_log(
         "start": [round(v, 6) for v in poses[0].tolist()],
         "scans": len(log),
         "beams": int(beam_counts.sum()),
-        "beams_per_scan": beams if np.all(beam_counts == beams) else sorted(set(beam_counts.tolist())),
+        "beams_per_scan": beams
+        if np.all(beam_counts == beams)
+        else sorted(set(beam_counts.tolist())),
         "beams_used": beams_used,
         "no_return_beams": no_returns,
         "sim_time_s": round(float(stamps[-1] - stamps[0]), 6),
@@ -393,7 +432,10 @@ def map_log(
         },
         "version": _version(),
     }
-    result = LogResult(stats=stats, map=hmap, trajectory=poses, world=None, config=cfg, scans=scans)
+    result = LogResult(
+        stats=stats, map=hmap, trajectory=poses, world=None,  # type: ignore[arg-type]
+        config=cfg, scans=scans,
+    )  # fmt: skip
     if reference == "octomap":
         from .reference import attach_octomap_reference
 

@@ -29,7 +29,9 @@ class PatchPlanner:
     ) -> None:
         p = cfg.planner
         params = _core.PlannerParams()
-        params.robot_radius = cfg.robot.radius
+        # Plan with the clearance VFH+ keeps (radius + safety), or the robot is sent where its
+        # obstacle avoidance will not take it.
+        params.robot_radius = cfg.robot.radius + cfg.safety_distance
         params.w_turn = p.w_turn
         params.w_obstacle = p.w_obstacle
         params.obstacle_influence = p.obstacle_influence
@@ -146,6 +148,8 @@ class TopologyUpdater:
             entrance = g.entrance_for(new, old, (pose[0], pose[1]))
             edge = {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}[(new[0] - old[0], new[1] - old[1])]
             left = g.nearest([n for n in g.gateways_in(old) if g.graph.nodes[n]["edge"] == edge], (pose[0], pose[1]))
+        if entrance is not None and left is not None:
+            g.add_crossing(left, entrance)
         planner, _, _ = self.grid_planner(new, pose)
         reach = self.reachable_gateways(new, planner)
         area = g.enter_grid(new, (pose[0], pose[1]), entrance, [n for n, ok in reach.items() if ok])

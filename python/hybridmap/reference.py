@@ -329,7 +329,9 @@ def _union_rectangle(
     return (x0, y0), x1 - x0 + 1, y1 - y0 + 1
 
 
-def _embed(arr: np.ndarray, origin: tuple[int, int], rect: tuple[tuple[int, int], int, int]) -> np.ndarray:
+def _embed(
+    arr: np.ndarray, origin: tuple[int, int], rect: tuple[tuple[int, int], int, int]
+) -> np.ndarray:
     (rx, ry), w, h = rect
     out = np.zeros((h, w), dtype=np.float32)
     if arr.size:
@@ -393,7 +395,11 @@ def attach_octomap_reference(result: Any, out: str | PathLike[str] | None = None
     map_time = float(result.stats.get("timings_s", {}).get("mapping", float("nan")))
     block.update(
         {
-            "rectangle": {"origin": [int(origin[0]), int(origin[1])], "width": int(width), "height": int(height)},
+            "rectangle": {
+                "origin": [int(origin[0]), int(origin[1])],
+                "width": int(width),
+                "height": int(height),
+            },
             "scans": n,
             "resolution_m": cell,
             "max_range_m": max_range,

@@ -39,10 +39,10 @@ class Result:
     stats: dict[str, Any]
     map: Any  # HybridMap, or GlobalGridMap for the baseline
     trajectory: np.ndarray  # (k, 3) poses
-    world: World
+    world: World | None
     config: ExplorationConfig
     log: list[tuple[float, str, str, str]] = field(default_factory=list)
-    scans: list[tuple[tuple[float, float, float], np.ndarray]] | None = None
+    scans: list[tuple[Any, ...]] | None = None
 
     def save(self, out: str | os.PathLike[str]) -> Path:
         """Write every output file of DESIGN §5 into the folder `out`."""
@@ -208,6 +208,7 @@ def explore(
     loop.recording = record_scans
     chunk = max(1, int(round(progress_every / cfg.dt))) if progress is not None else steps_max
     event = "idle"
+    last_event_time, same_time_events = -1.0, 0
     while True:
         left = steps_max - loop.steps
         if left <= 0:
@@ -219,6 +220,17 @@ def explore(
             progress({"sim_time": loop.time, "grids": _grids(hmap), "nodes": _nodes(hmap)})
         if ev == _core.SimEvent.STEP_LIMIT:
             continue
+        # Decisions that never let time advance (a goal reached as soon as it is set, again
+        # and again) would spin forever: give the goal up, and end a run that keeps spinning.
+        if loop.time == last_event_time:
+            same_time_events += 1
+        else:
+            last_event_time, same_time_events = loop.time, 0
+        if same_time_events > 200:
+            termination = "stuck"
+            break
+        if same_time_events and same_time_events % 20 == 0 and explorer.goal is not None:
+            explorer.give_up("no_progress")
         t0 = time.perf_counter()
         explorer.t = loop.time
         before = explorer.goal
@@ -270,7 +282,7 @@ def explore(
         "passage_edges": counts.get("passage_edges", 0),
         "map_memory_bytes": hmap.memory_bytes(),
         "steps": int(loop.steps),
-        "scans": hmap.scans,
+        "scans": int(loop.scans),
         "planning_cpu_s": round(explorer.planning_time, 6),
         "plans": explorer.plans,
         "goals_reached": explorer.goals_reached,

@@ -731,8 +731,40 @@ class TopologicalMap:
         (x1, y1), (x2, y2) = self.position(u), self.position(v)
         return math.hypot(x1 - x2, y1 - y2)
 
-    def _add_edge(self, u: str, v: str, kind: str) -> None:
-        self.graph.add_edge(u, v, kind=kind, weight=self._distance(u, v))
+    def _add_edge(self, u: str, v: str, kind: str, crossed: bool = False) -> None:
+        if kind == PASSAGE:
+            self.graph.add_edge(u, v, kind=kind, weight=self._distance(u, v), crossed=crossed)
+        else:
+            self.graph.add_edge(u, v, kind=kind, weight=self._distance(u, v))
+
+    def _crossed(self, gateway: str) -> bool:
+        return any(d["kind"] == PASSAGE and d.get("crossed", False) for d in self.graph[gateway].values())
+
+    def add_crossing(self, left: str, entrance: str) -> bool:
+        """The robot drove from gateway `left` of one grid through gateway `entrance` of the grid
+        across the edge: that passage is traversable whatever the span heuristic says, so the
+        two are linked by a passage marked ``crossed``, kept by later re-detections (until a
+        node is deleted). Returns whether the passage was added or marked."""
+        self._require(left, GATEWAY)
+        self._require(entrance, GATEWAY)
+        a, b = self.graph.nodes[left], self.graph.nodes[entrance]
+        if neighbour_key(a["grid"], a["edge"]) != b["grid"] or _OPPOSITE[a["edge"]] != b["edge"]:
+            return False
+        if _spans_gap(a["first"], a["last"], b["first"], b["last"]) >= 0:
+            return False
+        for g in (left, entrance):
+            for nbr, d in list(self.graph[g].items()):
+                if d["kind"] == PASSAGE and nbr not in (left, entrance):
+                    self.graph.remove_edge(g, nbr)
+                    self.log.append({"event": "passage_removed", "gateways": (g, nbr)})
+        if self.graph.has_edge(left, entrance):
+            if self.graph.edges[left, entrance].get("crossed", False):
+                return False
+            self.graph.edges[left, entrance]["crossed"] = True
+        else:
+            self._add_edge(left, entrance, PASSAGE, crossed=True)
+        self.log.append({"event": "passage_crossed", "gateways": (left, entrance)})
+        return True
 
     def _new_gateway(self, info: GatewayInfo) -> str:
         node = self._next_id(GATEWAY)
@@ -807,18 +839,20 @@ class TopologicalMap:
                         pairs.append((df + dl, ids, a, b))
             pairs.sort()
             wanted: dict[str, str] = {}
-            used: set[str] = set()
+            # A passage the robot has driven through stays, and its two ends take no other.
+            used: set[str] = {b for b in theirs if self._crossed(b)}
+            wanted.update({a: a for a in ours if self._crossed(a)})
             for _, _, a, b in pairs:
                 if a not in wanted and b not in used:
                     wanted[a] = b
                     used.add(b)
             for a in ours:
                 for nbr, data in list(self.graph[a].items()):
-                    if data["kind"] == PASSAGE and wanted.get(a) != nbr:
+                    if data["kind"] == PASSAGE and wanted.get(a) != nbr and not data.get("crossed", False):
                         self.graph.remove_edge(a, nbr)
                         self.log.append({"event": "passage_removed", "gateways": (a, nbr)})
             for a, b in wanted.items():
-                if not self.graph.has_edge(a, b):
+                if a != b and not self.graph.has_edge(a, b):
                     self._add_edge(a, b, PASSAGE)
                     self.log.append({"event": "passage_added", "gateways": (a, b)})
 

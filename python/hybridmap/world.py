@@ -364,10 +364,44 @@ class World:
         """Metres from each pixel centre to the nearest obstacle pixel centre (border included)."""
         return self._raster.clearance()
 
-    def default_start(self) -> tuple[float, float, float]:
-        """(x, y, 0.0) at the centre of the free pixel of greatest clearance."""
-        x, y = self._raster.max_clearance_point()
-        return (x, y, 0.0)
+    def default_start(self, radius: float = DEFAULT_RADIUS) -> tuple[float, float, float]:
+        """(x, y, 0.0) at the free pixel of greatest clearance within the largest region a robot
+        of ``radius`` can move in.
+
+        A Stage bitmap often has free space outside the building too (autolab's corners); the
+        largest connected region is the environment, so the start is chosen there."""
+        clear = np.asarray(self._raster.clearance())
+        eligible = clear > radius
+        if not eligible.any():
+            x, y = self._raster.max_clearance_point()
+            return (x, y, 0.0)
+        best_mask: np.ndarray | None = None
+        best_area = 0
+        remaining = int(eligible.sum())
+        masked = np.where(eligible, clear, -1.0)
+        # One C++ flood fill per region, largest clearance first, until no region left can be
+        # larger than the best found.
+        while remaining > best_area:
+            k = int(np.argmax(masked))
+            if masked.flat[k] <= radius:
+                break
+            py, px = divmod(k, clear.shape[1])
+            x = self.origin[0] + (px + 0.5) * self.res_x
+            y = self.origin[1] + (py + 0.5) * self.res_y
+            region = np.asarray(self._raster.reachable_mask(x, y, radius), dtype=bool)
+            area = int(region.sum())
+            if area == 0:
+                masked.flat[k] = -1.0
+                remaining -= 1
+                continue
+            if area > best_area:
+                best_area, best_mask = area, region
+            masked[region] = -1.0
+            remaining -= area
+        assert best_mask is not None
+        k = int(np.argmax(np.where(best_mask, clear, -1.0)))
+        py, px = divmod(k, clear.shape[1])
+        return (self.origin[0] + (px + 0.5) * self.res_x, self.origin[1] + (py + 0.5) * self.res_y, 0.0)
 
     def reachable_mask(
         self, start_xy: Sequence[float] | None = None, radius: float = DEFAULT_RADIUS
@@ -492,15 +526,19 @@ def _existing_file(path: Any, what: str) -> Path:
 def _open_image(path: Path) -> Any:
     from PIL import Image, UnidentifiedImageError
 
+    im = None
     try:
         im = Image.open(path)
         im.load()
-    except (UnidentifiedImageError, OSError, ValueError, SyntaxError) as exc:
+    except (UnidentifiedImageError, OSError, ValueError, SyntaxError, Image.DecompressionBombError) as exc:
+        if im is not None:
+            im.close()  # a header that opened but data that did not load: release the file
         raise WorldError(
             f"'{path}' is not a readable image ({exc}); accepted: a PNG or PGM image"
         ) from exc
     w, h = im.size
     if w < MIN_IMAGE_SIDE or h < MIN_IMAGE_SIDE:
+        im.close()
         raise WorldError(
             f"image '{path}' is {w} x {h} pixels; accepted: at least {MIN_IMAGE_SIDE} x "
             f"{MIN_IMAGE_SIDE} pixels"

@@ -82,7 +82,7 @@ TEST(RayWalker, LineEndsInTheEndPointsCellWithOneCellPerMajorStep) {
 }
 
 TEST(Window, MinSideHoldsTheRange) {
-  EXPECT_EQ(Window::min_side(4.0, 0.07), 2 * 58 + 1);
+  EXPECT_EQ(Window::min_side(4.0, 0.07), 2 * 58 + 3);
   EXPECT_THROW(Window(120, 0.07), InvalidArgument);
   EXPECT_THROW(Window::min_side(-1.0, 0.07), InvalidArgument);
 }

@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-
 from hybridmap import _core
 
 FREE = -1.0
@@ -123,7 +122,13 @@ def test_grid_frontiers_see_unobserved_neighbour_grids():
 
 @pytest.mark.parametrize(
     "kwargs",
-    [dict(min_size=0), dict(k=0), dict(kmeans_iterations=-1), dict(region=(5, 0, 30, 5)), dict(p_free=0.7)],
+    [
+        dict(min_size=0),
+        dict(k=0),
+        dict(kmeans_iterations=-1),
+        dict(region=(5, 0, 30, 5)),
+        dict(p_free=0.7),
+    ],
 )
 def test_invalid_frontier_arguments_raise_value_error(kwargs):
     with pytest.raises(ValueError):
@@ -144,7 +149,9 @@ def open_scan() -> np.ndarray:
 
 def test_open_space_heads_to_the_target():
     vfh = _core.VfhPlus()
-    cmd = vfh.compute((1.0, 2.0, 0.0), open_scan(), BEAMS, MAX_RANGE, (4.0, 2.0 + 3.0 * math.tan(0.4)))
+    cmd = vfh.compute(
+        (1.0, 2.0, 0.0), open_scan(), BEAMS, MAX_RANGE, (4.0, 2.0 + 3.0 * math.tan(0.4))
+    )
     assert not cmd.blocked
     assert cmd.direction == pytest.approx(0.4)
     assert cmd.v > 0 and cmd.w > 0

@@ -453,3 +453,21 @@ def test_pose2d_is_a_small_value_class() -> None:
     assert pickle.loads(pickle.dumps(pose)) == pose
     pose.x = 3.0
     assert pose[0] == 3.0
+
+
+def test_worlds_survive_pickling_for_worker_processes() -> None:
+    world = World.builtin("caves")
+    again = pickle.loads(pickle.dumps(world))
+    assert again.name == "caves"
+    assert again.bounds == world.bounds
+    np.testing.assert_array_equal(again.occupancy, world.occupancy)
+    assert again.default_start() == world.default_start()
+
+
+def test_block_traversal_matches_the_pixel_walk_in_a_real_world(worlds_dir: Path) -> None:
+    world = World.from_image(worlds_dir / "autolab.png", size=(25, 20))
+    x, y, _ = world.default_start()
+    angles = np.linspace(-math.pi, math.pi, 721)
+    fast = [_core.LaserSimulator.cast(world.raster, x, y, a, 4.0) for a in angles]
+    slow = [_core.LaserSimulator.cast_pixelwise(world.raster, x, y, a, 4.0) for a in angles]
+    np.testing.assert_allclose(fast, slow, atol=1e-9)
