@@ -245,30 +245,47 @@ class ExplorerBase:
         self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], region: tuple[int, int, int, int] | None,
         model: Any, note: bool,
     ) -> tuple[tuple[int, int], tuple[float, float]] | None:
-        """The reachable, non-blacklisted frontier representative of least path cost."""
+        """The reachable, non-blacklisted frontier representative of least path cost.
+
+        A representative (the K-means centre snapped to its group) can sit where the robot cannot
+        stand, e.g. at a door jamb; the goal is then the cheapest reachable cell near it, or else
+        the cheapest reachable cell of its group."""
         groups = _core.extract_frontiers(
             patch, origin, region, self.cfg.frontier_min_size, self.cfg.frontier_k, model.p_free, model.p_occupied
         )
-        reps = [np.asarray(g.representatives).reshape(-1, 2) for g in groups]
-        if not reps:
+        if not groups:
             return None
-        reps_a = np.concatenate(reps).astype(np.int64)
-        centres = (reps_a + 0.5) * self.cell
-        keep = ~self.blacklist.near(centres)
         best: tuple[float, tuple[int, int], tuple[float, float]] | None = None
         radius_cells = int(math.ceil((self.cfg.robot.radius + 0.45) / self.cell))
-        for rep, ctr in zip(reps_a[keep], centres[keep]):
-            # Goals stay inside the region (the current grid): a goal in the halo would take the
-            # robot out of the grid it is exploring.
-            cost, cell = planner.best_near((int(rep[0]), int(rep[1])), radius_cells, region)
-            if cell is None:
-                continue
-            if best is None or cost < best[0]:
-                best = (cost, cell, (float(ctr[0]), float(ctr[1])))
+        left: list[tuple[float, float]] = []
+        for grp in groups:
+            reps = np.asarray(grp.representatives, dtype=np.int64).reshape(-1, 2)
+            centres = (reps + 0.5) * self.cell
+            keep = ~self.blacklist.near(centres)
+            for rep, ctr in zip(reps[keep], centres[keep]):
+                # Goals stay inside the region (the current grid): a goal in the halo would take
+                # the robot out of the grid it is exploring.
+                cost, cell = planner.best_near((int(rep[0]), int(rep[1])), radius_cells, region)
+                look = (float(ctr[0]), float(ctr[1]))
+                if cell is None:
+                    cells = np.asarray(grp.cells, dtype=np.int64).reshape(-1, 2)
+                    costs = planner.cost_at(cells)
+                    if region is not None:
+                        inside = ((cells[:, 0] - origin[0] >= region[0]) & (cells[:, 0] - origin[0] < region[0] + region[2])
+                                  & (cells[:, 1] - origin[1] >= region[1]) & (cells[:, 1] - origin[1] < region[1] + region[3]))
+                        costs = np.where(inside, costs, np.inf)
+                    k = int(np.argmin(costs)) if len(costs) else 0
+                    if len(costs) == 0 or not np.isfinite(costs[k]):
+                        left.append(look)
+                        continue
+                    cost, cell = float(costs[k]), (int(cells[k, 0]), int(cells[k, 1]))
+                    look = ((cell[0] + 0.5) * self.cell, (cell[1] + 0.5) * self.cell)
+                if best is None or cost < best[0]:
+                    best = (cost, cell, look)
         if best is None and note:
             # Everything left is unreachable: note it as such (DESIGN: blacklisted).
-            for ctr in centres[keep]:
-                self.blacklist.add_point((ctr[0], ctr[1]), "frontier", "unreachable")
+            for ctr in left:
+                self.blacklist.add_point(ctr, "frontier", "unreachable")
             return None
         return None if best is None else (best[1], best[2])
 
@@ -291,6 +308,7 @@ class HybridExplorer(ExplorerBase):
         self.global_target: str | None = None
         self.frontier_cache: dict[tuple[int, int], tuple[float, bool]] = {}
         self.revived: Counter[tuple[int, int]] = Counter()
+        self.fallbacks = 0
         self.topology_time = 0.0
 
     # -- topology --------------------------------------------------------------
@@ -345,7 +363,10 @@ class HybridExplorer(ExplorerBase):
                 self.global_target = target
             if target is None and self.revive_frontier_grids():
                 continue
+            if target is None and self.fallback_frontier(pose):
+                return
             if target is None:
+                self.note_unreachable_frontiers()
                 self.set_state(State.DONE, "no candidates")
                 return
             g = self.hmap.graph
@@ -424,27 +445,63 @@ class HybridExplorer(ExplorerBase):
             return min(nodes, key=lambda n: (dist[n], math.hypot(g.position(n)[0] - pose[0], g.position(n)[1] - pose[1])))
         return g.nearest(nodes, (pose[0], pose[1]))
 
+    def choose_frontier(
+        self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], region: tuple[int, int, int, int] | None,
+        model: Any,
+    ) -> tuple[tuple[int, int], tuple[float, float]] | None:
+        # A frontier out of reach from this area may belong to another area of the same grid,
+        # reached through another gateway: it is not given up here.
+        return self.frontier_goal(planner, patch, origin, region, model, note=False)
+
+    def grid_frontier_reps(self, key: tuple[int, int]) -> np.ndarray:
+        """World centres (k, 2) of a grid's frontier representatives that are not blacklisted."""
+        m = self.hmap.model
+        n = self.cfg.map.grid_cells
+        patch, origin = self.hmap.supergrid.grid_patch(key, 1)
+        groups = _core.extract_frontiers(patch, (int(origin[0]), int(origin[1])), (1, 1, n, n),
+                                         self.cfg.frontier_min_size, 1, m.p_free, m.p_occupied)
+        reps = [np.asarray(gr.representatives).reshape(-1, 2) for gr in groups]
+        if not reps:
+            return np.zeros((0, 2))
+        centres = (np.concatenate(reps) + 0.5) * self.cell
+        return centres[~self.blacklist.near(centres)]
+
+    def fallback_frontier(self, pose: tuple[float, float, float]) -> bool:
+        """The graph offers no candidate but frontiers remain (a gap in the topology): plan once
+        over the super grid's dense view to the cheapest remaining frontier, like the global-grid
+        baseline would. Counted in the stats (fallback_plans); at most 30 per run."""
+        if self.fallbacks >= 30 or not any(
+            len(self.grid_frontier_reps((int(k[0]), int(k[1])))) for k in self.hmap.supergrid.keys()
+        ):
+            return False
+        self.fallbacks += 1
+        arr, origin = self.hmap.dense()
+        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
+        planner = PatchPlanner(arr, origin, self.cell, self.cfg, self.hmap.model, None, (int(start[0]), int(start[1])))
+        choice = self.frontier_goal(planner, arr, origin, None, self.hmap.model, note=True)
+        if choice is None:
+            return False
+        cell, look = choice
+        self.goal = self.goal_from_path("frontier", planner.path_world(cell), look_at=look)
+        self.set_state(State.MOVING_LOCAL, "fallback: frontier over the dense map")
+        return True
+
+    def note_unreachable_frontiers(self) -> None:
+        """At the end, the frontiers left are the ones no area could reach: blacklisted as such."""
+        for key in self.hmap.supergrid.keys():
+            for c in self.grid_frontier_reps((int(key[0]), int(key[1]))):
+                self.blacklist.add_point((c[0], c[1]), "frontier", "unreachable")
+
     def revive_frontier_grids(self) -> bool:
         """Before declaring the exploration complete, look for frontiers in every grid: the graph
         can miss some (an area left early, a gateway seen but never crossed). Their areas get
         their frontier flag back and the gateways into them become candidates again. Returns
         whether anything was revived (each grid at most a few times: the budget)."""
         g = self.hmap.graph
-        m = self.hmap.model
-        n = self.cfg.map.grid_cells
         revived = False
         for key in self.hmap.supergrid.keys():
             key = (int(key[0]), int(key[1]))
-            if self.revived[key] >= 3:
-                continue
-            patch, origin = self.hmap.supergrid.grid_patch(key, 1)
-            groups = _core.extract_frontiers(patch, (int(origin[0]), int(origin[1])), (1, 1, n, n),
-                                             self.cfg.frontier_min_size, 1, m.p_free, m.p_occupied)
-            reps = [np.asarray(gr.representatives).reshape(-1, 2) for gr in groups]
-            if not reps:
-                continue
-            centres = (np.concatenate(reps) + 0.5) * self.cell
-            if self.blacklist.near(centres).all():
+            if self.revived[key] >= 3 or len(self.grid_frontier_reps(key)) == 0:
                 continue
             self.revived[key] += 1
             self.chosen[f"grid{key}"] = 0

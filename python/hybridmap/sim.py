@@ -175,7 +175,7 @@ def explore(
             f"{cfg.robot.radius} m; accepted: a point with at least that clearance"
         )
     wall0 = time.perf_counter()
-    cpu = time.process_time
+    cpu = time.thread_time  # CPU time of this thread: cheap to read (process_time is not)
     laser = _core.LaserSimulator(
         cfg.laser.beams, math.radians(cfg.laser.fov_deg), cfg.laser.max_range,
         cfg.laser.noise_sigma, cfg.laser.dropout, seed,
@@ -287,6 +287,7 @@ def explore(
         "plans": explorer.plans,
         "goals_reached": explorer.goals_reached,
         "recoveries": explorer.recoveries,
+        "fallback_plans": int(getattr(explorer, "fallbacks", 0)),
         "blacklisted_goals": len(explorer.blacklist.points) + len(explorer.blacklist.nodes),
         "blacklist": explorer.blacklist.as_list(),
         "state_transitions": dict(sorted(explorer.transitions.items())),
