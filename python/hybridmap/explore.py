@@ -83,6 +83,10 @@ class Blacklist:
         return [{"x": round(a, 3), "y": round(b, 3), "kind": k, "reason": r} for a, b, k, r in self.points]
 
 
+def _wrap(a: float) -> float:
+    return (a + math.pi) % (2 * math.pi) - math.pi
+
+
 def _same_place(a: Goal, b: Goal) -> bool:
     return a.kind == b.kind and math.hypot(a.xy[0] - b.xy[0], a.xy[1] - b.xy[1]) < 0.5
 
@@ -152,8 +156,18 @@ class ExplorerBase:
                 # At the crossing point without having changed grid: this gateway does not
                 # take the robot across (no second try).
                 self.visited_gateways.add(self.goal.node)
+            g0 = self.goal
             self.note_arrival()
             self.set_state(State.LOCAL_EXPLORATION, "goal reached")
+            if g0.kind in ("frontier", "fallback") and g0.look_at is not None:
+                # Face the frontier: the laser sees only ahead, so a frontier beside or behind
+                # the robot is resolved by turning towards it.
+                err = _wrap(math.atan2(g0.look_at[1] - pose[1], g0.look_at[0] - pose[0]) - pose[2])
+                if abs(err) > math.radians(45):
+                    w = math.copysign(math.radians(self.cfg.robot.w_max_deg) * 0.8, err)
+                    self.recovery_phase = "look"
+                    self.command = (0.0, w, abs(err) / abs(w))
+                    return
         elif event in ("no_progress", "timeout") and self.goal is not None:
             self.give_up(event)
             self.set_state(State.LOCAL_EXPLORATION, f"goal given up ({event})")
@@ -163,6 +177,8 @@ class ExplorerBase:
             self.set_state(State.RECOVERY, "no opening")
             self.command = (0.0, math.radians(self.cfg.robot.w_max_deg) * 0.6, 1.5)
             return
+        elif event == "command_done" and self.recovery_phase == "look":
+            self.recovery_phase = ""
         elif event == "command_done":
             if self.recovery_phase == "turn":
                 self.recovery_phase = "back"
@@ -226,7 +242,7 @@ class ExplorerBase:
         assert g is not None
         self.goals_reached += 1
         la = g.look_at
-        if g.kind == "frontier" and la is not None:
+        if g.kind in ("frontier", "fallback") and la is not None:
             k = (int(la[0] / self.cell) // 4, int(la[1] / self.cell) // 4)
             self.visits[k] += 1
             if self.visits[k] >= 2:
@@ -482,7 +498,8 @@ class HybridExplorer(ExplorerBase):
         if choice is None:
             return False
         cell, look = choice
-        self.goal = self.goal_from_path("frontier", planner.path_world(cell), look_at=look)
+        # Kind "fallback": followed to its end, not re-decided locally every replan period.
+        self.goal = self.goal_from_path("fallback", planner.path_world(cell), look_at=look)
         self.set_state(State.MOVING_LOCAL, "fallback: frontier over the dense map")
         return True
 
