@@ -111,19 +111,27 @@ StateArray frontier_mask(const Eigen::Ref<const LogOddsArray>& data, const Senso
   const CellIndex cols = data.cols(), rows = data.rows();
   require_region(region, cols, rows);
   StateArray mask = StateArray::Zero(region.height, region.width);
+  if (region.width == 0 || region.height == 0) return mask;
+  // Unknown flags of the region plus a one-cell ring, 0 outside the patch (not unknown there).
+  const CellIndex uw = region.width + 2, uh = region.height + 2;
+  std::vector<std::uint8_t> unknown(static_cast<std::size_t>(uw * uh), 0);
+  for (CellIndex r = 0; r < uh; ++r) {
+    const CellIndex pr = region.y0 - 1 + r;
+    if (pr < 0 || pr >= rows) continue;
+    for (CellIndex c = 0; c < uw; ++c) {
+      const CellIndex pc = region.x0 - 1 + c;
+      if (pc >= 0 && pc < cols) unknown[static_cast<std::size_t>(r * uw + c)] = data(pr, pc) == 0.0f ? 1 : 0;
+    }
+  }
   for (CellIndex r = 0; r < region.height; ++r) {
-    const CellIndex pr = region.y0 + r;
+    const std::uint8_t* up = unknown.data() + (r + 2) * uw;  // rows r+1 +- 1 of the padded array
+    const std::uint8_t* mid = unknown.data() + (r + 1) * uw;
+    const std::uint8_t* down = unknown.data() + r * uw;
     for (CellIndex c = 0; c < region.width; ++c) {
-      const CellIndex pc = region.x0 + c;
-      if (!model.is_free(data(pr, pc))) continue;
-      bool unknown_near = false;
-      for (int d = 0; d < 8 && !unknown_near; ++d) {
-        const CellIndex nr = pr + kDy[d], nc = pc + kDx[d];
-        // Outside the patch counts as not unknown: the border alone never makes a frontier.
-        if (nr < 0 || nr >= rows || nc < 0 || nc >= cols) continue;
-        unknown_near = data(nr, nc) == 0.0f;
-      }
-      mask(r, c) = unknown_near ? 1 : 0;
+      if (!model.is_free(data(region.y0 + r, region.x0 + c))) continue;
+      // Column c of the region is column c + 1 of the padded array.
+      const int near = up[c] | up[c + 1] | up[c + 2] | mid[c] | mid[c + 2] | down[c] | down[c + 1] | down[c + 2];
+      mask(r, c) = near ? 1 : 0;
     }
   }
   return mask;

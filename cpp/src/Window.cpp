@@ -42,7 +42,10 @@ int Window::min_side(double max_range, double cell_size) {
        << " m; accepted: max_range / cell_size <= " << kMaxHalfSide;
     throw InvalidArgument(os.str());
   }
-  return 2 * static_cast<int>(half) + 1;
+  // One cell of margin on each side: an end point sx + len * c is rounded, and when
+  // max_range / cell_size is (nearly) an integer it can land one cell beyond ceil(range / cell)
+  // (e.g. a sensor a hair below a cell boundary and a beam of exactly max_range).
+  return 2 * static_cast<int>(half) + 3;
 }
 
 std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, InvalidBeams policy) {
@@ -51,7 +54,7 @@ std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, Invali
   if (min_side(scan.max_range, cell_) > side_) {
     std::ostringstream os;
     os << "max_range = " << scan.max_range << " does not fit a window of " << side_ << " cells of " << cell_
-       << " m; accepted: max_range <= " << (side_ / 2) * cell_ << " m";
+       << " m; accepted: max_range <= " << (side_ / 2 - 1) * cell_ << " m";
     throw InvalidArgument(os.str());
   }
   // Clear only what the previous scan touched.
@@ -84,7 +87,8 @@ std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, Invali
     const double ey = sy + len * cy_[i];
     CellIndex lastx = 0, lasty = 0;
     walk_line(sx, sy, ex, ey, [&](std::int64_t gx, std::int64_t gy, double) {
-      // In the window by construction: |end - sensor| <= max_range and side >= min_side(max_range).
+      // In the window by construction: |end - sensor| <= max_range, rounded, and side >=
+      // min_side(max_range) leaves a cell of margin for that rounding.
       const std::int64_t ix = gx - ox, iy = gy - oy;
       d[iy * side + ix] |= 1;
       lastx = ix;

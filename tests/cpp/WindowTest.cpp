@@ -87,6 +87,31 @@ TEST(Window, MinSideHoldsTheRange) {
   EXPECT_THROW(Window::min_side(-1.0, 0.07), InvalidArgument);
 }
 
+TEST(Window, BeamsEndingOneRoundingBeyondTheRangeStayInTheWindow) {
+  // max_range / cell = 80 exactly; a sensor a hair below a cell boundary puts sy + 80 one cell
+  // beyond ceil(range / cell) after rounding. The window must still hold (and the dense grid
+  // agree on) every cell; under ASan an overflow of the marks buffer fails here.
+  const double cell = 0.05;
+  for (double off : {-9.339771730102054e-271, -1e-17, 1e-17}) {
+    SuperGrid sg(49, cell);
+    DenseGrid dense(cell);
+    Window win(Window::min_side(4.0, cell), cell);
+    Scan s;
+    s.angles = {0.0, M_PI / 2, M_PI, -M_PI / 2};
+    s.ranges = {4.0, 4.0, 4.0, 4.0};
+    const Pose2D p{off, off, 0.0};
+    win.integrate(p, s.view());
+    win.transfer(sg);
+    dense.integrate(p, s.view());
+    for (CellIndex y = -85; y <= 85; ++y) {
+      for (CellIndex x = -85; x <= 85; ++x) {
+        ASSERT_EQ(sg.get(Cell{x, y}), dense.get(Cell{x, y})) << "cell " << x << "," << y << " off " << off;
+      }
+    }
+    EXPECT_NE(sg.get(Cell{0, 80}) + sg.get(Cell{0, 79}), 0.0f);
+  }
+}
+
 TEST(Window, TransferAcrossFourGridsEqualsTheDenseGridCellForCell) {
   std::mt19937 rng(11);
   SuperGrid sg(49, 0.07);

@@ -18,7 +18,8 @@ class Window {
   /// @throws InvalidArgument for an even side, side < 3, or a bad cell size.
   Window(int side, double cell_size, SensorModel model = SensorModel());
 
-  /// Smallest odd side that holds every beam of a sensor at the centre: 2 * ceil(range / cell) + 1.
+  /// Smallest odd side that holds every beam of a sensor at the centre: 2 * ceil(range / cell) + 3
+  /// (2 * ceil(range / cell) + 1 cells, plus one cell on each side for the rounding of the end points).
   static int min_side(double max_range, double cell_size);
 
   /// Integrates one scan into the (cleared) window, centred on the sensor's cell. Beams are
