@@ -84,17 +84,34 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--reference", choices=("octomap",), default=None)
     m.add_argument("--no-progress", action="store_true")
 
-    s = sub.add_parser("sweep", help="run worlds x mappers x parameters x seeds on Dask, one CSV row per run")
-    s.add_argument("--worlds", nargs="+", default=["office"], metavar="WORLD")
-    s.add_argument("--mappers", nargs="+", default=["hybrid", "global"], choices=("hybrid", "global"))
+    s = sub.add_parser(
+        "sweep",
+        help="run worlds x mappers x parameters x seeds on Dask, one CSV row per run",
+        description="Run every world x mapper x grid size x seed on Dask (a LocalCluster of "
+        "--workers processes, or the cluster of --scheduler ADDRESS) and write DIR/results.csv "
+        "(one row per run, rewritten after each run) and plots. A rerun with the same --out "
+        "skips the runs already done; failed runs are rows with status 'failed', tried again.",
+    )
+    s.add_argument("--worlds", nargs="+", default=["office"], metavar="WORLD",
+                   help="built-in names, images (.png/.pgm, with --size) or map_server .yaml "
+                   "files (default: office)")
+    s.add_argument("--mappers", nargs="+", default=["hybrid", "global"],
+                   choices=("hybrid", "global"))
     s.add_argument("--seeds", nargs="+", type=_int("--seeds"), default=[0], metavar="S")
-    s.add_argument("--grid-cells", nargs="+", type=_int("--grid-cells"), default=[49], metavar="N")
-    s.add_argument("--size", nargs=2, type=_finite("--size"), metavar=("W", "H"))
-    s.add_argument("--max-sim-time", type=_finite("--max-sim-time"), default=3600.0)
-    s.add_argument("--workers", type=_int("--workers"), default=2)
-    s.add_argument("--scheduler", default=None, metavar="ADDRESS", help="use an existing Dask scheduler")
-    s.add_argument("--out", default="sweep", metavar="DIR")
-    s.add_argument("--no-progress", action="store_true")
+    s.add_argument("--grid-cells", nargs="+", type=_int("--grid-cells"), default=[49],
+                   metavar="N")
+    s.add_argument("--size", nargs=2, type=_finite("--size"), metavar=("W", "H"),
+                   help="size in metres of the image worlds (built-in and yaml worlds ignore it)")
+    s.add_argument("--max-sim-time", type=_finite("--max-sim-time"), default=3600.0,
+                   metavar="S", help="simulated seconds per run before giving up (default 3600)")
+    s.add_argument("--workers", type=_int("--workers"), default=2, metavar="N",
+                   help="worker processes of the local Dask cluster, one thread each (default 2)")
+    s.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="use an existing Dask scheduler (e.g. tcp://host:8786) instead")
+    s.add_argument("--out", default="sweep", metavar="DIR", help="output folder (default ./sweep)")
+    s.add_argument("--skip-failed", action="store_true",
+                   help="on a rerun, do not try failed runs again")
+    s.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
 
@@ -185,14 +202,25 @@ def cmd_map_log(a: argparse.Namespace) -> int:
 
 
 def cmd_sweep(a: argparse.Namespace) -> int:
-    from .sweep import run_sweep
+    from .sweep import summary_table, run_sweep
 
-    run_sweep(
+    out = Path(a.out)
+    _check_out(out)
+    sw = run_sweep(
         worlds=a.worlds, mappers=a.mappers, seeds=a.seeds, grid_cells=a.grid_cells,
         size=tuple(a.size) if a.size else None, max_sim_time=a.max_sim_time,
-        workers=a.workers, scheduler=a.scheduler, out=Path(a.out), progress=not a.no_progress,
+        workers=a.workers, scheduler=a.scheduler, out=out, progress=not a.no_progress,
+        retry_failed=not a.skip_failed,
     )  # fmt: skip
-    return 0
+    rows = sw.grid_rows
+    print(summary_table(rows))
+    print(f"{len(rows)} runs: {sw.executed} run now, {sw.skipped} already done, "
+          f"{sw.failed} failed -> {sw.csv}")
+    for r in rows:
+        if r["status"] == "failed":
+            print(f"{PROG}: failed: {r['world']} {r['mapper']} grid {r['grid_cells']} "
+                  f"seed {r['seed']}: {r['error']}", file=sys.stderr)
+    return 1 if sw.failed else 0
 
 
 _OS_ACCEPTED = {

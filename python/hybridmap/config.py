@@ -86,10 +86,10 @@ class MapConfig:
         need = max(self.min_width_cells, self.lookahead_cells + 1)
         if self.grid_cells < need:
             raise ConfigError(
-                f"grid_cells = {self.grid_cells} with cell_size = {self.cell_size} m gives grids of "
-                f"{self.grid_size_m:.3g} m; accepted: grid_cells >= {need} at this cell size (a grid "
-                f"must hold gateway_min_width = {self.gateway_min_width} m and gateway_lookahead = "
-                f"{self.gateway_lookahead} m)"
+                f"grid_cells = {self.grid_cells} with cell_size = {self.cell_size} m gives "
+                f"grids of {self.grid_size_m:.3g} m; accepted: grid_cells >= {need} at this cell "
+                f"size (a grid must hold gateway_min_width = {self.gateway_min_width} m and "
+                f"gateway_lookahead = {self.gateway_lookahead} m)"
             )
 
     @property
@@ -246,5 +246,6 @@ def _check_keys(where: str, d: dict[str, Any], typ: type) -> None:
     unknown = sorted(str(k) for k in d if k not in names)
     if unknown:
         raise ConfigError(
-            f"{where} has unknown key(s) {', '.join(map(repr, unknown))}; accepted: {', '.join(names)}"
+            f"{where} has unknown key(s) {', '.join(map(repr, unknown))}; "
+            f"accepted: {', '.join(names)}"
         )

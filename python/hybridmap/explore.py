@@ -123,6 +123,7 @@ class ExplorerBase:
         self.replan_period = 1.0
         self.command: tuple[float, float, float] | None = None
         self.keep_progress = False
+        self.spun = False
 
     def set_state(self, new: State, why: str = "") -> None:
         if new != self.state:
@@ -134,6 +135,9 @@ class ExplorerBase:
 
     def on_grid(self, key: tuple[int, int], pose: tuple[float, float, float]) -> None:
         """Hook: the robot entered another grid (hybrid map only)."""
+
+    def map_changed(self) -> None:
+        """Hook: time has passed since the last decision, so the map may have changed."""
 
     def redecide(self, pose: tuple[float, float, float]) -> None:
         raise NotImplementedError
@@ -149,6 +153,7 @@ class ExplorerBase:
         self.note_motion(pose)
         self.command = None
         old_goal = self.goal
+        self.map_changed()
         if event == "grid_changed" and key is not None:
             self.on_grid(key, pose)
         elif event == "arrived" and self.goal is not None:
@@ -195,6 +200,13 @@ class ExplorerBase:
             self.stuck = True
             self.goal = None
             self.set_state(State.DONE, "stuck")
+            return
+        if self.state == State.START and not self.spun:
+            # A first turn on the spot: the laser sees 180 degrees, the map starts with all around.
+            self.spun = True
+            w = math.radians(self.cfg.robot.w_max_deg) * 0.8
+            self.recovery_phase = "look"
+            self.command = (0.0, w, 2 * math.pi / w)
             return
         if self.goal is None and self.state != State.DONE:
             self.timed_plan(lambda: self.decide(pose))
@@ -582,6 +594,9 @@ class HybridExplorer(ExplorerBase):
         return True
 
     # -- per step ----------------------------------------------------------------
+
+    def map_changed(self) -> None:
+        self.topo.version = int(round(self.t * 1000))
 
     def on_grid(self, key: tuple[int, int], pose: tuple[float, float, float]) -> None:
         """The robot entered grid `key` (or started in it): the topology update of §II-C."""

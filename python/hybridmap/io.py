@@ -159,7 +159,9 @@ def load_hybrid_map(path: str | os.PathLike[str]) -> tuple[dict[tuple[int, int],
     try:
         n, keys = _grid_layout(head)
     except (KeyError, TypeError, ValueError) as e:
-        raise MapFileError(f"'{path}' has an inconsistent header ({e}); accepted: a file written by HybridMap.save") from None
+        raise MapFileError(
+            f"'{path}' has an inconsistent header ({e}); accepted: a file written by HybridMap.save"
+        ) from None
     offset = start + hlen
     need = offset + len(keys) * n * n * 4
     if need != len(body):

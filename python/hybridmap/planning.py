@@ -107,14 +107,28 @@ class TopologyUpdater:
         need = math.ceil((cfg.crossing_overshoot + cfg.robot.radius + 0.15) / self.cell)
         self.halo = max(cfg.map.lookahead_cells + 1, need)
         self.region = (self.halo, self.halo, n, n)
+        self.version = 0
+        self._cache: tuple[Any, Any] | None = None
 
     def grid_planner(self, key: tuple[int, int], pose: tuple[float, float, float]) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
-        """A planner search from `pose` over grid `key` plus its halo."""
+        """A planner search from `pose` over grid `key` plus its halo.
+
+        Searches are reused while the map has not changed (the same number of scans) and the
+        robot is in the same cell: one decision often asks twice (topology, then goals)."""
+        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
+        start = (int(start[0]), int(start[1]))
+        stamp = (key, start, self.map_version())
+        if self._cache is not None and self._cache[0] == stamp:
+            return self._cache[1]
         patch, origin = self.hmap.supergrid.grid_patch(key, self.halo)
         origin = (int(origin[0]), int(origin[1]))
-        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
-        pl = PatchPlanner(patch, origin, self.cell, self.cfg, self.hmap.model, self.region, (int(start[0]), int(start[1])))
+        pl = PatchPlanner(patch, origin, self.cell, self.cfg, self.hmap.model, self.region, start)
+        self._cache = (stamp, (pl, patch, origin))
         return pl, patch, origin
+
+    def map_version(self) -> int:
+        """Changes whenever the map may have: the scans integrated so far (set by the caller)."""
+        return self.version
 
     def gateway_cell(self, node: str, outward: float) -> tuple[int, int]:
         """The cell at a gateway's centre, `outward` metres across its edge (negative: inside)."""
@@ -148,6 +162,10 @@ class TopologyUpdater:
             entrance = g.entrance_for(new, old, (pose[0], pose[1]))
             edge = {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}[(new[0] - old[0], new[1] - old[1])]
             left = g.nearest([n for n in g.gateways_in(old) if g.graph.nodes[n]["edge"] == edge], (pose[0], pose[1]))
+        prev = g.current_area
+        if left is not None and prev is not None and prev in g.graph and g.grid_of(prev) == old:
+            # The robot drove from its area through `left`: that area reaches the gateway.
+            g.set_reachability(prev, {left: True})
         if entrance is not None and left is not None:
             g.add_crossing(left, entrance)
         planner, _, _ = self.grid_planner(new, pose)

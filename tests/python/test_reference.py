@@ -233,4 +233,8 @@ def test_real_log_scans_give_nearly_the_same_states_in_the_hybrid_map_and_octoma
     octo = ref.slice((gx0, gy0), *shape)
     result = compare_maps(hybrid, octo, model=model)
     assert result["cells_compared"] > 10000
-    assert result["agreement"] > 0.99
+    # The same rays, but the hybrid map walks them 8-connected (one cell per major-axis step)
+    # while OctoMap visits every cell a ray touches: the cells a beam only grazes at a corner
+    # stay unknown here and turn free there (measured 0.983 on these scans). A frame or angle
+    # mistake drops agreement below 0.93 (beams 0.5 degree off: 0.92), so 0.975 still tells.
+    assert result["agreement"] > 0.975

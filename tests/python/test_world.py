@@ -186,7 +186,9 @@ def test_office_has_rooms_joined_by_doors_of_about_a_metre() -> None:
 
 
 @pytest.mark.parametrize("spec", ["office", "caves", "autolab"])
-def test_default_start_is_free_with_the_greatest_clearance(worlds_dir: Path, spec: str) -> None:
+def test_default_start_is_free_with_the_greatest_clearance_of_the_largest_region(
+    worlds_dir: Path, spec: str
+) -> None:
     world = (
         World.from_image(worlds_dir / "autolab.png", size=(25, 20))
         if spec == "autolab"
@@ -198,7 +200,12 @@ def test_default_start_is_free_with_the_greatest_clearance(worlds_dir: Path, spe
     clearance = world.clearance()
     row = int(math.floor((y - world.origin[1]) / world.res_y))
     col = int(math.floor((x - world.origin[0]) / world.res_x))
-    assert clearance[row, col] == clearance[~world.occupancy].max()
+    # the largest region a robot of the default radius can move in (autolab's outside corners
+    # are free too, but smaller than the building)
+    region = np.asarray(world.reachable_mask((x, y), 0.25), dtype=bool)
+    eligible = clearance > 0.25
+    assert region.sum() >= 0.5 * eligible.sum()
+    assert clearance[row, col] == clearance[region].max()
     assert world.raster.disc_free(x, y, RADIUS)
 
 
