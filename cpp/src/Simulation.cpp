@@ -48,12 +48,16 @@ void Simulation::set_path(const std::vector<double>& xy, const FollowParams& par
   }
   path_ = xy;
   path_index_ = 0;
+  const std::size_t k = path_.size() / 2;
+  remaining_.assign(k, 0.0);
+  for (std::size_t i = k - 1; i-- > 0;) {
+    remaining_[i] = remaining_[i + 1] + std::hypot(path_[2 * i + 2] - path_[2 * i], path_[2 * i + 3] - path_[2 * i + 1]);
+  }
   follow_ = params;
   replan_from_ = t_;
   if (!keep_progress) {
     path_set_time_ = t_;
-    const Pose2D& p = robot_.pose();
-    best_dist_ = std::hypot(path_[path_.size() - 2] - p.x, path_[path_.size() - 1] - p.y);
+    best_dist_ = 1e300;
     best_time_ = t_;
   }
   replan_raised_ = false;
@@ -151,8 +155,14 @@ SimEvent Simulation::run(std::int64_t max_steps) {
       const double gx = path_[path_.size() - 2], gy = path_[path_.size() - 1];
       const double d = std::hypot(gx - p.x, gy - p.y);
       if (d < follow_.goal_tolerance) return SimEvent::Arrived;
-      if (d < best_dist_ - 0.1) {
-        best_dist_ = d;
+      double tx, ty;
+      target(tx, ty);
+      // Progress is measured along the path (a path around a wall first leads away from its
+      // goal): the path length left from the robot's nearest path point.
+      const std::size_t i = path_index_;
+      const double left = remaining_[i] + std::hypot(path_[2 * i] - p.x, path_[2 * i + 1] - p.y);
+      if (left < best_dist_ - 0.1) {
+        best_dist_ = left;
         best_time_ = t_;
       }
       if (t_ - path_set_time_ > follow_.goal_timeout) return SimEvent::Timeout;
@@ -161,8 +171,6 @@ SimEvent Simulation::run(std::int64_t max_steps) {
         replan_raised_ = true;
         return SimEvent::ReplanDue;
       }
-      double tx, ty;
-      target(tx, ty);
       const auto a = Clock::now();
       const ScanView view{ranges_.data(), laser_.angles().data(), ranges_.size(), laser_.max_range()};
       const VfhCommand cmd = vfh_.compute(p, view, tx, ty);

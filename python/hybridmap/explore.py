@@ -142,6 +142,9 @@ class ExplorerBase:
     def redecide(self, pose: tuple[float, float, float]) -> None:
         raise NotImplementedError
 
+    def replan_fallback(self, pose: tuple[float, float, float]) -> None:
+        raise NotImplementedError
+
     def decide(self, pose: tuple[float, float, float]) -> None:
         raise NotImplementedError
 
@@ -192,6 +195,11 @@ class ExplorerBase:
             self.recovery_phase = ""
             self.goal = None
             self.set_state(State.LOCAL_EXPLORATION, "recovered")
+        elif event == "replan_due" and self.goal is not None and self.goal.kind == "fallback":
+            # Re-plan the dense-map path with what the map learnt (not a new budgeted fallback).
+            self.timed_plan(lambda: self.replan_fallback(pose))
+            self.keep_progress = self.goal is not None and old_goal is not None and _same_place(self.goal, old_goal)
+            return
         elif event == "replan_due" and self.goal is not None and self.goal.kind == "frontier":
             self.timed_plan(lambda: self.redecide(pose))
             self.keep_progress = self.goal is not None and old_goal is not None and _same_place(self.goal, old_goal)
@@ -514,6 +522,13 @@ class HybridExplorer(ExplorerBase):
         self.goal = self.goal_from_path("fallback", planner.path_world(cell), look_at=look)
         self.set_state(State.MOVING_LOCAL, "fallback: frontier over the dense map")
         return True
+
+    def replan_fallback(self, pose: tuple[float, float, float]) -> None:
+        self.goal = None
+        self.fallbacks -= 1
+        if not self.fallback_frontier(pose):
+            self.set_state(State.LOCAL_EXPLORATION, "fallback goal explored")
+            self.decide(pose)
 
     def note_unreachable_frontiers(self) -> None:
         """At the end, the frontiers left are the ones no area could reach: blacklisted as such."""

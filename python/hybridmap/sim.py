@@ -245,7 +245,7 @@ def explore(
             loop.clear_path()
         elif explorer.goal is not before or event == "replan_due":
             g = explorer.goal
-            loop.set_path(g.path if len(g.path) else np.array([g.xy]), follow["frontier" if g.kind == "frontier" else "gateway"],
+            loop.set_path(g.path if len(g.path) else np.array([g.xy]), follow["gateway" if g.kind == "gateway" else "frontier"],
                           explorer.keep_progress)
         explorer_time += time.perf_counter() - t0
     t = loop.time

@@ -24,7 +24,7 @@ enum class SimEvent : std::uint8_t {
   GridChanged = 1,  ///< the robot entered another grid of the super grid
   Arrived = 2,      ///< within the goal tolerance of the path's end
   ReplanDue = 3,    ///< the replan period since the path was set has passed
-  NoProgress = 4,   ///< no 0.1 m of progress towards the goal within the stuck time
+  NoProgress = 4,   ///< no 0.1 m of progress along the path within the stuck time
   Timeout = 5,      ///< the goal's time budget is spent
   Blocked = 6,      ///< VFH+ found no opening for half the stuck time
   CommandDone = 7,  ///< a fixed (v, w) command has run its duration
@@ -102,6 +102,7 @@ class Simulation {
   std::vector<double> ranges_;
   std::vector<double> traj_;
   std::vector<double> path_;  // x0, y0, x1, y1, ...
+  std::vector<double> remaining_;  // path length from point i to the end
   std::size_t path_index_ = 0;
   FollowParams follow_;
   double path_set_time_ = 0.0, best_dist_ = 0.0, best_time_ = 0.0, replan_from_ = 0.0;
