@@ -7,10 +7,12 @@ one local search per grid along it (C++ Dijkstra on that grid's patch) turns it 
 :class:`HierarchicalPlanner` does that on any :class:`~hybridmap.mapping.HybridMap` with a
 graph — one built by exploration, loaded from a file, or built from ground truth by
 :func:`ground_truth_map`.  :class:`GlobalGridPlanner` is the baseline it is measured against:
-one Dijkstra over a single dense grid of the whole map (DESIGN §4, §6).
+one Dijkstra over a single dense grid of the whole map (DESIGN §4, §6).  An explored map's
+graph only knows the grids the robot entered; :func:`rebuild_topology` derives the graph from
+the grids alone first, so every grid the map knows can be planned through.
 
 >>> world = tile_world(World.builtin("office"), 2, 1)   # two office tiles, joined by doors
->>> hmap = ground_truth_map(world)                        # or HybridMap.load("run/map.hmap")
+>>> hmap = ground_truth_map(world)     # or: hmap = HybridMap.load(d); rebuild_topology(hmap)
 >>> plan = HierarchicalPlanner(hmap).plan((3.0, 3.0), (45.0, 17.0))
 >>> plan.length_m, plan.cells[:3], plan.gateways[:2]
 
@@ -31,7 +33,7 @@ import numpy as np
 from . import _core
 from .config import MapConfig
 from .mapping import HybridMap
-from .topology import neighbour_key, opposite_edge
+from .topology import TopologicalMap, neighbour_key, opposite_edge
 from .world import World
 
 __all__ = [
@@ -44,6 +46,7 @@ __all__ = [
     "link_crossings",
     "map_cells",
     "path_length_m",
+    "rebuild_topology",
     "sample_queries",
     "tile_world",
 ]
@@ -257,13 +260,15 @@ def ground_truth_map(
 
     Grids: every cell at ``config.cell_size`` that overlaps the world, occupied
     (``clamp_max`` log-odds) if any world pixel in it is occupied, else free (``clamp_min``);
-    cells of the grids beyond the world stay unknown.  Topology: gateways of every grid
-    (``HybridMap.update_gateways``, which also links the passages), then one area node per
-    connected component of traversable cells (robot radius ``params.robot_radius``) of each
-    grid's planning patch (the grid plus ``halo`` cells) that holds a cell of the grid, linked
-    to the gateways whose edge cells or crossing cells the component holds.  Components are
-    found by C++ searches from unvisited traversable cells.  Areas are placed at their cell of
-    greatest clearance and have no frontiers; there is no current area.
+    cells of the grids beyond the world stay unknown.  Topology (:func:`rebuild_topology`):
+    gateways of every grid (``HybridMap.update_gateways``, which also links the passages),
+    crossed passages where the span heuristic missed one (``crossings``, :func:`link_crossings`),
+    then one area node per connected component of traversable cells (robot radius
+    ``params.robot_radius``) of each grid's planning patch (the grid plus ``halo`` cells) that
+    holds a cell of the grid, linked to the gateways whose edge cells or crossing cells the
+    component holds.  Components are found by C++ searches from unvisited traversable cells.
+    Areas are placed at their cell of greatest clearance and have no frontiers; there is no
+    current area.
     """
     hmap = HybridMap(config or MapConfig())
     params = default_params() if params is None else params
@@ -282,12 +287,31 @@ def ground_truth_map(
     for kx, ky in keys:
         sub = block[(ky - ky0) * n : (ky - ky0 + 1) * n, (kx - kx0) * n : (kx - kx0 + 1) * n]
         hmap.supergrid.grid_array((kx, ky), True)[:] = sub
-    for key in keys:
+    rebuild_topology(hmap, params, halo, crossings)
+    return hmap
+
+
+def rebuild_topology(
+    hmap: HybridMap, params: Any = None, halo: int = HALO_CELLS, crossings: bool = True
+) -> TopologicalMap:
+    """Replaces ``hmap.graph`` by the topology its grids imply, as a robot that had entered
+    every grid would have left it: gateways of every grid (with passages), crossed passages
+    where the span heuristic missed a traversable one (:func:`link_crossings`), one area node
+    per traversable component of each grid's patch (:func:`build_areas`).
+
+    Exploration detects a grid's gateways only when the robot enters or leaves it, so a saved
+    map's graph may lack the grids it only saw from outside; rebuilding first lets
+    :class:`HierarchicalPlanner` plan through everything the grids know.  Returns the new graph.
+    """
+    hmap.graph = TopologicalMap(
+        match_tolerance=hmap.graph.match_tolerance, update_tolerance=hmap.graph.update_tolerance
+    )
+    for key in _grid_keys(hmap):
         hmap.update_gateways(key)
     if crossings:
         link_crossings(hmap, params, halo)
     build_areas(hmap, params, halo)
-    return hmap
+    return hmap.graph
 
 
 def _grid_keys(hmap: HybridMap) -> list[tuple[int, int]]:
@@ -551,20 +575,30 @@ class HierarchicalPlanner:
                         w = float(costs[q[1] - org[1], q[0] - org[0]])
                         if math.isfinite(w):
                             adj[a][b] = w
+        # a passage a -> b: from the cell across a's edge to b's crossing point
         for u, v, d in g.graph.edges(data=True):
             if d["kind"] == "passage":
                 a, b = self.idx[u], self.idx[v]
                 if self.point[a] >= 0 and self.point[b] >= 0:
-                    adj[a][b] = adj[b][a] = float(d["weight"])
-        # a crossing point lies within `slack` of the gateway's centre (A* heuristic margin)
-        pts = np.array([self._xy(self.inner[i][max(self.point[i], 0)]) for i in range(m)]).reshape(
-            -1, 2
-        )
-        self.slack = np.hypot(*(pts - self.centre).T) + 2.0 * self.cell if m else np.zeros(0)
+                    pa_in, pa_out = self._points(a)
+                    pb_in, pb_out = self._points(b)
+                    adj[a][b] = float(np.hypot(*(pa_out - pb_in)))
+                    adj[b][a] = float(np.hypot(*(pb_out - pa_in)))
+        # A* heuristic: every edge leaving a gateway starts within one cell of its crossing
+        # point and weighs at least the straight line it spans
+        self.point_xy = np.full((m, 2), np.nan)
+        for i in range(m):
+            if self.point[i] >= 0:
+                self.point_xy[i] = self._points(i)[0]
         self.adj = [list(a.items()) for a in adj]
 
     def _xy(self, cell: np.ndarray) -> np.ndarray:
         return (np.asarray(cell, dtype=np.float64) + 0.5) * self.cell
+
+    def _points(self, i: int) -> tuple[np.ndarray, np.ndarray]:
+        """World (x, y) of gateway i's crossing point (inner) and of the cell across the edge."""
+        k = int(self.point[i])
+        return self._xy(self.inner[i][k]), self._xy(self.outer[i][k])
 
     # ------------------------------------------------------------------ planning
 
@@ -722,12 +756,12 @@ class HierarchicalPlanner:
         goal: tuple[int, int],
     ) -> list[int] | None:
         """A* over gateway indices from a virtual start to a virtual goal; [] for the direct
-        path inside one grid, None if the goal is unreachable.  The heuristic (distance from
-        the gateway's centre to the goal, less the gateway's slack) never overestimates."""
+        path inside one grid, None if the goal is unreachable.  The heuristic (straight line
+        from the crossing point to the goal, less one cell) is admissible; nodes are reopened
+        when a cheaper way to them turns up, so the route is the graph's optimum."""
         gx, gy = (goal[0] + 0.5) * self.cell, (goal[1] + 0.5) * self.cell
-        h = np.maximum(
-            0.0, np.hypot(self.centre[:, 0] - gx, self.centre[:, 1] - gy) - self.slack
-        ).tolist()
+        d_goal = np.hypot(self.point_xy[:, 0] - gx, self.point_xy[:, 1] - gy) - self.cell
+        h = np.nan_to_num(np.maximum(0.0, d_goal), nan=0.0).tolist()
         dist: dict[int, float] = {}
         parent: dict[int, int] = {}
         heap: list[tuple[float, float, int]] = []
