@@ -176,22 +176,17 @@ class ExplorerBase:
                     self.recovery_phase = "look"
                     self.command = (0.0, w, abs(err) / abs(w))
                     return
+        elif event == "blocked" or (event in ("no_progress", "timeout") and self.failed_in_row >= 2):
+            if event != "blocked" and self.goal is not None:
+                self.give_up(event)
+            self.start_recovery("no opening" if event == "blocked" else "goals keep failing")
+            return
         elif event in ("no_progress", "timeout") and self.goal is not None:
             self.give_up(event)
             self.set_state(State.LOCAL_EXPLORATION, f"goal given up ({event})")
-        elif event == "blocked":
-            self.recoveries += 1
-            self.recovery_phase = "turn"
-            self.set_state(State.RECOVERY, "no opening")
-            self.command = (0.0, math.radians(self.cfg.robot.w_max_deg) * 0.6, 1.5)
-            return
         elif event == "command_done" and self.recovery_phase == "look":
             self.recovery_phase = ""
         elif event == "command_done":
-            if self.recovery_phase == "turn":
-                self.recovery_phase = "back"
-                self.command = (-0.1, 0.0, 1.0)
-                return
             self.recovery_phase = ""
             self.goal = None
             self.set_state(State.LOCAL_EXPLORATION, "recovered")
@@ -237,9 +232,19 @@ class ExplorerBase:
             self.last_moved = self.t
             self.failed_in_row = 0
 
+    def start_recovery(self, why: str) -> None:
+        """Turn half a turn on the spot: a disc robot can always turn, and VFH+ then sees what
+        was behind it (backing off blind could hit what the laser never saw)."""
+        self.recoveries += 1
+        self.recovery_phase = "turn"
+        self.set_state(State.RECOVERY, why)
+        w = math.radians(self.cfg.robot.w_max_deg) * 0.6
+        self.command = (0.0, w, math.pi / w)
+
     def is_stuck(self) -> bool:
-        """No 0.3 m of motion for many stuck windows while goals keep failing."""
-        return self.failed_in_row >= 6 and self.t - self.last_moved > 4 * self.cfg.stuck_time
+        """No 0.3 m of motion for many stuck windows while goals keep failing, recoveries
+        included."""
+        return self.failed_in_row >= 8 and self.t - self.last_moved > 6 * self.cfg.stuck_time
 
     def goal_from_path(
         self, kind: str, path: np.ndarray, look_at: tuple[float, float] | None = None, **kw: Any
