@@ -6,19 +6,13 @@
 #include <string>
 
 #include "hybridmap/RayWalker.hpp"
+#include "hybridmap/Validation.hpp"
 
 namespace hybridmap {
 
 namespace {
 
 constexpr double kTwoPi = 6.28318530717958647692;
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
 
 // Pixel coordinates of a ray: pixel (i, j) is the unit square [i, i+1) x [j, j+1). The map from
 // world to pixel coordinates is affine, so the fraction t of the segment at which the ray enters a
@@ -104,11 +98,11 @@ double trace_blocks(const WorldRaster& world, double x, double y, double angle, 
 
 void check_ray(double x, double y, double angle, double max_range) {
   if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(angle))) {
-    throw InvalidArgument("ray (x = " + fmt(x) + ", y = " + fmt(y) + ", angle = " + fmt(angle) +
+    throw InvalidArgument("ray (x = " + format_value(x) + ", y = " + format_value(y) + ", angle = " + format_value(angle) +
                           ") is invalid; accepted: finite values");
   }
   if (!(std::isfinite(max_range) && max_range > 0.0)) {
-    throw InvalidArgument("max_range = " + fmt(max_range) + " is invalid; accepted: a finite number > 0");
+    throw InvalidArgument("max_range = " + format_value(max_range) + " is invalid; accepted: a finite number > 0");
   }
 }
 
@@ -119,17 +113,17 @@ LaserSimulator::LaserSimulator(const LaserParams& params) : params_(params), rng
     throw InvalidArgument("n_beams = " + std::to_string(params.n_beams) + " is invalid; accepted: an integer >= 2");
   }
   if (!(std::isfinite(params.fov) && params.fov > 0.0 && params.fov <= kTwoPi + 1e-12)) {
-    throw InvalidArgument("fov = " + fmt(params.fov) + " is invalid; accepted: radians in (0, 2*pi]");
+    throw InvalidArgument("fov = " + format_value(params.fov) + " is invalid; accepted: radians in (0, 2*pi]");
   }
   if (!(std::isfinite(params.max_range) && params.max_range > 0.0)) {
-    throw InvalidArgument("max_range = " + fmt(params.max_range) + " is invalid; accepted: a finite number > 0");
+    throw InvalidArgument("max_range = " + format_value(params.max_range) + " is invalid; accepted: a finite number > 0");
   }
   if (!(std::isfinite(params.noise_sigma) && params.noise_sigma >= 0.0)) {
-    throw InvalidArgument("noise_sigma = " + fmt(params.noise_sigma) +
+    throw InvalidArgument("noise_sigma = " + format_value(params.noise_sigma) +
                           " is invalid; accepted: a finite number >= 0 (0 = no noise)");
   }
   if (!(params.dropout >= 0.0 && params.dropout <= 1.0)) {
-    throw InvalidArgument("dropout = " + fmt(params.dropout) + " is invalid; accepted: a probability in [0, 1]");
+    throw InvalidArgument("dropout = " + format_value(params.dropout) + " is invalid; accepted: a probability in [0, 1]");
   }
   angles_.resize(static_cast<std::size_t>(params.n_beams));
   const double step = params.fov / static_cast<double>(params.n_beams - 1);
@@ -153,7 +147,7 @@ double LaserSimulator::cast_pixelwise(const WorldRaster& world, double x, double
 
 void LaserSimulator::scan_into(const WorldRaster& world, const Pose2D& pose, double* out) {
   if (!(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta))) {
-    throw InvalidArgument("sensor pose (" + fmt(pose.x) + ", " + fmt(pose.y) + ", " + fmt(pose.theta) +
+    throw InvalidArgument("sensor pose (" + format_value(pose.x) + ", " + format_value(pose.y) + ", " + format_value(pose.theta) +
                           ") is invalid; accepted: finite x, y, theta");
   }
   const double R = params_.max_range;

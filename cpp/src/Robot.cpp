@@ -4,25 +4,13 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+#include "hybridmap/Validation.hpp"
 
 namespace hybridmap {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-void require_positive(const char* name, double v) {
-  if (!(std::isfinite(v) && v > 0.0)) {
-    throw InvalidArgument(std::string(name) + " = " + fmt(v) + " is invalid; accepted: a finite number > 0");
-  }
-}
 
 double wrap_angle(double a) {
   a = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
@@ -31,7 +19,7 @@ double wrap_angle(double a) {
 
 void require_finite_pose(const Pose2D& p) {
   if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta))) {
-    throw InvalidArgument("pose (" + fmt(p.x) + ", " + fmt(p.y) + ", " + fmt(p.theta) +
+    throw InvalidArgument("pose (" + format_value(p.x) + ", " + format_value(p.y) + ", " + format_value(p.theta) +
                           ") is invalid; accepted: finite x, y, theta");
   }
 }
@@ -79,10 +67,10 @@ void Robot::reset_counters() {
 bool Robot::in_collision(const WorldRaster& world) const { return !world.disc_free(pose_.x, pose_.y, radius_); }
 
 bool Robot::step(const WorldRaster& world, double v, double w, double dt) {
-  if (!std::isfinite(v)) throw InvalidArgument("v = " + fmt(v) + " is invalid; accepted: a finite speed in m/s");
-  if (!std::isfinite(w)) throw InvalidArgument("w = " + fmt(w) + " is invalid; accepted: a finite turn rate in rad/s");
+  if (!std::isfinite(v)) throw InvalidArgument("v = " + format_value(v) + " is invalid; accepted: a finite speed in m/s");
+  if (!std::isfinite(w)) throw InvalidArgument("w = " + format_value(w) + " is invalid; accepted: a finite turn rate in rad/s");
   if (!(std::isfinite(dt) && dt > 0.0)) {
-    throw InvalidArgument("dt = " + fmt(dt) + " is invalid; accepted: a finite time step > 0 in seconds");
+    throw InvalidArgument("dt = " + format_value(dt) + " is invalid; accepted: a finite time step > 0 in seconds");
   }
   ++steps_;
   v = std::clamp(v, -v_max_, v_max_);

@@ -8,29 +8,11 @@
 #include <vector>
 
 #include "hybridmap/DistanceTransform.hpp"
+#include "hybridmap/Validation.hpp"
 
 namespace hybridmap {
 
 namespace {
-
-std::string fmt(double v) {
-  std::ostringstream s;
-  s.precision(17);
-  s << v;
-  return s.str();
-}
-
-void require_positive(const char* name, double v) {
-  if (!(std::isfinite(v) && v > 0.0)) {
-    throw InvalidArgument(std::string(name) + " = " + fmt(v) + " is invalid; accepted: a finite number > 0");
-  }
-}
-
-void require_finite(const char* name, double v) {
-  if (!std::isfinite(v)) {
-    throw InvalidArgument(std::string(name) + " = " + fmt(v) + " is invalid; accepted: a finite number");
-  }
-}
 
 // Floor to a pixel index, saturating far outside so that huge coordinates stay representable.
 std::int64_t floor_index(double u) {
@@ -92,10 +74,10 @@ const DoubleArray& WorldRaster::clearance() const {
 
 bool WorldRaster::disc_free(double x, double y, double r) const {
   if (!(std::isfinite(x) && std::isfinite(y))) {
-    throw InvalidArgument("disc centre (" + fmt(x) + ", " + fmt(y) + ") is invalid; accepted: finite coordinates");
+    throw InvalidArgument("disc centre (" + format_value(x) + ", " + format_value(y) + ") is invalid; accepted: finite coordinates");
   }
   if (!(std::isfinite(r) && r >= 0.0)) {
-    throw InvalidArgument("radius = " + fmt(r) + " is invalid; accepted: a finite number >= 0");
+    throw InvalidArgument("radius = " + format_value(r) + " is invalid; accepted: a finite number >= 0");
   }
   if (r == 0.0) return true;  // an empty open disc meets nothing
   // Pixel rows whose band [y0 + py*res_y, y0 + (py+1)*res_y] comes strictly closer than r to y.
@@ -125,17 +107,17 @@ bool WorldRaster::disc_free(double x, double y, double r) const {
 
 StateArray WorldRaster::reachable_mask(double x, double y, double radius) const {
   if (!(std::isfinite(x) && std::isfinite(y))) {
-    throw InvalidArgument("start (" + fmt(x) + ", " + fmt(y) + ") is invalid; accepted: finite coordinates");
+    throw InvalidArgument("start (" + format_value(x) + ", " + format_value(y) + ") is invalid; accepted: finite coordinates");
   }
   if (!(std::isfinite(radius) && radius >= 0.0)) {
-    throw InvalidArgument("radius = " + fmt(radius) + " is invalid; accepted: a finite number >= 0");
+    throw InvalidArgument("radius = " + format_value(radius) + " is invalid; accepted: a finite number >= 0");
   }
   const std::int64_t sx = pixel_x(x);
   const std::int64_t sy = pixel_y(y);
   if (sx < 0 || sy < 0 || sx >= width() || sy >= height()) {
-    throw InvalidArgument("start (" + fmt(x) + ", " + fmt(y) + ") is invalid; accepted: a point inside the world [" +
-                          fmt(x0_) + ", " + fmt(x0_ + width_m()) + "] x [" + fmt(y0_) + ", " +
-                          fmt(y0_ + height_m()) + "]");
+    throw InvalidArgument("start (" + format_value(x) + ", " + format_value(y) + ") is invalid; accepted: a point inside the world [" +
+                          format_value(x0_) + ", " + format_value(x0_ + width_m()) + "] x [" + format_value(y0_) + ", " +
+                          format_value(y0_ + height_m()) + "]");
   }
   const DoubleArray& cl = clearance();
   const std::int64_t w = width();

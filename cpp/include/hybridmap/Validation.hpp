@@ -1,0 +1,36 @@
+/// @file Validation.hpp
+/// @brief Checks shared by the parts of the core that take numbers from users: each failure
+///        throws InvalidArgument naming the value and what is accepted.
+#pragma once
+
+#include <cmath>
+#include <sstream>
+#include <string>
+
+#include "hybridmap/types.hpp"
+
+namespace hybridmap {
+
+/// A double printed with all its digits (so an error shows exactly what was passed).
+inline std::string format_value(double v) {
+  std::ostringstream s;
+  s.precision(17);
+  s << v;
+  return s.str();
+}
+
+/// @throws InvalidArgument unless v is finite and > 0.
+inline void require_positive(const char* name, double v) {
+  if (!(std::isfinite(v) && v > 0.0)) {
+    throw InvalidArgument(std::string(name) + " = " + format_value(v) + " is invalid; accepted: a finite number > 0");
+  }
+}
+
+/// @throws InvalidArgument unless v is finite.
+inline void require_finite(const char* name, double v) {
+  if (!std::isfinite(v)) {
+    throw InvalidArgument(std::string(name) + " = " + format_value(v) + " is invalid; accepted: a finite number");
+  }
+}
+
+}  // namespace hybridmap
