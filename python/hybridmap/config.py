@@ -173,7 +173,9 @@ class ExplorationConfig:
     dt: float = 0.1
     max_sim_time: float = 3600.0
     safety_distance: float = 0.05
-    frontier_min_size: int = 3
+    # Frontiers shorter than the narrowest passage the robot fits through (2 x (radius + safety)
+    # = 0.6 m) are mostly walls seen at grazing angles: 10 cells of 0.07 m.
+    frontier_min_size: int = 10
     frontier_k: int = 1
     goal_tolerance: float = 0.25
     goal_timeout: float = 60.0

@@ -7,9 +7,10 @@
 
 Each run is one :func:`hybridmap.explore` call in a Dask worker: a :class:`LocalCluster` of
 ``workers`` processes (one thread each) by default, or the cluster behind ``scheduler`` (an
-address such as ``tcp://10.0.0.5:8786``; its workers must be able to import ``hybridmap``). The
-world is loaded inside the worker from its spec (a built-in name, an image path or a map_server
-yaml); ``size`` applies to image worlds only, so one sweep can mix built-in, yaml and image worlds.
+address such as ``tcp://10.0.0.5:8786``; its workers must be able to import ``hybridmap`` and
+see world files at the absolute paths the client resolves them to). The world is loaded inside
+the worker from its spec (a built-in name, an image path or a map_server yaml); ``size`` applies
+to image worlds only, so one sweep can mix built-in, yaml and image worlds.
 
 ``out/results.csv`` holds one row per run (:data:`COLUMNS`) and is rewritten atomically after
 every completed run, so an interrupted sweep loses nothing that finished. A run that raises is a

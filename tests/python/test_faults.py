@@ -30,7 +30,8 @@ WORLDS = {
     "slit": BORDER + [(5.0, 5.1, 0, H, 0), (5.0, 5.1, 2.85, 3.15, 255)],
     # a closed 1.2 x 1.2 m box (inside) in the middle of the room
     "box": BORDER + [(3.3, 4.7, 2.3, 3.7, 0), (3.4, 4.6, 2.4, 3.6, 255)],
-    # the same box with a 0.6 m door: wide enough for the planner's disc, too narrow for VFH+
+    # the same box with a 0.6 m door: wider than the robot (0.5 m), narrower than its safety
+    # envelope (0.7 m with safety_distance 0.1)
     "box_door": BORDER
     + [(3.3, 4.7, 2.3, 3.7, 0), (3.4, 4.6, 2.4, 3.6, 255), (4.6, 4.7, 2.7, 3.3, 255)],
 }
@@ -201,8 +202,9 @@ def test_boxed_in_robot_looks_around_before_complete(worlds: dict[str, World], m
 def test_boxed_in_behind_narrow_door_ends_without_collisions(
     worlds: dict[str, World], tmp_path: Path, mapper: str
 ) -> None:
-    """A door the planner accepts but VFH+ refuses: goals fail, recovery runs, and the run still
-    ends before the time limit with zero collisions and a usable map."""
+    """A door barely wider than the robot: whether the explorer tries it (and fails, and recovers)
+    or refuses it, the run ends by itself before the time limit, with zero collisions and a
+    usable map."""
     r = _run(worlds["box_door"], start=BOX_START, mapper=mapper)
     s = r.stats
     assert s["termination"] in ("complete", "stuck")
