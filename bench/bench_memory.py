@@ -28,6 +28,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
 from hybridmap import ExplorationConfig, World, _core, explore
 from hybridmap.mapping import beam_angles, sensor_model
 from hybridmap.sweep import machine_info, markdown_table

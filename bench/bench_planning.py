@@ -48,6 +48,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
 from hybridmap import hierarchy as H
 from hybridmap.world import World
 

@@ -32,6 +32,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+
 from hybridmap import _core
 from hybridmap.logs import NO_RETURN_RANGE, read_carmen
 from hybridmap.reference import compare_maps

@@ -6,6 +6,7 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 
 debs=(build-essential cmake ninja-build libeigen3-dev liboctomap-dev libgtest-dev libbenchmark-dev)
+[ "${1:-}" = "--test" ] && debs+=(clang-format)
 missing=()
 for d in "${debs[@]}"; do
   dpkg -s "$d" >/dev/null 2>&1 || missing+=("$d")

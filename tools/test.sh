@@ -6,6 +6,9 @@ bash tools/setup.sh --test
 PY=${PYTHON:-python3}
 PYBIND=$("$PY" -m pybind11 --cmakedir)
 
+echo "== Lint: ruff, mypy, clang-format =="
+make lint
+
 echo "== C++ tests (Release) =="
 cmake --preset dev -Dpybind11_DIR="$PYBIND" -DHYBRIDMAP_BUILD_PYTHON=OFF >/dev/null
 cmake --build --preset dev

@@ -38,7 +38,7 @@ WorldRaster office() {
     const int x = i * 100;
     wall_y(x, 0, 170);
     wall_y(x, 230, H);
-    occ.block(70, x, 20, 3) = 0;   // doors
+    occ.block(70, x, 20, 3) = 0;  // doors
     occ.block(300, x, 20, 3) = 0;
   }
   wall_x(170, 0, W);
@@ -61,7 +61,8 @@ double time_per_scan(const std::vector<Scan>& scans, const std::function<void(co
     const auto t0 = std::chrono::steady_clock::now();
     for (const auto& s : scans) insert(s);
     const auto t1 = std::chrono::steady_clock::now();
-    best = std::min(best, std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(scans.size()));
+    best =
+        std::min(best, std::chrono::duration<double, std::micro>(t1 - t0).count() / static_cast<double>(scans.size()));
   }
   return best;
 }
@@ -72,9 +73,12 @@ int main(int argc, char** argv) {
   std::string json;
   int n_scans = 2000, reps = 5;
   for (int i = 1; i < argc; ++i) {
-    if (!std::strcmp(argv[i], "--json") && i + 1 < argc) json = argv[++i];
-    else if (!std::strcmp(argv[i], "--scans") && i + 1 < argc) n_scans = std::atoi(argv[++i]);
-    else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc) reps = std::atoi(argv[++i]);
+    if (!std::strcmp(argv[i], "--json") && i + 1 < argc)
+      json = argv[++i];
+    else if (!std::strcmp(argv[i], "--scans") && i + 1 < argc)
+      n_scans = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--reps") && i + 1 < argc)
+      reps = std::atoi(argv[++i]);
   }
   const double cell = 0.07, range = 4.0;
   WorldRaster world = office();
@@ -105,18 +109,29 @@ int main(int argc, char** argv) {
   OctomapReference octo(cell);
   for (const auto& s : scans) octo.insert_scan(s.pose, view(s));
 
-  const double t_super = time_per_scan(scans, [&](const Scan& s) { win.integrate(s.pose, view(s)); win.transfer(sg); }, reps);
-  const double t_dense = time_per_scan(scans, [&](const Scan& s) { dense.integrate(s.pose, view(s)); }, reps);
-  const double t_octo = time_per_scan(scans, [&](const Scan& s) { octo.insert_scan(s.pose, view(s)); }, std::max(1, reps / 2));
+  const double t_super = time_per_scan(
+      scans,
+      [&](const Scan& s) {
+        win.integrate(s.pose, view(s));
+        win.transfer(sg);
+      },
+      reps);
+  const double t_dense = time_per_scan(
+      scans, [&](const Scan& s) { dense.integrate(s.pose, view(s)); }, reps);
+  const double t_octo = time_per_scan(
+      scans, [&](const Scan& s) { octo.insert_scan(s.pose, view(s)); }, std::max(1, reps / 2));
 
-  std::printf("mapping per scan: %d scans, 181 beams, %.1f m range, %.2f m cells, %d x %d grids\n", n_scans, range, cell, 49, 49);
+  std::printf("mapping per scan: %d scans, 181 beams, %.1f m range, %.2f m cells, %d x %d grids\n", n_scans, range,
+              cell, 49, 49);
   std::printf("  %-32s %10s %10s\n", "structure", "us/scan", "memory MB");
   std::printf("  %-32s %10.2f %10.2f\n", "super grid via window", t_super, sg.memory_bytes() / 1e6);
   std::printf("  %-32s %10.2f %10.2f\n", "dense global grid", t_dense, dense.memory_bytes() / 1e6);
   std::printf("  %-32s %10.2f %10.2f\n", "OctoMap insertPointCloud", t_octo, octo.memory_bytes() / 1e6);
   const double vs_octo = t_octo / t_super, vs_dense = t_super / t_dense;
-  std::printf("ratios: OctoMap / super grid = %.1fx faster (target >= 30x): %s\n", vs_octo, vs_octo >= 30 ? "PASS" : "MISS");
-  std::printf("        super grid / dense grid = %.2fx (target <= 1.3x): %s\n", vs_dense, vs_dense <= 1.3 ? "PASS" : "MISS");
+  std::printf("ratios: OctoMap / super grid = %.1fx faster (target >= 30x): %s\n", vs_octo,
+              vs_octo >= 30 ? "PASS" : "MISS");
+  std::printf("        super grid / dense grid = %.2fx (target <= 1.3x): %s\n", vs_dense,
+              vs_dense <= 1.3 ? "PASS" : "MISS");
   if (!json.empty()) {
     std::ofstream f(json);
     f << "{\"scans\": " << n_scans << ", \"us_per_scan\": {\"supergrid\": " << t_super << ", \"dense\": " << t_dense

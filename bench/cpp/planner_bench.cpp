@@ -82,10 +82,7 @@ void BM_Dijkstra(benchmark::State& state) {
   state.counters["reached"] = static_cast<double>((c < std::numeric_limits<double>::infinity()).count());
   state.SetLabel(std::to_string(w) + "x" + std::to_string(h) + (directional ? " (cell,dir)" : " plain"));
 }
-BENCHMARK(BM_Dijkstra)
-    ->ArgsProduct({{0, 1, 2}, {0, 1}})
-    ->ArgNames({"size", "dir"})
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Dijkstra)->ArgsProduct({{0, 1, 2}, {0, 1}})->ArgNames({"size", "dir"})->Unit(benchmark::kMillisecond);
 
 void BM_PlannerSetup(benchmark::State& state) {
   int w, h;

@@ -33,7 +33,8 @@ inline Cell to_cell(const py::handle& h) {
 
 inline GridKey to_key(const py::handle& h) {
   auto seq = h.cast<py::sequence>();
-  if (seq.size() != 2) throw InvalidArgument("grid key has " + std::to_string(seq.size()) + " values; accepted: (ix, iy)");
+  if (seq.size() != 2)
+    throw InvalidArgument("grid key has " + std::to_string(seq.size()) + " values; accepted: (ix, iy)");
   return GridKey{seq[0].cast<std::int32_t>(), seq[1].cast<std::int32_t>()};
 }
 
@@ -60,7 +61,8 @@ inline ScanView to_scan(const DoubleVec& ranges, const DoubleVec& angles, double
 /// A numpy copy of a patch's data (rows = y).
 inline py::array_t<float> patch_array(const Patch& p) {
   py::array_t<float> out({static_cast<py::ssize_t>(p.data.rows()), static_cast<py::ssize_t>(p.data.cols())});
-  if (p.data.size() > 0) std::memcpy(out.mutable_data(), p.data.data(), sizeof(float) * static_cast<std::size_t>(p.data.size()));
+  if (p.data.size() > 0)
+    std::memcpy(out.mutable_data(), p.data.data(), sizeof(float) * static_cast<std::size_t>(p.data.size()));
   return out;
 }
 

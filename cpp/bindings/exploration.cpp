@@ -196,9 +196,9 @@ void register_exploration(py::module_& m) {
                         "VfhPlus is built (or by validate()).")
       .def(py::init([](double robot_radius, double safety_distance, double window_radius, double sector_deg, double a,
                        double tau_low, double tau_high, int wide_valley_sectors, double mu1, double mu2, double mu3,
-                       double v_max, double w_max, double turn_gain, double turn_in_place_angle,
-                       double min_turn_radius, double density_max, double slow_distance, double arrival_distance,
-                       bool ignore_beyond_target, bool remember_unseen) {
+                       double v_max, double w_max, double turn_gain, double turn_in_place_angle, double min_turn_radius,
+                       double density_max, double slow_distance, double arrival_distance, bool ignore_beyond_target,
+                       bool remember_unseen) {
              VfhParams p;
              p.robot_radius = robot_radius;
              p.safety_distance = safety_distance;

@@ -19,13 +19,14 @@ std::string float_repr(double v) { return py::repr(py::float_(v)).cast<std::stri
 void register_pose2d(py::module_& m) {
   if (py::detail::get_type_info(typeid(Pose2D)) != nullptr) return;  // already bound by another area
   py::class_<Pose2D>(m, "Pose2D", "Planar pose in the world frame: x, y in metres, theta in radians.")
-      .def(py::init([](double x, double y, double theta) { return Pose2D{x, y, theta}; }), py::arg("x") = 0.0,
-           py::arg("y") = 0.0, py::arg("theta") = 0.0)
+      .def(py::init([](double x, double y, double theta) {
+             return Pose2D{x, y, theta};
+           }),
+           py::arg("x") = 0.0, py::arg("y") = 0.0, py::arg("theta") = 0.0)
       .def_readwrite("x", &Pose2D::x, "metres")
       .def_readwrite("y", &Pose2D::y, "metres")
       .def_readwrite("theta", &Pose2D::theta, "radians")
-      .def("__iter__",
-           [](const Pose2D& p) { return py::iter(py::make_tuple(p.x, p.y, p.theta)); })
+      .def("__iter__", [](const Pose2D& p) { return py::iter(py::make_tuple(p.x, p.y, p.theta)); })
       .def("__len__", [](const Pose2D&) { return 3; })
       .def("__getitem__",
            [](const Pose2D& p, int i) {
@@ -35,9 +36,9 @@ void register_pose2d(py::module_& m) {
              if (i == 2) return p.theta;
              throw py::index_error("Pose2D index out of range; accepted: 0, 1, 2");
            })
-      .def("__eq__",
-           [](const Pose2D& a, const Pose2D& b) { return a.x == b.x && a.y == b.y && a.theta == b.theta; },
-           py::is_operator())
+      .def(
+          "__eq__", [](const Pose2D& a, const Pose2D& b) { return a.x == b.x && a.y == b.y && a.theta == b.theta; },
+          py::is_operator())
       .def("__repr__",
            [](const Pose2D& p) {
              return "Pose2D(x=" + float_repr(p.x) + ", y=" + float_repr(p.y) + ", theta=" + float_repr(p.theta) + ")";

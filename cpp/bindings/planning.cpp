@@ -69,15 +69,20 @@ std::optional<GridRect> to_rect(const py::object& o) {
     throw InvalidArgument("grid_rect has " + std::to_string(seq.size()) +
                           " values; accepted: None or (x0, y0, width, height) in patch columns/rows");
   }
-  return GridRect{seq[0].cast<CellIndex>(), seq[1].cast<CellIndex>(), seq[2].cast<CellIndex>(), seq[3].cast<CellIndex>()};
+  return GridRect{seq[0].cast<CellIndex>(), seq[1].cast<CellIndex>(), seq[2].cast<CellIndex>(),
+                  seq[3].cast<CellIndex>()};
 }
 
 const char* edge_upper(Edge e) {
   switch (e) {
-    case Edge::North: return "NORTH";
-    case Edge::East: return "EAST";
-    case Edge::South: return "SOUTH";
-    case Edge::West: return "WEST";
+    case Edge::North:
+      return "NORTH";
+    case Edge::East:
+      return "EAST";
+    case Edge::South:
+      return "SOUTH";
+    case Edge::West:
+      return "WEST";
   }
   return "?";
 }
@@ -131,7 +136,8 @@ void register_planning(py::module_& m) {
         Eigen::Map<const StateArray> view(obstacles.data(), obstacles.shape(0), obstacles.shape(1));
         return owned_array(distance_transform(view, spacing_x, spacing_y, border_is_obstacle));
       },
-      py::arg("obstacles"), py::arg("spacing_x") = 1.0, py::arg("spacing_y") = 1.0, py::arg("border_is_obstacle") = false,
+      py::arg("obstacles"), py::arg("spacing_x") = 1.0, py::arg("spacing_y") = 1.0,
+      py::arg("border_is_obstacle") = false,
       "Exact Euclidean distance transform (Felzenszwalb & Huttenlocher 2012).\n\n"
       "obstacles: 2-D array, nonzero = obstacle; rows are y, columns x. Returns float64 distances from\n"
       "each cell centre to the nearest obstacle centre, with columns spacing_x and rows spacing_y apart;\n"
@@ -147,17 +153,22 @@ void register_planning(py::module_& m) {
 
   py::class_<Gateway>(m, "Gateway",
                       "A metric gateway (paper §II-C): a maximal run of edge cells free with clearance on both sides.")
-      .def_property_readonly("key", [](const Gateway& g) { return py::make_tuple(g.key.ix, g.key.iy); },
-                             "grid key (ix, iy)")
+      .def_property_readonly(
+          "key", [](const Gateway& g) { return py::make_tuple(g.key.ix, g.key.iy); }, "grid key (ix, iy)")
       .def_property_readonly("edge", [](const Gateway& g) { return g.edge; })
-      .def_property_readonly("first", [](const Gateway& g) { return g.first; },
-                             "first cell along the edge, local coordinate (x for NORTH/SOUTH, y for EAST/WEST)")
-      .def_property_readonly("last", [](const Gateway& g) { return g.last; }, "last cell along the edge (inclusive)")
+      .def_property_readonly(
+          "first", [](const Gateway& g) { return g.first; },
+          "first cell along the edge, local coordinate (x for NORTH/SOUTH, y for EAST/WEST)")
+      .def_property_readonly(
+          "last", [](const Gateway& g) { return g.last; }, "last cell along the edge (inclusive)")
       .def_property_readonly("cells", &Gateway::cells, "last - first + 1")
-      .def_property_readonly("center", [](const Gateway& g) { return py::make_tuple(g.center_x, g.center_y); },
-                             "world (x, y) of the run's centre on the line between the two grids")
-      .def_property_readonly("width", [](const Gateway& g) { return g.width; }, "metres: cells * cell size")
-      .def("__eq__", [](const Gateway& a, const Gateway& b) { return a == b; }, py::arg("other"))
+      .def_property_readonly(
+          "center", [](const Gateway& g) { return py::make_tuple(g.center_x, g.center_y); },
+          "world (x, y) of the run's centre on the line between the two grids")
+      .def_property_readonly(
+          "width", [](const Gateway& g) { return g.width; }, "metres: cells * cell size")
+      .def(
+          "__eq__", [](const Gateway& a, const Gateway& b) { return a == b; }, py::arg("other"))
       .def("__hash__",
            [](const Gateway& g) {
              return py::hash(py::make_tuple(g.key.ix, g.key.iy, static_cast<int>(g.edge), g.first, g.last));
@@ -218,11 +229,13 @@ void register_planning(py::module_& m) {
            }),
            py::arg("robot_radius") = PlannerParams().robot_radius, py::arg("w_turn") = PlannerParams().w_turn,
            py::arg("w_obstacle") = PlannerParams().w_obstacle,
-           py::arg("obstacle_influence") = PlannerParams().obstacle_influence, py::arg("w_edge") = PlannerParams().w_edge,
-           py::arg("edge_margin") = PlannerParams().edge_margin, py::arg("allow_unknown") = PlannerParams().allow_unknown,
+           py::arg("obstacle_influence") = PlannerParams().obstacle_influence,
+           py::arg("w_edge") = PlannerParams().w_edge, py::arg("edge_margin") = PlannerParams().edge_margin,
+           py::arg("allow_unknown") = PlannerParams().allow_unknown,
            py::arg("start_escape_radius") = PlannerParams().start_escape_radius)
       .def_readwrite("robot_radius", &PlannerParams::robot_radius, "m; cells with clearance <= this are blocked")
-      .def_readwrite("w_turn", &PlannerParams::w_turn, "m-equivalent per 45 degrees of heading change; 0 = plain Dijkstra")
+      .def_readwrite("w_turn", &PlannerParams::w_turn,
+                     "m-equivalent per 45 degrees of heading change; 0 = plain Dijkstra")
       .def_readwrite("w_obstacle", &PlannerParams::w_obstacle)
       .def_readwrite("obstacle_influence", &PlannerParams::obstacle_influence, "m")
       .def_readwrite("w_edge", &PlannerParams::w_edge)
@@ -237,8 +250,8 @@ void register_planning(py::module_& m) {
                            "Dijkstra / A* on one patch, 8-connected, no corner cutting past occupied cells.\n"
                            "Traversable: free (or unknown if allowed) with clearance > robot_radius, plus the\n"
                            "non-occupied cells within start_escape_radius of the start. Cells are global (gx, gy).")
-      .def(py::init([](const FloatArray2& patch, const py::handle& origin, double cell_size, const PlannerParams& params,
-                       const py::object& grid_rect, double p_free, double p_occupied) {
+      .def(py::init([](const FloatArray2& patch, const py::handle& origin, double cell_size,
+                       const PlannerParams& params, const py::object& grid_rect, double p_free, double p_occupied) {
              const Patch p = to_patch(patch, origin);
              return LocalPlanner(p, threshold_model(p_free, p_occupied), cell_size, params, to_rect(grid_rect));
            }),
@@ -252,8 +265,8 @@ void register_planning(py::module_& m) {
           "search", [](LocalPlanner& pl, const py::handle& start) { pl.search(to_cell(start)); }, py::arg("start"),
           "Dijkstra from start (gx, gy) to every cell; then query cost / path / costs.")
       .def(
-          "cost", [](const LocalPlanner& pl, const py::handle& goal) { return pl.cost(to_cell(goal)); }, py::arg("goal"),
-          "least cost from the last search's start (inf if unreachable)")
+          "cost", [](const LocalPlanner& pl, const py::handle& goal) { return pl.cost(to_cell(goal)); },
+          py::arg("goal"), "least cost from the last search's start (inf if unreachable)")
       .def(
           "path", [](const LocalPlanner& pl, const py::handle& goal) { return path_array(pl.path(to_cell(goal))); },
           py::arg("goal"), "int64 (k, 2) global cells from start to goal inclusive; (0, 2) if unreachable")
@@ -274,7 +287,8 @@ void register_planning(py::module_& m) {
           "path_cost", [](LocalPlanner& pl, const py::handle& cells) { return pl.path_cost(to_cells(cells)); },
           py::arg("cells"), "cost of walking a sequence of 8-adjacent cells (inf if a step is illegal)")
       .def_property_readonly(
-          "clearance", [](py::object self) { return readonly_view(self.cast<const LocalPlanner&>().clearance(), self); },
+          "clearance",
+          [](py::object self) { return readonly_view(self.cast<const LocalPlanner&>().clearance(), self); },
           "read-only float64 view: metres from each cell centre to the nearest occupied cell centre")
       .def_property_readonly(
           "traversable",
@@ -292,10 +306,11 @@ void register_planning(py::module_& m) {
       .def_property_readonly("directional", &LocalPlanner::directional,
                              "True when searches carry the heading (w_turn > 0)")
       .def_property_readonly("searched", &LocalPlanner::searched)
-      .def_property_readonly("start", [](const LocalPlanner& pl) -> py::object {
-        if (!pl.searched()) return py::none();
-        return py::make_tuple(pl.start().x, pl.start().y);
-      })
+      .def_property_readonly("start",
+                             [](const LocalPlanner& pl) -> py::object {
+                               if (!pl.searched()) return py::none();
+                               return py::make_tuple(pl.start().x, pl.start().y);
+                             })
       .def(
           "contains", [](const LocalPlanner& pl, const py::handle& c) { return pl.contains(to_cell(c)); },
           py::arg("cell"));

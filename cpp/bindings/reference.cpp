@@ -68,7 +68,9 @@ Returns the number of beams inserted.
           py::arg("cell"), "log-odds of global cell (gx, gy) on the z = 0 slice; exactly 0.0 when unknown")
       .def(
           "state",
-          [](const OctomapReference& self, const py::handle& cell) { return static_cast<int>(self.state(to_cell(cell))); },
+          [](const OctomapReference& self, const py::handle& cell) {
+            return static_cast<int>(self.state(to_cell(cell)));
+          },
           py::arg("cell"), "SensorModel.classify of the cell: 0 unknown, 1 free, 2 occupied, 3 uncertain")
       .def(
           "slice",
@@ -107,7 +109,8 @@ Returns the number of beams inserted.
             return py::make_tuple(py::make_tuple(lo.x, lo.y), py::make_tuple(hi.x, hi.y));
           },
           "inclusive cell bounds ((gx_min, gy_min), (gx_max, gy_max)) of all voxels, or None when empty")
-      .def("memory_bytes", &OctomapReference::memory_bytes, "OctoMap's estimate of the tree's memory (OcTree::memoryUsage)")
+      .def("memory_bytes", &OctomapReference::memory_bytes,
+           "OctoMap's estimate of the tree's memory (OcTree::memoryUsage)")
       .def("leaf_count", &OctomapReference::leaf_count, "number of leaf voxels")
       .def("node_count", &OctomapReference::node_count, "number of nodes, inner ones included")
       .def(

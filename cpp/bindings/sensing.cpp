@@ -20,9 +20,10 @@ namespace {
 // A read-only numpy view of a row-major H x W buffer owned by `owner`.
 template <class T>
 py::array readonly_view(const T* data, std::int64_t rows, std::int64_t cols, py::handle owner) {
-  py::array_t<T> a({static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)},
-                   {static_cast<py::ssize_t>(cols * static_cast<std::int64_t>(sizeof(T))), static_cast<py::ssize_t>(sizeof(T))},
-                   data, owner);
+  py::array_t<T> a(
+      {static_cast<py::ssize_t>(rows), static_cast<py::ssize_t>(cols)},
+      {static_cast<py::ssize_t>(cols * static_cast<std::int64_t>(sizeof(T))), static_cast<py::ssize_t>(sizeof(T))},
+      data, owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return std::move(a);
 }
@@ -71,12 +72,14 @@ Immutable.
            "Raises ValueError naming a bad value.")
       .def_property_readonly("width", &WorldRaster::width, "pixels along x")
       .def_property_readonly("height", &WorldRaster::height, "pixels along y")
-      .def_property_readonly("shape", [](const WorldRaster& w) { return py::make_tuple(w.height(), w.width()); },
-                             "(height, width) in pixels, as the occupancy array")
+      .def_property_readonly(
+          "shape", [](const WorldRaster& w) { return py::make_tuple(w.height(), w.width()); },
+          "(height, width) in pixels, as the occupancy array")
       .def_property_readonly("res_x", &WorldRaster::res_x, "pixel width, metres")
       .def_property_readonly("res_y", &WorldRaster::res_y, "pixel height, metres")
-      .def_property_readonly("origin", [](const WorldRaster& w) { return py::make_tuple(w.origin_x(), w.origin_y()); },
-                             "(x0, y0): world coordinates of the raster's bottom-left corner")
+      .def_property_readonly(
+          "origin", [](const WorldRaster& w) { return py::make_tuple(w.origin_x(), w.origin_y()); },
+          "(x0, y0): world coordinates of the raster's bottom-left corner")
       .def_property_readonly("width_m", &WorldRaster::width_m, "extent along x, metres")
       .def_property_readonly("height_m", &WorldRaster::height_m, "extent along y, metres")
       .def_property_readonly("occupied_count", &WorldRaster::occupied_count, "number of occupied pixels")
@@ -150,8 +153,9 @@ Immutable.
             return py::make_tuple(occ.attr("copy")(), w.res_x(), w.res_y(), w.origin_x(), w.origin_y());
           },
           [](const py::tuple& t) {
-            if (t.size() != 5) throw InvalidArgument("WorldRaster state has " + std::to_string(t.size()) +
-                                                     " items; accepted: (occupancy, res_x, res_y, x0, y0)");
+            if (t.size() != 5)
+              throw InvalidArgument("WorldRaster state has " + std::to_string(t.size()) +
+                                    " items; accepted: (occupancy, res_x, res_y, x0, y0)");
             return WorldRaster(to_occupancy(t[0].cast<py::array>()), t[1].cast<double>(), t[2].cast<double>(),
                                t[3].cast<double>(), t[4].cast<double>());
           }))
@@ -171,17 +175,17 @@ to the first occupied pixel; a beam with no hit within max_range returns exactly
 return"). Hits get seeded Gaussian noise, clamped to [0, max_range); with probability ``dropout`` a
 beam returns NaN.
 )doc")
-      .def(py::init([](int n_beams, double fov, double max_range, double noise_sigma, double dropout,
-                       std::uint64_t seed) {
-             LaserParams p;
-             p.n_beams = n_beams;
-             p.fov = fov;
-             p.max_range = max_range;
-             p.noise_sigma = noise_sigma;
-             p.dropout = dropout;
-             p.seed = seed;
-             return LaserSimulator(p);
-           }),
+      .def(py::init(
+               [](int n_beams, double fov, double max_range, double noise_sigma, double dropout, std::uint64_t seed) {
+                 LaserParams p;
+                 p.n_beams = n_beams;
+                 p.fov = fov;
+                 p.max_range = max_range;
+                 p.noise_sigma = noise_sigma;
+                 p.dropout = dropout;
+                 p.seed = seed;
+                 return LaserSimulator(p);
+               }),
            py::arg("n_beams") = 181, py::arg("fov") = 3.14159265358979323846, py::arg("max_range") = 4.0,
            py::arg("noise_sigma") = 0.01, py::arg("dropout") = 0.0, py::arg("seed") = 0,
            "Raises ValueError naming a bad value (n_beams >= 2, fov in (0, 2*pi], max_range > 0, "

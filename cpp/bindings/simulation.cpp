@@ -41,8 +41,9 @@ The per-step loop in C++: scan (LaserSimulator) -> map (Window + SuperGrid, or D
 path following with VFH+ -> Robot, repeated until an event needs a decision from Python.
 The simulation keeps references to the world and the attached maps.
 )doc")
-      .def(py::init<const WorldRaster&, const LaserSimulator&, const Robot&, const VfhPlus&, double>(), py::arg("world"),
-           py::arg("laser"), py::arg("robot"), py::arg("vfh"), py::arg("dt") = 0.1, py::keep_alive<1, 2>())
+      .def(py::init<const WorldRaster&, const LaserSimulator&, const Robot&, const VfhPlus&, double>(),
+           py::arg("world"), py::arg("laser"), py::arg("robot"), py::arg("vfh"), py::arg("dt") = 0.1,
+           py::keep_alive<1, 2>())
       .def("attach_supergrid", &Simulation::attach_supergrid, py::arg("map"), py::arg("window"), py::keep_alive<1, 2>(),
            py::keep_alive<1, 3>())
       .def("attach_dense", &Simulation::attach_dense, py::arg("map"), py::keep_alive<1, 2>())
@@ -64,16 +65,18 @@ The simulation keeps references to the world and the attached maps.
       .def_property_readonly("scans", &Simulation::scans)
       .def_property_readonly("blocked_steps", &Simulation::blocked_steps)
       .def_property_readonly("has_path", &Simulation::has_path)
-      .def_property_readonly("pose", [](const Simulation& s) {
-        const Pose2D& p = s.robot().pose();
-        return py::make_tuple(p.x, p.y, p.theta);
-      })
+      .def_property_readonly("pose",
+                             [](const Simulation& s) {
+                               const Pose2D& p = s.robot().pose();
+                               return py::make_tuple(p.x, p.y, p.theta);
+                             })
       .def_property_readonly("collisions", [](const Simulation& s) { return s.robot().collisions(); })
       .def_property_readonly("path_length", [](const Simulation& s) { return s.robot().path_length(); })
-      .def_property_readonly("key", [](const Simulation& s) {
-        const GridKey k = s.current_key();
-        return py::make_tuple(k.ix, k.iy);
-      })
+      .def_property_readonly("key",
+                             [](const Simulation& s) {
+                               const GridKey k = s.current_key();
+                               return py::make_tuple(k.ix, k.iy);
+                             })
       .def("last_ranges",
            [](const Simulation& s) {
              const auto& r = s.last_ranges();
@@ -81,31 +84,34 @@ The simulation keeps references to the world and the attached maps.
              std::memcpy(out.mutable_data(), r.data(), r.size() * sizeof(double));
              return out;
            })
-      .def("trajectory",
-           [](const Simulation& s) {
-             const auto& t = s.trajectory();
-             py::array_t<double> out({static_cast<py::ssize_t>(t.size() / 3), static_cast<py::ssize_t>(3)});
-             std::memcpy(out.mutable_data(), t.data(), t.size() * sizeof(double));
-             return out;
-           },
-           "(k, 3) poses: the start, then one per step")
-      .def_property("recording", [](const Simulation&) { return false; }, &Simulation::set_recording,
-                    "keep every scan fed to the map (write-only switch)")
-      .def("recorded_scans",
-           [](const Simulation& s) {
-             const auto& p = s.recorded_poses();
-             const auto& r = s.recorded_ranges();
-             const py::ssize_t n = static_cast<py::ssize_t>(p.size() / 3);
-             const py::ssize_t b = n > 0 ? static_cast<py::ssize_t>(r.size()) / n : 0;
-             py::array_t<double> poses({n, static_cast<py::ssize_t>(3)});
-             py::array_t<double> ranges({n, b});
-             if (n > 0) {
-               std::memcpy(poses.mutable_data(), p.data(), p.size() * sizeof(double));
-               std::memcpy(ranges.mutable_data(), r.data(), r.size() * sizeof(double));
-             }
-             return py::make_tuple(poses, ranges);
-           },
-           "(poses (n, 3), ranges (n, beams)) of every recorded scan")
+      .def(
+          "trajectory",
+          [](const Simulation& s) {
+            const auto& t = s.trajectory();
+            py::array_t<double> out({static_cast<py::ssize_t>(t.size() / 3), static_cast<py::ssize_t>(3)});
+            std::memcpy(out.mutable_data(), t.data(), t.size() * sizeof(double));
+            return out;
+          },
+          "(k, 3) poses: the start, then one per step")
+      .def_property(
+          "recording", [](const Simulation&) { return false; }, &Simulation::set_recording,
+          "keep every scan fed to the map (write-only switch)")
+      .def(
+          "recorded_scans",
+          [](const Simulation& s) {
+            const auto& p = s.recorded_poses();
+            const auto& r = s.recorded_ranges();
+            const py::ssize_t n = static_cast<py::ssize_t>(p.size() / 3);
+            const py::ssize_t b = n > 0 ? static_cast<py::ssize_t>(r.size()) / n : 0;
+            py::array_t<double> poses({n, static_cast<py::ssize_t>(3)});
+            py::array_t<double> ranges({n, b});
+            if (n > 0) {
+              std::memcpy(poses.mutable_data(), p.data(), p.size() * sizeof(double));
+              std::memcpy(ranges.mutable_data(), r.data(), r.size() * sizeof(double));
+            }
+            return py::make_tuple(poses, ranges);
+          },
+          "(poses (n, 3), ranges (n, beams)) of every recorded scan")
       .def("timings", [](const Simulation& s) {
         const SimTimings& t = s.timings();
         py::dict d;

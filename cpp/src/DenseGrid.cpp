@@ -130,7 +130,8 @@ Patch DenseGrid::patch(Cell o, CellIndex pw, CellIndex ph) const {
   const CellIndex x0 = std::max(o.x, origin_.x), x1 = std::min(o.x + pw, origin_.x + width_);
   if (x1 <= x0) return p;
   for (CellIndex y = std::max(o.y, origin_.y); y < std::min(o.y + ph, origin_.y + height_); ++y) {
-    std::memcpy(&p.data(y - o.y, x0 - o.x), &data_[static_cast<std::size_t>((y - origin_.y) * width_ + (x0 - origin_.x))],
+    std::memcpy(&p.data(y - o.y, x0 - o.x),
+                &data_[static_cast<std::size_t>((y - origin_.y) * width_ + (x0 - origin_.x))],
                 sizeof(float) * static_cast<std::size_t>(x1 - x0));
   }
   return p;

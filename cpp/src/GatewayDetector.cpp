@@ -11,20 +11,28 @@ namespace hybridmap {
 
 const char* edge_name(Edge e) {
   switch (e) {
-    case Edge::North: return "north";
-    case Edge::East: return "east";
-    case Edge::South: return "south";
-    case Edge::West: return "west";
+    case Edge::North:
+      return "north";
+    case Edge::East:
+      return "east";
+    case Edge::South:
+      return "south";
+    case Edge::West:
+      return "west";
   }
   return "?";
 }
 
 Edge opposite(Edge e) {
   switch (e) {
-    case Edge::North: return Edge::South;
-    case Edge::East: return Edge::West;
-    case Edge::South: return Edge::North;
-    case Edge::West: return Edge::East;
+    case Edge::North:
+      return Edge::South;
+    case Edge::East:
+      return Edge::West;
+    case Edge::South:
+      return Edge::North;
+    case Edge::West:
+      return Edge::East;
   }
   return e;
 }
@@ -58,9 +66,9 @@ void require_inside(const Patch& p, CellIndex x_lo, CellIndex x_hi, CellIndex y_
   // Inclusive global bounds [x_lo, x_hi] x [y_lo, y_hi].
   if (x_lo < p.origin.x || y_lo < p.origin.y || x_hi >= p.origin.x + p.width() || y_hi >= p.origin.y + p.height()) {
     std::ostringstream os;
-    os << "patch with origin (" << p.origin.x << ", " << p.origin.y << ") and size " << p.width() << " x "
-       << p.height() << " is invalid; accepted: a patch covering cells x in [" << x_lo << ", " << x_hi
-       << "], y in [" << y_lo << ", " << y_hi << "] (the grid plus lookahead_cells beyond each edge)";
+    os << "patch with origin (" << p.origin.x << ", " << p.origin.y << ") and size " << p.width() << " x " << p.height()
+       << " is invalid; accepted: a patch covering cells x in [" << x_lo << ", " << x_hi << "], y in [" << y_lo << ", "
+       << y_hi << "] (the grid plus lookahead_cells beyond each edge)";
     throw InvalidArgument(os.str());
   }
 }

@@ -98,8 +98,8 @@ double trace_blocks(const WorldRaster& world, double x, double y, double angle, 
 
 void check_ray(double x, double y, double angle, double max_range) {
   if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(angle))) {
-    throw InvalidArgument("ray (x = " + format_value(x) + ", y = " + format_value(y) + ", angle = " + format_value(angle) +
-                          ") is invalid; accepted: finite values");
+    throw InvalidArgument("ray (x = " + format_value(x) + ", y = " + format_value(y) +
+                          ", angle = " + format_value(angle) + ") is invalid; accepted: finite values");
   }
   if (!(std::isfinite(max_range) && max_range > 0.0)) {
     throw InvalidArgument("max_range = " + format_value(max_range) + " is invalid; accepted: a finite number > 0");
@@ -116,14 +116,16 @@ LaserSimulator::LaserSimulator(const LaserParams& params) : params_(params), rng
     throw InvalidArgument("fov = " + format_value(params.fov) + " is invalid; accepted: radians in (0, 2*pi]");
   }
   if (!(std::isfinite(params.max_range) && params.max_range > 0.0)) {
-    throw InvalidArgument("max_range = " + format_value(params.max_range) + " is invalid; accepted: a finite number > 0");
+    throw InvalidArgument("max_range = " + format_value(params.max_range) +
+                          " is invalid; accepted: a finite number > 0");
   }
   if (!(std::isfinite(params.noise_sigma) && params.noise_sigma >= 0.0)) {
     throw InvalidArgument("noise_sigma = " + format_value(params.noise_sigma) +
                           " is invalid; accepted: a finite number >= 0 (0 = no noise)");
   }
   if (!(params.dropout >= 0.0 && params.dropout <= 1.0)) {
-    throw InvalidArgument("dropout = " + format_value(params.dropout) + " is invalid; accepted: a probability in [0, 1]");
+    throw InvalidArgument("dropout = " + format_value(params.dropout) +
+                          " is invalid; accepted: a probability in [0, 1]");
   }
   angles_.resize(static_cast<std::size_t>(params.n_beams));
   const double step = params.fov / static_cast<double>(params.n_beams - 1);
@@ -147,8 +149,8 @@ double LaserSimulator::cast_pixelwise(const WorldRaster& world, double x, double
 
 void LaserSimulator::scan_into(const WorldRaster& world, const Pose2D& pose, double* out) {
   if (!(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta))) {
-    throw InvalidArgument("sensor pose (" + format_value(pose.x) + ", " + format_value(pose.y) + ", " + format_value(pose.theta) +
-                          ") is invalid; accepted: finite x, y, theta");
+    throw InvalidArgument("sensor pose (" + format_value(pose.x) + ", " + format_value(pose.y) + ", " +
+                          format_value(pose.theta) + ") is invalid; accepted: finite x, y, theta");
   }
   const double R = params_.max_range;
   const double below_cap = std::nextafter(R, 0.0);

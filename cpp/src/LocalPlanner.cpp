@@ -124,7 +124,8 @@ LocalPlanner::LocalPlanner(const Patch& patch, const SensorModel& model, double 
       const std::size_t i = static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1);
       std::uint8_t m = 0;
       for (int d = 0; d < 8; ++d) {
-        const bool ok = (d & 1) == 0 || (!occupied_[i + kDx[d]] && !occupied_[i + static_cast<std::size_t>(kDy[d] * pw_)]);
+        const bool ok =
+            (d & 1) == 0 || (!occupied_[i + kDx[d]] && !occupied_[i + static_cast<std::size_t>(kDy[d] * pw_)]);
         if (ok) m = static_cast<std::uint8_t>(m | (1u << d));
       }
       moves_[i] = m;
@@ -138,9 +139,7 @@ LocalPlanner::Index LocalPlanner::padded(Cell c) const {
   return static_cast<Index>((c.y - origin_.y + 1) * pw_ + (c.x - origin_.x + 1));
 }
 
-Cell LocalPlanner::cell_of(Index p) const {
-  return Cell{origin_.x + (p % pw_) - 1, origin_.y + (p / pw_) - 1};
-}
+Cell LocalPlanner::cell_of(Index p) const { return Cell{origin_.x + (p % pw_) - 1, origin_.y + (p / pw_) - 1}; }
 
 void LocalPlanner::check_inside(const char* what, Cell c) const {
   if (!contains(c)) {

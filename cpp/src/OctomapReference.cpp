@@ -27,7 +27,8 @@ bool cell_key(const octomap::OcTree& tree, double res, CellIndex gx, CellIndex g
 
 OctomapReference::OctomapReference(double resolution, const SensorModel& model)
     : resolution_(resolution), model_(model) {
-  if (!(std::isfinite(resolution) && resolution > 0.0)) invalid("resolution", resolution, "a finite length in metres > 0");
+  if (!(std::isfinite(resolution) && resolution > 0.0))
+    invalid("resolution", resolution, "a finite length in metres > 0");
   tree_ = std::make_unique<octomap::OcTree>(resolution);
   tree_->setProbHit(model_.p_hit());
   tree_->setProbMiss(model_.p_miss());
@@ -48,7 +49,8 @@ std::size_t OctomapReference::insert_scan(const Pose2D& pose, const double* rang
   if (!std::isfinite(pose.theta)) invalid("pose.theta", pose.theta, "a finite angle in radians");
   if (!(std::isfinite(max_range) && max_range > 0.0)) invalid("max_range", max_range, "a finite range in metres > 0");
   if (count > 0 && (ranges == nullptr || angles == nullptr)) {
-    throw InvalidArgument("ranges/angles = null with " + std::to_string(count) + " beams is invalid; accepted: arrays of count values");
+    throw InvalidArgument("ranges/angles = null with " + std::to_string(count) +
+                          " beams is invalid; accepted: arrays of count values");
   }
   // One voxel past max_range: strictly beyond OctoMap's "<= maxrange" test even in float.
   const double no_return_range = max_range + resolution_;
@@ -61,8 +63,8 @@ std::size_t OctomapReference::insert_scan(const Pose2D& pose, const double* rang
     if (!std::isfinite(r) || !(r > 0.0) || !std::isfinite(a)) continue;
     if (r >= max_range) r = no_return_range;
     const double heading = pose.theta + a;
-    cloud.push_back(static_cast<float>(pose.x + r * std::cos(heading)), static_cast<float>(pose.y + r * std::sin(heading)),
-                    0.0f);
+    cloud.push_back(static_cast<float>(pose.x + r * std::cos(heading)),
+                    static_cast<float>(pose.y + r * std::sin(heading)), 0.0f);
   }
   if (cloud.size() == 0) return 0;
   const octomap::point3d origin(static_cast<float>(pose.x), static_cast<float>(pose.y), 0.0f);
@@ -73,8 +75,8 @@ std::size_t OctomapReference::insert_scan(const Pose2D& pose, const double* rang
 std::size_t OctomapReference::insert_scan(const Pose2D& pose, const std::vector<double>& ranges,
                                           const std::vector<double>& angles, double max_range) {
   if (ranges.size() != angles.size()) {
-    throw InvalidArgument("angles of length " + std::to_string(angles.size()) + " is invalid; accepted: as many angles as ranges (" +
-                          std::to_string(ranges.size()) + ")");
+    throw InvalidArgument("angles of length " + std::to_string(angles.size()) +
+                          " is invalid; accepted: as many angles as ranges (" + std::to_string(ranges.size()) + ")");
   }
   return insert_scan(pose, ranges.data(), angles.data(), ranges.size(), max_range);
 }

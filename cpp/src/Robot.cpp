@@ -67,8 +67,10 @@ void Robot::reset_counters() {
 bool Robot::in_collision(const WorldRaster& world) const { return !world.disc_free(pose_.x, pose_.y, radius_); }
 
 bool Robot::step(const WorldRaster& world, double v, double w, double dt) {
-  if (!std::isfinite(v)) throw InvalidArgument("v = " + format_value(v) + " is invalid; accepted: a finite speed in m/s");
-  if (!std::isfinite(w)) throw InvalidArgument("w = " + format_value(w) + " is invalid; accepted: a finite turn rate in rad/s");
+  if (!std::isfinite(v))
+    throw InvalidArgument("v = " + format_value(v) + " is invalid; accepted: a finite speed in m/s");
+  if (!std::isfinite(w))
+    throw InvalidArgument("w = " + format_value(w) + " is invalid; accepted: a finite turn rate in rad/s");
   if (!(std::isfinite(dt) && dt > 0.0)) {
     throw InvalidArgument("dt = " + format_value(dt) + " is invalid; accepted: a finite time step > 0 in seconds");
   }
@@ -76,8 +78,7 @@ bool Robot::step(const WorldRaster& world, double v, double w, double dt) {
   v = std::clamp(v, -v_max_, v_max_);
   w = std::clamp(w, -w_max_, w_max_);
   const double length = std::abs(v) * dt;
-  const double spacing =
-      std::min({kMaxCheckSpacing, 0.5 * std::min(world.res_x(), world.res_y()), 0.5 * radius_});
+  const double spacing = std::min({kMaxCheckSpacing, 0.5 * std::min(world.res_x(), world.res_y()), 0.5 * radius_});
   const auto n = static_cast<std::int64_t>(std::max(1.0, std::ceil(length / spacing)));
   // The disc is rotation invariant, so only positions matter; the end pose is always checked.
   for (std::int64_t k = 1; k <= n; ++k) {

@@ -46,8 +46,8 @@ void validate_extent(const Pose2D& sensor, double max_range, double cell_size) {
       !(std::fabs(sensor.y) + max_range <= limit)) {
     std::ostringstream os;
     os << "pose = (" << sensor.x << ", " << sensor.y << ") with max_range = " << max_range
-       << " is outside the map; accepted: |x| + max_range and |y| + max_range <= " << limit
-       << " m (2^30 cells of " << cell_size << " m)";
+       << " is outside the map; accepted: |x| + max_range and |y| + max_range <= " << limit << " m (2^30 cells of "
+       << cell_size << " m)";
     throw InvalidArgument(os.str());
   }
 }

@@ -51,7 +51,8 @@ void Simulation::set_path(const std::vector<double>& xy, const FollowParams& par
   const std::size_t k = path_.size() / 2;
   remaining_.assign(k, 0.0);
   for (std::size_t i = k - 1; i-- > 0;) {
-    remaining_[i] = remaining_[i + 1] + std::hypot(path_[2 * i + 2] - path_[2 * i], path_[2 * i + 3] - path_[2 * i + 1]);
+    remaining_[i] =
+        remaining_[i + 1] + std::hypot(path_[2 * i + 2] - path_[2 * i], path_[2 * i + 3] - path_[2 * i + 1]);
   }
   follow_ = params;
   replan_from_ = t_;

@@ -170,7 +170,8 @@ Patch SuperGrid::patch(Cell origin, CellIndex width, CellIndex height) const {
       const CellIndex cx0 = std::max<CellIndex>(static_cast<CellIndex>(gx) * n_, origin.x);
       const CellIndex cx1 = std::min<CellIndex>(static_cast<CellIndex>(gx + 1) * n_, origin.x + width);
       for (CellIndex cy = cy0; cy < cy1; ++cy) {
-        const float* src = g->row(static_cast<int>(cy - static_cast<CellIndex>(gy) * n_)) + (cx0 - static_cast<CellIndex>(gx) * n_);
+        const float* src =
+            g->row(static_cast<int>(cy - static_cast<CellIndex>(gy) * n_)) + (cx0 - static_cast<CellIndex>(gx) * n_);
         std::memcpy(&p.data(cy - origin.y, cx0 - origin.x), src, sizeof(float) * static_cast<std::size_t>(cx1 - cx0));
       }
     }

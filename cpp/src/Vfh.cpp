@@ -57,8 +57,7 @@ void VfhParams::validate() const {
   require(std::isfinite(window_radius) && window_radius > robot_radius + safety_distance, "window_radius",
           window_radius, "a finite distance > robot_radius + safety_distance (m)");
   const double n = 360.0 / sector_deg;
-  require(std::isfinite(sector_deg) && sector_deg > 0.0 && sector_deg <= 45.0 &&
-              std::abs(n - std::round(n)) < 1e-9 * n,
+  require(std::isfinite(sector_deg) && sector_deg > 0.0 && sector_deg <= 45.0 && std::abs(n - std::round(n)) < 1e-9 * n,
           "sector_deg", sector_deg, "a divisor of 360 in (0, 45] degrees");
   require(std::isfinite(a) && a >= 1.0, "a", a, "a finite magnitude >= 1");
   require(std::isfinite(tau_low) && tau_low >= 0.0, "tau_low", tau_low, "a finite value >= 0");

@@ -74,7 +74,8 @@ const DoubleArray& WorldRaster::clearance() const {
 
 bool WorldRaster::disc_free(double x, double y, double r) const {
   if (!(std::isfinite(x) && std::isfinite(y))) {
-    throw InvalidArgument("disc centre (" + format_value(x) + ", " + format_value(y) + ") is invalid; accepted: finite coordinates");
+    throw InvalidArgument("disc centre (" + format_value(x) + ", " + format_value(y) +
+                          ") is invalid; accepted: finite coordinates");
   }
   if (!(std::isfinite(r) && r >= 0.0)) {
     throw InvalidArgument("radius = " + format_value(r) + " is invalid; accepted: a finite number >= 0");
@@ -107,7 +108,8 @@ bool WorldRaster::disc_free(double x, double y, double r) const {
 
 StateArray WorldRaster::reachable_mask(double x, double y, double radius) const {
   if (!(std::isfinite(x) && std::isfinite(y))) {
-    throw InvalidArgument("start (" + format_value(x) + ", " + format_value(y) + ") is invalid; accepted: finite coordinates");
+    throw InvalidArgument("start (" + format_value(x) + ", " + format_value(y) +
+                          ") is invalid; accepted: finite coordinates");
   }
   if (!(std::isfinite(radius) && radius >= 0.0)) {
     throw InvalidArgument("radius = " + format_value(radius) + " is invalid; accepted: a finite number >= 0");
@@ -115,8 +117,9 @@ StateArray WorldRaster::reachable_mask(double x, double y, double radius) const 
   const std::int64_t sx = pixel_x(x);
   const std::int64_t sy = pixel_y(y);
   if (sx < 0 || sy < 0 || sx >= width() || sy >= height()) {
-    throw InvalidArgument("start (" + format_value(x) + ", " + format_value(y) + ") is invalid; accepted: a point inside the world [" +
-                          format_value(x0_) + ", " + format_value(x0_ + width_m()) + "] x [" + format_value(y0_) + ", " +
+    throw InvalidArgument("start (" + format_value(x) + ", " + format_value(y) +
+                          ") is invalid; accepted: a point inside the world [" + format_value(x0_) + ", " +
+                          format_value(x0_ + width_m()) + "] x [" + format_value(y0_) + ", " +
                           format_value(y0_ + height_m()) + "]");
   }
   const DoubleArray& cl = clearance();

@@ -14,7 +14,14 @@ except ImportError as exc:  # pragma: no cover - only without a build
         "`pip install .` (or run ./setup.sh) so that scikit-build-core builds it"
     ) from exc
 
-from .config import ConfigError, ExplorationConfig, LaserConfig, MapConfig, PlannerConfig, RobotConfig
+from .config import (
+    ConfigError,
+    ExplorationConfig,
+    LaserConfig,
+    MapConfig,
+    PlannerConfig,
+    RobotConfig,
+)
 from .io import MapFileError
 from .mapping import HybridMap
 from .sim import Result, explore

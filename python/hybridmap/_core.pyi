@@ -1,25 +1,69 @@
 """
 hybridmap C++ core: occupancy grids, super grid, laser, motion, planning, references
 """
+
 from __future__ import annotations
+
 import collections.abc
+import typing
+
 import numpy
 import numpy.typing
-import typing
-__all__: list[str] = ['DenseGrid', 'Edge', 'FollowParams', 'FrontierGroup', 'FrontierParams', 'Gateway', 'GatewayParams', 'LaserSimulator', 'LocalPlanner', 'OctomapReference', 'PlannerParams', 'Pose2D', 'Robot', 'SensorModel', 'SimEvent', 'Simulation', 'SuperGrid', 'VfhCommand', 'VfhParams', 'VfhPlus', 'Window', 'WorldRaster', 'detect_gateways', 'detect_gateways_patch', 'distance_transform', 'extract_frontiers', 'extract_grid_frontiers', 'frontier_mask', 'plan_in_supergrid']
+
+__all__: list[str] = [
+    "DenseGrid",
+    "Edge",
+    "FollowParams",
+    "FrontierGroup",
+    "FrontierParams",
+    "Gateway",
+    "GatewayParams",
+    "LaserSimulator",
+    "LocalPlanner",
+    "OctomapReference",
+    "PlannerParams",
+    "Pose2D",
+    "Robot",
+    "SensorModel",
+    "SimEvent",
+    "Simulation",
+    "SuperGrid",
+    "VfhCommand",
+    "VfhParams",
+    "VfhPlus",
+    "Window",
+    "WorldRaster",
+    "detect_gateways",
+    "detect_gateways_patch",
+    "distance_transform",
+    "extract_frontiers",
+    "extract_grid_frontiers",
+    "frontier_mask",
+    "plan_in_supergrid",
+]
+
 class SensorModel:
     """
     Inverse sensor model: probabilities in, log-odds stored, clamped (OctoMap's defaults).
     """
     @staticmethod
-    def logit(arg0: typing.SupportsFloat | typing.SupportsIndex) -> float:
-        ...
+    def logit(arg0: typing.SupportsFloat | typing.SupportsIndex) -> float: ...
     @staticmethod
-    def probability(arg0: typing.SupportsFloat | typing.SupportsIndex) -> float:
-        ...
-    def __init__(self, p_hit: typing.SupportsFloat | typing.SupportsIndex = 0.7, p_miss: typing.SupportsFloat | typing.SupportsIndex = 0.4, p_min: typing.SupportsFloat | typing.SupportsIndex = 0.12, p_max: typing.SupportsFloat | typing.SupportsIndex = 0.97, p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45, p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55) -> None:
-        ...
-    def apply(self, stored: typing.SupportsFloat | typing.SupportsIndex, update: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    def probability(arg0: typing.SupportsFloat | typing.SupportsIndex) -> float: ...
+    def __init__(
+        self,
+        p_hit: typing.SupportsFloat | typing.SupportsIndex = 0.7,
+        p_miss: typing.SupportsFloat | typing.SupportsIndex = 0.4,
+        p_min: typing.SupportsFloat | typing.SupportsIndex = 0.12,
+        p_max: typing.SupportsFloat | typing.SupportsIndex = 0.97,
+        p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
+        p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+    ) -> None: ...
+    def apply(
+        self,
+        stored: typing.SupportsFloat | typing.SupportsIndex,
+        update: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> float:
         """
         stored + update, clamped
         """
@@ -28,11 +72,9 @@ class SensorModel:
         0 unknown, 1 free, 2 occupied, 3 uncertain
         """
     @property
-    def clamp_max(self) -> float:
-        ...
+    def clamp_max(self) -> float: ...
     @property
-    def clamp_min(self) -> float:
-        ...
+    def clamp_min(self) -> float: ...
     @property
     def free_threshold(self) -> float:
         """
@@ -54,32 +96,32 @@ class SensorModel:
         log-odds above which a cell is occupied
         """
     @property
-    def p_free(self) -> float:
-        ...
+    def p_free(self) -> float: ...
     @property
-    def p_hit(self) -> float:
-        ...
+    def p_hit(self) -> float: ...
     @property
-    def p_max(self) -> float:
-        ...
+    def p_max(self) -> float: ...
     @property
-    def p_min(self) -> float:
-        ...
+    def p_min(self) -> float: ...
     @property
-    def p_miss(self) -> float:
-        ...
+    def p_miss(self) -> float: ...
     @property
-    def p_occupied(self) -> float:
-        ...
+    def p_occupied(self) -> float: ...
+
 class SuperGrid:
     """
     Fixed-size occupancy grids in a hash map, created on first write, seen as one global grid.
     """
-    def __init__(self, grid_cells: typing.SupportsInt | typing.SupportsIndex = 49, cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07, model: SensorModel = ...) -> None:
-        ...
-    def __len__(self) -> int:
-        ...
-    def add_block(self, origin: typing.Any, block: typing.Annotated[numpy.typing.ArrayLike, numpy.float32]) -> None:
+    def __init__(
+        self,
+        grid_cells: typing.SupportsInt | typing.SupportsIndex = 49,
+        cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07,
+        model: SensorModel = ...,
+    ) -> None: ...
+    def __len__(self) -> int: ...
+    def add_block(
+        self, origin: typing.Any, block: typing.Annotated[numpy.typing.ArrayLike, numpy.float32]
+    ) -> None:
         """
         add a dense block of log-odds updates with clamping
         """
@@ -87,10 +129,8 @@ class SuperGrid:
         """
         ((min_x, min_y), (max_x, max_y)) inclusive cell bounds of all grids, or None
         """
-    def cell_center(self, cell: typing.Any) -> tuple[float, float]:
-        ...
-    def clear(self) -> None:
-        ...
+    def cell_center(self, cell: typing.Any) -> tuple[float, float]: ...
+    def clear(self) -> None: ...
     def export_dense(self) -> tuple[numpy.typing.NDArray[numpy.float32], tuple]:
         """
         (array, origin cell) over the bounding box of all grids
@@ -99,7 +139,9 @@ class SuperGrid:
         """
         log-odds of a cell; 0 where no grid exists (never allocates)
         """
-    def grid_array(self, key: typing.Any, create: bool = False) -> numpy.typing.NDArray[numpy.float32]:
+    def grid_array(
+        self, key: typing.Any, create: bool = False
+    ) -> numpy.typing.NDArray[numpy.float32]:
         """
         zero-copy N x N float32 view (rows = local y) of one grid's log-odds; writes go to the map
         """
@@ -107,68 +149,95 @@ class SuperGrid:
         """
         global cell of a grid's local (0, 0)
         """
-    def grid_patch(self, key: typing.Any, halo: typing.SupportsInt | typing.SupportsIndex) -> tuple[numpy.typing.NDArray[numpy.float32], tuple]:
+    def grid_patch(
+        self, key: typing.Any, halo: typing.SupportsInt | typing.SupportsIndex
+    ) -> tuple[numpy.typing.NDArray[numpy.float32], tuple]:
         """
         (array, origin) of a grid plus a halo of neighbour cells
         """
-    def has_grid(self, key: typing.Any) -> bool:
-        ...
+    def has_grid(self, key: typing.Any) -> bool: ...
     def key_of(self, cell: typing.Any) -> tuple:
         """
         grid key (floor(gx / N), floor(gy / N)) of a global cell
         """
-    def key_of_world(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
-        ...
+    def key_of_world(
+        self,
+        x: typing.SupportsFloat | typing.SupportsIndex,
+        y: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> tuple: ...
     def keys(self) -> list:
         """
         keys of all allocated grids, sorted
         """
-    def local_of(self, cell: typing.Any) -> tuple:
-        ...
-    def memory_bytes(self) -> int:
-        ...
-    def patch(self, origin: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float32]:
+    def local_of(self, cell: typing.Any) -> tuple: ...
+    def memory_bytes(self) -> int: ...
+    def patch(
+        self,
+        origin: typing.Any,
+        width: typing.SupportsInt | typing.SupportsIndex,
+        height: typing.SupportsInt | typing.SupportsIndex,
+    ) -> numpy.typing.NDArray[numpy.float32]:
         """
         dense copy of a rectangle: element [r, c] is cell origin + (c, r); absent grids read 0
         """
-    def set(self, cell: typing.Any, value: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    def state(self, cell: typing.Any) -> int:
-        ...
+    def set(self, cell: typing.Any, value: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    def state(self, cell: typing.Any) -> int: ...
     def update(self, cell: typing.Any, delta: typing.SupportsFloat | typing.SupportsIndex) -> None:
         """
         add a log-odds update with clamping
         """
-    def world_to_cell(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
+    def world_to_cell(
+        self,
+        x: typing.SupportsFloat | typing.SupportsIndex,
+        y: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> tuple:
         """
         global cell (floor(x / cell), floor(y / cell))
         """
     @property
-    def cell_size(self) -> float:
-        ...
+    def cell_size(self) -> float: ...
     @property
-    def grid_cells(self) -> int:
-        ...
+    def grid_cells(self) -> int: ...
     @property
-    def grid_count(self) -> int:
-        ...
+    def grid_count(self) -> int: ...
     @property
-    def model(self) -> SensorModel:
-        ...
+    def model(self) -> SensorModel: ...
+
 class Window:
     """
     Robot-centred window: one scan integrated, then added onto the super grid.
     """
     @staticmethod
-    def min_side(max_range: typing.SupportsFloat | typing.SupportsIndex, cell_size: typing.SupportsFloat | typing.SupportsIndex) -> int:
-        ...
-    def __init__(self, side: typing.SupportsInt | typing.SupportsIndex, cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07, model: SensorModel = ...) -> None:
-        ...
-    def insert(self, map: SuperGrid, pose: typing.Any, ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_range: typing.SupportsFloat | typing.SupportsIndex, drop_invalid: bool = False) -> int:
+    def min_side(
+        max_range: typing.SupportsFloat | typing.SupportsIndex,
+        cell_size: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> int: ...
+    def __init__(
+        self,
+        side: typing.SupportsInt | typing.SupportsIndex,
+        cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07,
+        model: SensorModel = ...,
+    ) -> None: ...
+    def insert(
+        self,
+        map: SuperGrid,
+        pose: typing.Any,
+        ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        max_range: typing.SupportsFloat | typing.SupportsIndex,
+        drop_invalid: bool = False,
+    ) -> int:
         """
         integrate and transfer in one call
         """
-    def integrate(self, pose: typing.Any, ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_range: typing.SupportsFloat | typing.SupportsIndex, drop_invalid: bool = False) -> int:
+    def integrate(
+        self,
+        pose: typing.Any,
+        ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        max_range: typing.SupportsFloat | typing.SupportsIndex,
+        drop_invalid: bool = False,
+    ) -> int:
         """
         integrate one scan (sensor pose, ranges, beam angles relative to the heading); returns beams used
         """
@@ -181,70 +250,89 @@ class Window:
         add the last scan onto the super grid
         """
     @property
-    def origin(self) -> tuple:
-        ...
+    def origin(self) -> tuple: ...
     @property
-    def side(self) -> int:
-        ...
+    def side(self) -> int: ...
+
 class DenseGrid:
     """
     Global-grid baseline: one dense grid grown over what is observed.
     """
-    def __init__(self, cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07, model: SensorModel = ..., growth_cells: typing.SupportsInt | typing.SupportsIndex = 64) -> None:
-        ...
+    def __init__(
+        self,
+        cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07,
+        model: SensorModel = ...,
+        growth_cells: typing.SupportsInt | typing.SupportsIndex = 64,
+    ) -> None: ...
     def array(self) -> numpy.typing.NDArray[numpy.float32]:
         """
         zero-copy view of the whole grid (rows = y); invalidated when the grid grows
         """
-    def get(self, cell: typing.Any) -> float:
-        ...
-    def integrate(self, pose: typing.Any, ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_range: typing.SupportsFloat | typing.SupportsIndex, drop_invalid: bool = False) -> int:
-        ...
-    def memory_bytes(self) -> int:
-        ...
-    def patch(self, origin: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float32]:
-        ...
-    def world_to_cell(self, arg0: typing.SupportsFloat | typing.SupportsIndex, arg1: typing.SupportsFloat | typing.SupportsIndex) -> tuple:
-        ...
+    def get(self, cell: typing.Any) -> float: ...
+    def integrate(
+        self,
+        pose: typing.Any,
+        ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        max_range: typing.SupportsFloat | typing.SupportsIndex,
+        drop_invalid: bool = False,
+    ) -> int: ...
+    def memory_bytes(self) -> int: ...
+    def patch(
+        self,
+        origin: typing.Any,
+        width: typing.SupportsInt | typing.SupportsIndex,
+        height: typing.SupportsInt | typing.SupportsIndex,
+    ) -> numpy.typing.NDArray[numpy.float32]: ...
+    def world_to_cell(
+        self,
+        arg0: typing.SupportsFloat | typing.SupportsIndex,
+        arg1: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> tuple: ...
     @property
-    def cell_size(self) -> float:
-        ...
+    def cell_size(self) -> float: ...
     @property
-    def height(self) -> int:
-        ...
+    def height(self) -> int: ...
     @property
-    def model(self) -> SensorModel:
-        ...
+    def model(self) -> SensorModel: ...
     @property
-    def origin(self) -> tuple:
-        ...
+    def origin(self) -> tuple: ...
     @property
-    def width(self) -> int:
-        ...
+    def width(self) -> int: ...
+
 class WorldRaster:
     """
     Binary world raster with a solid border, as Stage reads a bitmap.
-    
+
     ``occupancy[py, px]`` nonzero means pixel (px, py) is an obstacle; row 0 is the bottom (lowest y).
     Pixel (px, py) covers [x0 + px*res_x, x0 + (px+1)*res_x) x [y0 + py*res_y, y0 + (py+1)*res_y);
     pixels may be anisotropic (a bitmap stretched to the world size). Everything outside is occupied.
     Immutable.
     """
-    def __getstate__(self) -> tuple[typing.Any, float, float, float, float]:
-        ...
-    def __init__(self, occupancy: numpy.ndarray, res_x: typing.SupportsFloat | typing.SupportsIndex, res_y: typing.SupportsFloat | typing.SupportsIndex, x0: typing.SupportsFloat | typing.SupportsIndex = 0.0, y0: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
+    def __getstate__(self) -> tuple[typing.Any, float, float, float, float]: ...
+    def __init__(
+        self,
+        occupancy: numpy.ndarray,
+        res_x: typing.SupportsFloat | typing.SupportsIndex,
+        res_y: typing.SupportsFloat | typing.SupportsIndex,
+        x0: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        y0: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+    ) -> None:
         """
         occupancy: 2-D uint8 or bool array, rows bottom-up, nonzero = obstacle (copied). res_x, res_y: pixel size in metres (> 0). x0, y0: world coordinates of the bottom-left corner of pixel (0, 0). Raises ValueError naming a bad value.
         """
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, arg0: tuple) -> None:
-        ...
+    def __repr__(self) -> str: ...
+    def __setstate__(self, arg0: tuple) -> None: ...
     def clearance(self) -> numpy.ndarray:
         """
         Read-only float64 array (height, width): Euclidean distance in metres from each pixel centre to the nearest occupied pixel centre, the ring just outside the raster counting as occupied. Cached.
         """
-    def disc_free(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex, radius: typing.SupportsFloat | typing.SupportsIndex) -> bool:
+    def disc_free(
+        self,
+        x: typing.SupportsFloat | typing.SupportsIndex,
+        y: typing.SupportsFloat | typing.SupportsIndex,
+        radius: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> bool:
         """
         True iff no occupied pixel (nor the outside) lies strictly inside the disc (exact rectangle test)
         """
@@ -252,19 +340,37 @@ class WorldRaster:
         """
         (x, y) world centre of the free pixel of greatest clearance; ValueError if nothing is free
         """
-    def occupied(self, px: typing.SupportsInt | typing.SupportsIndex, py: typing.SupportsInt | typing.SupportsIndex) -> bool:
+    def occupied(
+        self,
+        px: typing.SupportsInt | typing.SupportsIndex,
+        py: typing.SupportsInt | typing.SupportsIndex,
+    ) -> bool:
         """
         True if pixel (px, py) is occupied or outside the raster
         """
-    def occupied_at(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> bool:
+    def occupied_at(
+        self,
+        x: typing.SupportsFloat | typing.SupportsIndex,
+        y: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> bool:
         """
         True if world point (x, y) is in an occupied pixel or outside the raster
         """
-    def reachable_free(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex, radius: typing.SupportsFloat | typing.SupportsIndex) -> numpy.ndarray:
+    def reachable_free(
+        self,
+        x: typing.SupportsFloat | typing.SupportsIndex,
+        y: typing.SupportsFloat | typing.SupportsIndex,
+        radius: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> numpy.ndarray:
         """
         uint8 mask (height, width) of the free pixels a disc robot starting at (x, y) can sweep: free pixels within radius + half a pixel diagonal of a reachable_mask centre (the coverage denominator)
         """
-    def reachable_mask(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex, radius: typing.SupportsFloat | typing.SupportsIndex) -> numpy.ndarray:
+    def reachable_mask(
+        self,
+        x: typing.SupportsFloat | typing.SupportsIndex,
+        y: typing.SupportsFloat | typing.SupportsIndex,
+        radius: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> numpy.ndarray:
         """
         uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y): 8-connected flood fill over pixels with clearance > radius
         """
@@ -318,31 +424,51 @@ class WorldRaster:
         """
         extent along x, metres
         """
+
 class LaserSimulator:
     """
     Simulated 2-D laser (default SICK LMS200: 181 beams over 180 degrees, capped at 4 m, sigma 0.01 m).
-    
+
     Beam i points at heading - fov/2 + i*fov/(n_beams-1). Each beam is traced exactly (Amanatides-Woo)
     to the first occupied pixel; a beam with no hit within max_range returns exactly max_range ("no
     return"). Hits get seeded Gaussian noise, clamped to [0, max_range); with probability ``dropout`` a
     beam returns NaN.
     """
     @staticmethod
-    def cast(world: WorldRaster, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, max_range: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    def cast(
+        world: WorldRaster,
+        x: typing.SupportsFloat | typing.SupportsIndex,
+        y: typing.SupportsFloat | typing.SupportsIndex,
+        angle: typing.SupportsFloat | typing.SupportsIndex,
+        max_range: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> float:
         """
         noise-free range of one ray at world angle `angle`, capped at max_range
         """
     @staticmethod
-    def cast_pixelwise(world: WorldRaster, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex, angle: typing.SupportsFloat | typing.SupportsIndex, max_range: typing.SupportsFloat | typing.SupportsIndex) -> float:
+    def cast_pixelwise(
+        world: WorldRaster,
+        x: typing.SupportsFloat | typing.SupportsIndex,
+        y: typing.SupportsFloat | typing.SupportsIndex,
+        angle: typing.SupportsFloat | typing.SupportsIndex,
+        max_range: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> float:
         """
         cast() by a plain pixel-by-pixel walk (reference for tests and benchmarks)
         """
-    def __init__(self, n_beams: typing.SupportsInt | typing.SupportsIndex = 181, fov: typing.SupportsFloat | typing.SupportsIndex = 3.141592653589793, max_range: typing.SupportsFloat | typing.SupportsIndex = 4.0, noise_sigma: typing.SupportsFloat | typing.SupportsIndex = 0.01, dropout: typing.SupportsFloat | typing.SupportsIndex = 0.0, seed: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
+    def __init__(
+        self,
+        n_beams: typing.SupportsInt | typing.SupportsIndex = 181,
+        fov: typing.SupportsFloat | typing.SupportsIndex = 3.141592653589793,
+        max_range: typing.SupportsFloat | typing.SupportsIndex = 4.0,
+        noise_sigma: typing.SupportsFloat | typing.SupportsIndex = 0.01,
+        dropout: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        seed: typing.SupportsInt | typing.SupportsIndex = 0,
+    ) -> None:
         """
         Raises ValueError naming a bad value (n_beams >= 2, fov in (0, 2*pi], max_range > 0, noise_sigma >= 0, dropout in [0, 1]).
         """
-    def __repr__(self) -> str:
-        ...
+    def __repr__(self) -> str: ...
     def reseed(self, seed: typing.SupportsInt | typing.SupportsIndex) -> None:
         """
         restart the noise generator
@@ -372,8 +498,7 @@ class LaserSimulator:
         range cap, metres
         """
     @property
-    def n_beams(self) -> int:
-        ...
+    def n_beams(self) -> int: ...
     @property
     def noise_sigma(self) -> float:
         """
@@ -384,65 +509,67 @@ class LaserSimulator:
         """
         seed of the last (re)seeding
         """
+
 class Pose2D:
     """
     Planar pose in the world frame: x, y in metres, theta in radians.
     """
+
     __hash__: typing.ClassVar[None] = None
-    def __eq__(self, arg0: Pose2D) -> bool:
-        ...
-    def __getitem__(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> float:
-        ...
-    def __getstate__(self) -> tuple[float, float, float]:
-        ...
-    def __init__(self, x: typing.SupportsFloat | typing.SupportsIndex = 0.0, y: typing.SupportsFloat | typing.SupportsIndex = 0.0, theta: typing.SupportsFloat | typing.SupportsIndex = 0.0) -> None:
-        ...
-    def __iter__(self) -> collections.abc.Iterator:
-        ...
-    def __len__(self) -> int:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, arg0: tuple) -> None:
-        ...
+    def __eq__(self, arg0: Pose2D) -> bool: ...
+    def __getitem__(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> float: ...
+    def __getstate__(self) -> tuple[float, float, float]: ...
+    def __init__(
+        self,
+        x: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        y: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        theta: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+    ) -> None: ...
+    def __iter__(self) -> collections.abc.Iterator: ...
+    def __len__(self) -> int: ...
+    def __repr__(self) -> str: ...
+    def __setstate__(self, arg0: tuple) -> None: ...
     @property
     def theta(self) -> float:
         """
         radians
         """
     @theta.setter
-    def theta(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def theta(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def x(self) -> float:
         """
         metres
         """
     @x.setter
-    def x(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def x(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def y(self) -> float:
         """
         metres
         """
     @y.setter
-    def y(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def y(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+
 class Robot:
     """
     Unicycle robot with a disc footprint (Pioneer 2DX: radius 0.25 m, v <= 0.5 m/s, w <= 90 deg/s).
-    
+
     ``step`` clamps (v, w) to the limits, integrates the arc exactly over dt and checks the footprint
     against the world along the way (at most 0.05 m, half a pixel and half the radius apart, and at
     the end). A colliding move is refused: the pose stays, ``collisions`` grows, step returns False.
     """
-    def __init__(self, pose: typing.Any = None, radius: typing.SupportsFloat | typing.SupportsIndex = 0.25, v_max: typing.SupportsFloat | typing.SupportsIndex = 0.5, w_max: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966) -> None:
+    def __init__(
+        self,
+        pose: typing.Any = None,
+        radius: typing.SupportsFloat | typing.SupportsIndex = 0.25,
+        v_max: typing.SupportsFloat | typing.SupportsIndex = 0.5,
+        w_max: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966,
+    ) -> None:
         """
         pose: Pose2D or (x, y, theta) (default origin). Raises ValueError naming a bad value.
         """
-    def __repr__(self) -> str:
-        ...
+    def __repr__(self) -> str: ...
     def in_collision(self, world: WorldRaster) -> bool:
         """
         True if the footprint meets an obstacle now
@@ -455,7 +582,13 @@ class Robot:
         """
         teleport (no collision check, counters kept); theta is wrapped to (-pi, pi]
         """
-    def step(self, world: WorldRaster, v: typing.SupportsFloat | typing.SupportsIndex, w: typing.SupportsFloat | typing.SupportsIndex, dt: typing.SupportsFloat | typing.SupportsIndex) -> bool:
+    def step(
+        self,
+        world: WorldRaster,
+        v: typing.SupportsFloat | typing.SupportsIndex,
+        w: typing.SupportsFloat | typing.SupportsIndex,
+        dt: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> bool:
         """
         apply (v, w) for dt seconds; True if moved, False if refused by a collision
         """
@@ -475,8 +608,7 @@ class Robot:
         current pose (a copy); assigning teleports, like set_pose
         """
     @pose.setter
-    def pose(self, arg1: typing.Any) -> None:
-        ...
+    def pose(self, arg1: typing.Any) -> None: ...
     @property
     def radius(self) -> float:
         """
@@ -497,74 +629,60 @@ class Robot:
         """
         turn-rate limit, rad/s
         """
+
 class Edge:
     """
     Edge of a grid: NORTH = +y (local row N-1), EAST = +x, SOUTH = -y, WEST = -x.
-    
+
     Members:
-    
+
       NORTH
-    
+
       EAST
-    
+
       SOUTH
-    
+
       WEST
     """
+
     EAST: typing.ClassVar[Edge]
     NORTH: typing.ClassVar[Edge]
     SOUTH: typing.ClassVar[Edge]
     WEST: typing.ClassVar[Edge]
     __members__: typing.ClassVar[dict[str, Edge]]
     @typing.overload
-    def __eq__(self, other: Edge) -> bool:
-        ...
+    def __eq__(self, other: Edge) -> bool: ...
     @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
+    def __eq__(self, other: typing.Any) -> bool: ...
+    def __getstate__(self) -> int: ...
+    def __hash__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    def __int__(self) -> int: ...
     @typing.overload
-    def __ne__(self, other: Edge) -> bool:
-        ...
+    def __ne__(self, other: Edge) -> bool: ...
     @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
+    def __ne__(self, other: typing.Any) -> bool: ...
+    def __repr__(self) -> str: ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    def __str__(self) -> str: ...
     @property
-    def name(self) -> str:
-        ...
+    def name(self) -> str: ...
     @property
     def opposite(self) -> Edge:
         """
         the facing edge of the adjacent grid
         """
     @property
-    def value(self) -> int:
-        ...
+    def value(self) -> int: ...
+
 class Gateway:
     """
     A metric gateway (paper §II-C): a maximal run of edge cells free with clearance on both sides.
     """
-    def __eq__(self, other: Gateway) -> bool:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __repr__(self) -> str:
-        ...
+    def __eq__(self, other: Gateway) -> bool: ...
+    def __hash__(self) -> int: ...
+    def __repr__(self) -> str: ...
     @property
     def cells(self) -> int:
         """
@@ -576,8 +694,7 @@ class Gateway:
         world (x, y) of the run's centre on the line between the two grids
         """
     @property
-    def edge(self) -> Edge:
-        ...
+    def edge(self) -> Edge: ...
     @property
     def first(self) -> int:
         """
@@ -598,30 +715,32 @@ class Gateway:
         """
         metres: cells * cell size
         """
+
 class GatewayParams:
     """
     Parameters of gateway detection.
     """
-    def __init__(self, lookahead_cells: typing.SupportsInt | typing.SupportsIndex = 5, min_width_cells: typing.SupportsInt | typing.SupportsIndex = 8) -> None:
-        ...
-    def validate(self, grid_cells: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
+    def __init__(
+        self,
+        lookahead_cells: typing.SupportsInt | typing.SupportsIndex = 5,
+        min_width_cells: typing.SupportsInt | typing.SupportsIndex = 8,
+    ) -> None: ...
+    def validate(self, grid_cells: typing.SupportsInt | typing.SupportsIndex) -> None: ...
     @property
     def lookahead_cells(self) -> int:
         """
         cells checked perpendicular to the edge on each side (0.35 m = 5 cells)
         """
     @lookahead_cells.setter
-    def lookahead_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
+    def lookahead_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
     @property
     def min_width_cells(self) -> int:
         """
         shortest run that is a gateway (8 cells)
         """
     @min_width_cells.setter
-    def min_width_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
+    def min_width_cells(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+
 class PlannerParams:
     """
     Cost of the local planner. A step of length s into cell v costs
@@ -629,79 +748,87 @@ class PlannerParams:
           + w_edge * max(0, (edge_margin - edge_distance) / edge_margin))
     + w_turn * (heading change in 45 degree units). Lengths in metres.
     """
+
     allow_unknown: bool
-    def __init__(self, robot_radius: typing.SupportsFloat | typing.SupportsIndex = 0.25, w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05, w_obstacle: typing.SupportsFloat | typing.SupportsIndex = 1.0, obstacle_influence: typing.SupportsFloat | typing.SupportsIndex = 0.6, w_edge: typing.SupportsFloat | typing.SupportsIndex = 0.5, edge_margin: typing.SupportsFloat | typing.SupportsIndex = 0.35, allow_unknown: bool = False, start_escape_radius: typing.SupportsFloat | typing.SupportsIndex = 0.35) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def validate(self) -> None:
-        ...
+    def __init__(
+        self,
+        robot_radius: typing.SupportsFloat | typing.SupportsIndex = 0.25,
+        w_turn: typing.SupportsFloat | typing.SupportsIndex = 0.05,
+        w_obstacle: typing.SupportsFloat | typing.SupportsIndex = 1.0,
+        obstacle_influence: typing.SupportsFloat | typing.SupportsIndex = 0.6,
+        w_edge: typing.SupportsFloat | typing.SupportsIndex = 0.5,
+        edge_margin: typing.SupportsFloat | typing.SupportsIndex = 0.35,
+        allow_unknown: bool = False,
+        start_escape_radius: typing.SupportsFloat | typing.SupportsIndex = 0.35,
+    ) -> None: ...
+    def __repr__(self) -> str: ...
+    def validate(self) -> None: ...
     @property
     def edge_margin(self) -> float:
         """
         m
         """
     @edge_margin.setter
-    def edge_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def edge_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def obstacle_influence(self) -> float:
         """
         m
         """
     @obstacle_influence.setter
-    def obstacle_influence(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def obstacle_influence(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def robot_radius(self) -> float:
         """
         m; cells with clearance <= this are blocked
         """
     @robot_radius.setter
-    def robot_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def robot_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def start_escape_radius(self) -> float:
         """
         m; non-occupied cells this close to the start are traversable
         """
     @start_escape_radius.setter
-    def start_escape_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def start_escape_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
-    def w_edge(self) -> float:
-        ...
+    def w_edge(self) -> float: ...
     @w_edge.setter
-    def w_edge(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def w_edge(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
-    def w_obstacle(self) -> float:
-        ...
+    def w_obstacle(self) -> float: ...
     @w_obstacle.setter
-    def w_obstacle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def w_obstacle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def w_turn(self) -> float:
         """
         m-equivalent per 45 degrees of heading change; 0 = plain Dijkstra
         """
     @w_turn.setter
-    def w_turn(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def w_turn(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+
 class LocalPlanner:
     """
     Dijkstra / A* on one patch, 8-connected, no corner cutting past occupied cells.
     Traversable: free (or unknown if allowed) with clearance > robot_radius, plus the
     non-occupied cells within start_escape_radius of the start. Cells are global (gx, gy).
     """
-    def __init__(self, patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], origin: typing.Any, cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07, params: PlannerParams = ..., grid_rect: typing.Any = None, p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45, p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55) -> None:
+    def __init__(
+        self,
+        patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
+        origin: typing.Any,
+        cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07,
+        params: PlannerParams = ...,
+        grid_rect: typing.Any = None,
+        p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
+        p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+    ) -> None:
         """
         patch: float32 log-odds, element [r, c] = global cell origin + (c, r).
         grid_rect: (x0, y0, width, height) of the grid in patch columns/rows for the edge penalty, or None.
         p_free / p_occupied: a cell is free below p_free, occupied above p_occupied (unknown = log-odds 0).
         """
-    def contains(self, cell: typing.Any) -> bool:
-        ...
+    def contains(self, cell: typing.Any) -> bool: ...
     def cost(self, goal: typing.Any) -> float:
         """
         least cost from the last search's start (inf if unreachable)
@@ -718,7 +845,9 @@ class LocalPlanner:
         """
         cost of walking a sequence of 8-adjacent cells (inf if a step is illegal)
         """
-    def plan_astar(self, start: typing.Any, goal: typing.Any) -> tuple[float, numpy.typing.NDArray[numpy.int64]]:
+    def plan_astar(
+        self, start: typing.Any, goal: typing.Any
+    ) -> tuple[float, numpy.typing.NDArray[numpy.int64]]:
         """
         A* with the octile heuristic: (cost, path) with the same optimal cost as search + cost;
         leaves the last search's results untouched
@@ -728,8 +857,7 @@ class LocalPlanner:
         Dijkstra from start (gx, gy) to every cell; then query cost / path / costs.
         """
     @property
-    def cell_size(self) -> float:
-        ...
+    def cell_size(self) -> float: ...
     @property
     def clearance(self) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -741,20 +869,15 @@ class LocalPlanner:
         True when searches carry the heading (w_turn > 0)
         """
     @property
-    def height(self) -> int:
-        ...
+    def height(self) -> int: ...
     @property
-    def origin(self) -> tuple[int, int]:
-        ...
+    def origin(self) -> tuple[int, int]: ...
     @property
-    def params(self) -> PlannerParams:
-        ...
+    def params(self) -> PlannerParams: ...
     @property
-    def searched(self) -> bool:
-        ...
+    def searched(self) -> bool: ...
     @property
-    def start(self) -> typing.Any:
-        ...
+    def start(self) -> typing.Any: ...
     @property
     def step_factor(self) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -766,16 +889,19 @@ class LocalPlanner:
         read-only uint8 view: 1 where traversable (without any start escape zone)
         """
     @property
-    def width(self) -> int:
-        ...
+    def width(self) -> int: ...
+
 class FrontierParams:
     """
     Parameters of frontier extraction (validated on construction).
     """
-    def __init__(self, min_size: typing.SupportsInt | typing.SupportsIndex = 3, k: typing.SupportsInt | typing.SupportsIndex = 1, kmeans_iterations: typing.SupportsInt | typing.SupportsIndex = 20) -> None:
-        ...
-    def __repr__(self) -> str:
-        ...
+    def __init__(
+        self,
+        min_size: typing.SupportsInt | typing.SupportsIndex = 3,
+        k: typing.SupportsInt | typing.SupportsIndex = 1,
+        kmeans_iterations: typing.SupportsInt | typing.SupportsIndex = 20,
+    ) -> None: ...
+    def __repr__(self) -> str: ...
     def validate(self) -> None:
         """
         Raises ValueError naming the first bad field.
@@ -786,32 +912,28 @@ class FrontierParams:
         representatives per group (>= 1); a group gets min(k, size)
         """
     @k.setter
-    def k(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
+    def k(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
     @property
     def kmeans_iterations(self) -> int:
         """
         Lloyd iterations bound (>= 0)
         """
     @kmeans_iterations.setter
-    def kmeans_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
+    def kmeans_iterations(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
     @property
     def min_size(self) -> int:
         """
         groups with fewer cells are dropped (>= 1)
         """
     @min_size.setter
-    def min_size(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
+    def min_size(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+
 class FrontierGroup:
     """
     One frontier: a maximal 8-connected set of frontier cells.
     """
-    def __len__(self) -> int:
-        ...
-    def __repr__(self) -> str:
-        ...
+    def __len__(self) -> int: ...
+    def __repr__(self) -> str: ...
     @property
     def cells(self) -> numpy.typing.NDArray[numpy.int64]:
         """
@@ -832,13 +954,37 @@ class FrontierGroup:
         """
         number of cells
         """
+
 class VfhParams:
     """
     Parameters of VFH+ (Ulrich & Borenstein 1998); metres, radians, seconds. Validated when a
     VfhPlus is built (or by validate()).
     """
-    def __init__(self, *, robot_radius: typing.SupportsFloat | typing.SupportsIndex = 0.25, safety_distance: typing.SupportsFloat | typing.SupportsIndex = 0.1, window_radius: typing.SupportsFloat | typing.SupportsIndex = 2.0, sector_deg: typing.SupportsFloat | typing.SupportsIndex = 5.0, a: typing.SupportsFloat | typing.SupportsIndex = 5.0, tau_low: typing.SupportsFloat | typing.SupportsIndex = 2.0, tau_high: typing.SupportsFloat | typing.SupportsIndex = 4.0, wide_valley_sectors: typing.SupportsInt | typing.SupportsIndex = 16, mu1: typing.SupportsFloat | typing.SupportsIndex = 5.0, mu2: typing.SupportsFloat | typing.SupportsIndex = 2.0, mu3: typing.SupportsFloat | typing.SupportsIndex = 2.0, v_max: typing.SupportsFloat | typing.SupportsIndex = 0.5, w_max: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966, turn_gain: typing.SupportsFloat | typing.SupportsIndex = 1.5, turn_in_place_angle: typing.SupportsFloat | typing.SupportsIndex = 1.0471975511965979, min_turn_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0, density_max: typing.SupportsFloat | typing.SupportsIndex = 10.0, slow_distance: typing.SupportsFloat | typing.SupportsIndex = 0.5, arrival_distance: typing.SupportsFloat | typing.SupportsIndex = 0.3, ignore_beyond_target: bool = True, remember_unseen: bool = False) -> None:
-        ...
+    def __init__(
+        self,
+        *,
+        robot_radius: typing.SupportsFloat | typing.SupportsIndex = 0.25,
+        safety_distance: typing.SupportsFloat | typing.SupportsIndex = 0.1,
+        window_radius: typing.SupportsFloat | typing.SupportsIndex = 2.0,
+        sector_deg: typing.SupportsFloat | typing.SupportsIndex = 5.0,
+        a: typing.SupportsFloat | typing.SupportsIndex = 5.0,
+        tau_low: typing.SupportsFloat | typing.SupportsIndex = 2.0,
+        tau_high: typing.SupportsFloat | typing.SupportsIndex = 4.0,
+        wide_valley_sectors: typing.SupportsInt | typing.SupportsIndex = 16,
+        mu1: typing.SupportsFloat | typing.SupportsIndex = 5.0,
+        mu2: typing.SupportsFloat | typing.SupportsIndex = 2.0,
+        mu3: typing.SupportsFloat | typing.SupportsIndex = 2.0,
+        v_max: typing.SupportsFloat | typing.SupportsIndex = 0.5,
+        w_max: typing.SupportsFloat | typing.SupportsIndex = 1.5707963267948966,
+        turn_gain: typing.SupportsFloat | typing.SupportsIndex = 1.5,
+        turn_in_place_angle: typing.SupportsFloat | typing.SupportsIndex = 1.0471975511965979,
+        min_turn_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        density_max: typing.SupportsFloat | typing.SupportsIndex = 10.0,
+        slow_distance: typing.SupportsFloat | typing.SupportsIndex = 0.5,
+        arrival_distance: typing.SupportsFloat | typing.SupportsIndex = 0.3,
+        ignore_beyond_target: bool = True,
+        remember_unseen: bool = False,
+    ) -> None: ...
     def validate(self) -> None:
         """
         Raises ValueError naming the first bad field.
@@ -849,16 +995,14 @@ class VfhParams:
         magnitude a - b d^2 at d = 0; b = (a - 1) / d_max^2 (a >= 1)
         """
     @a.setter
-    def a(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def a(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def arrival_distance(self) -> float:
         """
         slow-down distance near the target (m)
         """
     @arrival_distance.setter
-    def arrival_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def arrival_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def b(self) -> float:
         """
@@ -870,158 +1014,139 @@ class VfhParams:
         h_m: heading-sector density at which v = 0
         """
     @density_max.setter
-    def density_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def density_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def ignore_beyond_target(self) -> bool:
         """
         ignore points farther than target distance + r_r + d_s in the histograms
         """
     @ignore_beyond_target.setter
-    def ignore_beyond_target(self, arg0: bool) -> None:
-        ...
+    def ignore_beyond_target(self, arg0: bool) -> None: ...
     @property
     def min_turn_radius(self) -> float:
         """
         smallest turning radius for the mask (m); 0 = turns in place
         """
     @min_turn_radius.setter
-    def min_turn_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def min_turn_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def mu1(self) -> float:
         """
         cost weight of the target direction (mu1 > mu2 + mu3)
         """
     @mu1.setter
-    def mu1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def mu1(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def mu2(self) -> float:
         """
         cost weight of the current heading
         """
     @mu2.setter
-    def mu2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def mu2(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def mu3(self) -> float:
         """
         cost weight of the previous direction
         """
     @mu3.setter
-    def mu3(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def mu3(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def remember_unseen(self) -> bool:
         """
         remember scan points (within the window) while they are outside the field of view
         """
     @remember_unseen.setter
-    def remember_unseen(self, arg0: bool) -> None:
-        ...
+    def remember_unseen(self, arg0: bool) -> None: ...
     @property
     def robot_radius(self) -> float:
         """
         robot radius r_r (m)
         """
     @robot_radius.setter
-    def robot_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def robot_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def safety_distance(self) -> float:
         """
         d_s; obstacles enlarged by r_r + d_s (m)
         """
     @safety_distance.setter
-    def safety_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def safety_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def sector_deg(self) -> float:
         """
         histogram resolution alpha (deg, divides 360)
         """
     @sector_deg.setter
-    def sector_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def sector_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def slow_distance(self) -> float:
         """
         slow-down distance for obstacles straight ahead (m)
         """
     @slow_distance.setter
-    def slow_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def slow_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def tau_high(self) -> float:
         """
         binary hysteresis: blocked above this
         """
     @tau_high.setter
-    def tau_high(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def tau_high(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def tau_low(self) -> float:
         """
         binary hysteresis: free below this
         """
     @tau_low.setter
-    def tau_low(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def tau_low(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def turn_gain(self) -> float:
         """
         w = turn_gain * heading error (1/s)
         """
     @turn_gain.setter
-    def turn_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def turn_gain(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def turn_in_place_angle(self) -> float:
         """
         v = 0 above this heading error (rad)
         """
     @turn_in_place_angle.setter
-    def turn_in_place_angle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def turn_in_place_angle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def v_max(self) -> float:
         """
         speed limit (m/s)
         """
     @v_max.setter
-    def v_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def v_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def w_max(self) -> float:
         """
         turn-rate limit (rad/s)
         """
     @w_max.setter
-    def w_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def w_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def wide_valley_sectors(self) -> int:
         """
         s_max (sectors)
         """
     @wide_valley_sectors.setter
-    def wide_valley_sectors(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
+    def wide_valley_sectors(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
     @property
     def window_radius(self) -> float:
         """
         active region radius d_max (m)
         """
     @window_radius.setter
-    def window_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def window_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+
 class VfhCommand:
     """
     Output of one VFH+ step.
     """
-    def __repr__(self) -> str:
-        ...
+    def __repr__(self) -> str: ...
     @property
     def blocked(self) -> bool:
         """
@@ -1047,25 +1172,32 @@ class VfhCommand:
         """
         turn rate (rad/s), in [-w_max, w_max]; positive = left
         """
+
 class VfhPlus:
     """
     VFH+ obstacle avoidance driven by a laser scan, with state (previous binary histogram,
     direction, speed, and obstacle points remembered while outside the field of view).
     Histograms are in world-fixed sectors; the robot never drives backwards.
     """
-    def __init__(self, params: VfhParams = ...) -> None:
-        ...
-    def compute(self, pose: typing.Any, ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_range: typing.SupportsFloat | typing.SupportsIndex, target: typing.Any) -> VfhCommand:
+    def __init__(self, params: VfhParams = ...) -> None: ...
+    def compute(
+        self,
+        pose: typing.Any,
+        ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        max_range: typing.SupportsFloat | typing.SupportsIndex,
+        target: typing.Any,
+    ) -> VfhCommand:
         """
         One VFH+ step.
-        
+
         Args:
             pose: (x, y, theta) or an object with x, y, theta (world frame; laser at the robot centre).
             ranges, angles: 1-D float64 arrays (no copy when float64 contiguous); angles relative to the
                 heading. Beams >= max_range, NaN, inf or <= 0 are no obstacle.
             max_range: laser range (m), > 0.
             target: (x, y) in the world frame.
-        
+
         Returns:
             VfhCommand(v, w, blocked, direction, obstacle_distance).
         """
@@ -1097,8 +1229,7 @@ class VfhPlus:
         number of remembered obstacle points
         """
     @property
-    def params(self) -> VfhParams:
-        ...
+    def params(self) -> VfhParams: ...
     @property
     def primary_histogram(self) -> numpy.typing.NDArray[numpy.float64]:
         """
@@ -1109,27 +1240,38 @@ class VfhPlus:
         """
         number of sectors (360 / sector_deg)
         """
+
 class OctomapReference:
     """
     OctoMap reference map: an ``octomap::OcTree`` at resolution = cell size with the same sensor
     model as the hybrid map (hit/miss probabilities, clamping; occupancy threshold = p_occupied).
-    
+
     Scans are inserted with ``insertPointCloud`` (one update per voxel per scan, an end point wins
     over a pass-through), sensor origin and end points at z = 0. Voxel key floor(x / res) + 2**15
     makes the voxel of the z-layer [0, res) over global cell (gx, gy) coincide with that cell.
     """
     @typing.overload
-    def __init__(self, resolution: typing.SupportsFloat | typing.SupportsIndex = 0.07, p_hit: typing.SupportsFloat | typing.SupportsIndex = 0.7, p_miss: typing.SupportsFloat | typing.SupportsIndex = 0.4, p_min: typing.SupportsFloat | typing.SupportsIndex = 0.12, p_max: typing.SupportsFloat | typing.SupportsIndex = 0.97, p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45, p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55) -> None:
+    def __init__(
+        self,
+        resolution: typing.SupportsFloat | typing.SupportsIndex = 0.07,
+        p_hit: typing.SupportsFloat | typing.SupportsIndex = 0.7,
+        p_miss: typing.SupportsFloat | typing.SupportsIndex = 0.4,
+        p_min: typing.SupportsFloat | typing.SupportsIndex = 0.12,
+        p_max: typing.SupportsFloat | typing.SupportsIndex = 0.97,
+        p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
+        p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+    ) -> None:
         """
         resolution: voxel edge in metres (= the cell size); probabilities as for SensorModel. Raises ValueError naming a bad value.
         """
     @typing.overload
-    def __init__(self, resolution: typing.SupportsFloat | typing.SupportsIndex, model: SensorModel) -> None:
+    def __init__(
+        self, resolution: typing.SupportsFloat | typing.SupportsIndex, model: SensorModel
+    ) -> None:
         """
         Same, with the probabilities taken from a SensorModel.
         """
-    def __repr__(self) -> str:
-        ...
+    def __repr__(self) -> str: ...
     def bounds(self) -> typing.Any:
         """
         inclusive cell bounds ((gx_min, gy_min), (gx_max, gy_max)) of all voxels, or None when empty
@@ -1138,10 +1280,16 @@ class OctomapReference:
         """
         forget every scan
         """
-    def insert_scan(self, pose: typing.Any, ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], max_range: typing.SupportsFloat | typing.SupportsIndex) -> int:
+    def insert_scan(
+        self,
+        pose: typing.Any,
+        ranges: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        angles: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        max_range: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> int:
         """
         Integrate one planar scan.
-        
+
         pose: sensor pose (x, y, theta) in the world frame. ranges, angles: 1-D arrays of equal length,
         angles relative to theta. A range >= max_range is a no-return: free space up to max_range, no
         occupied voxel (the voxel holding the ray's end stays untouched, as for every OctoMap ray).
@@ -1164,7 +1312,12 @@ class OctomapReference:
         """
         number of nodes, inner ones included
         """
-    def slice(self, origin: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.float32]:
+    def slice(
+        self,
+        origin: typing.Any,
+        width: typing.SupportsInt | typing.SupportsIndex,
+        height: typing.SupportsInt | typing.SupportsIndex,
+    ) -> numpy.typing.NDArray[numpy.float32]:
         """
         float32 array (height, width) of log-odds; element [r, c] is global cell (origin[0] + c, origin[1] + r) (rows = y); unknown cells are exactly 0.0. A copy.
         """
@@ -1172,7 +1325,12 @@ class OctomapReference:
         """
         SensorModel.classify of the cell: 0 unknown, 1 free, 2 occupied, 3 uncertain
         """
-    def states(self, origin: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex) -> numpy.typing.NDArray[numpy.uint8]:
+    def states(
+        self,
+        origin: typing.Any,
+        width: typing.SupportsInt | typing.SupportsIndex,
+        height: typing.SupportsInt | typing.SupportsIndex,
+    ) -> numpy.typing.NDArray[numpy.uint8]:
         """
         uint8 array (height, width) of SensorModel.classify states (0 unknown, 1 free, 2 occupied, 3 uncertain)
         """
@@ -1194,30 +1352,32 @@ class OctomapReference:
         """
         voxel edge in metres
         """
+
 class SimEvent:
     """
     Why Simulation.run returned
-    
+
     Members:
-    
+
       STEP_LIMIT
-    
+
       GRID_CHANGED
-    
+
       ARRIVED
-    
+
       REPLAN_DUE
-    
+
       NO_PROGRESS
-    
+
       TIMEOUT
-    
+
       BLOCKED
-    
+
       COMMAND_DONE
-    
+
       IDLE
     """
+
     ARRIVED: typing.ClassVar[SimEvent]
     BLOCKED: typing.ClassVar[SimEvent]
     COMMAND_DONE: typing.ClassVar[SimEvent]
@@ -1229,92 +1389,80 @@ class SimEvent:
     TIMEOUT: typing.ClassVar[SimEvent]
     __members__: typing.ClassVar[dict[str, SimEvent]]
     @typing.overload
-    def __eq__(self, other: SimEvent) -> bool:
-        ...
+    def __eq__(self, other: SimEvent) -> bool: ...
     @typing.overload
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
+    def __eq__(self, other: typing.Any) -> bool: ...
+    def __getstate__(self) -> int: ...
+    def __hash__(self) -> int: ...
+    def __index__(self) -> int: ...
+    def __init__(self, value: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    def __int__(self) -> int: ...
     @typing.overload
-    def __ne__(self, other: SimEvent) -> bool:
-        ...
+    def __ne__(self, other: SimEvent) -> bool: ...
     @typing.overload
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
+    def __ne__(self, other: typing.Any) -> bool: ...
+    def __repr__(self) -> str: ...
+    def __setstate__(self, state: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+    def __str__(self) -> str: ...
     @property
-    def name(self) -> str:
-        ...
+    def name(self) -> str: ...
     @property
-    def value(self) -> int:
-        ...
+    def value(self) -> int: ...
+
 class FollowParams:
     """
     Path following: arrival, lookahead and progress budgets
     """
-    def __init__(self, goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.25, lookahead: typing.SupportsFloat | typing.SupportsIndex = 0.6, replan_period: typing.SupportsFloat | typing.SupportsIndex = 0.0, stuck_time: typing.SupportsFloat | typing.SupportsIndex = 8.0, goal_timeout: typing.SupportsFloat | typing.SupportsIndex = 60.0) -> None:
-        ...
+    def __init__(
+        self,
+        goal_tolerance: typing.SupportsFloat | typing.SupportsIndex = 0.25,
+        lookahead: typing.SupportsFloat | typing.SupportsIndex = 0.6,
+        replan_period: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        stuck_time: typing.SupportsFloat | typing.SupportsIndex = 8.0,
+        goal_timeout: typing.SupportsFloat | typing.SupportsIndex = 60.0,
+    ) -> None: ...
     @property
-    def goal_timeout(self) -> float:
-        ...
+    def goal_timeout(self) -> float: ...
     @goal_timeout.setter
-    def goal_timeout(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def goal_timeout(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
-    def goal_tolerance(self) -> float:
-        ...
+    def goal_tolerance(self) -> float: ...
     @goal_tolerance.setter
-    def goal_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def goal_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
-    def lookahead(self) -> float:
-        ...
+    def lookahead(self) -> float: ...
     @lookahead.setter
-    def lookahead(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def lookahead(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
-    def replan_period(self) -> float:
-        ...
+    def replan_period(self) -> float: ...
     @replan_period.setter
-    def replan_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def replan_period(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
-    def stuck_time(self) -> float:
-        ...
+    def stuck_time(self) -> float: ...
     @stuck_time.setter
-    def stuck_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
+    def stuck_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+
 class Simulation:
     """
     The per-step loop in C++: scan (LaserSimulator) -> map (Window + SuperGrid, or DenseGrid) ->
     path following with VFH+ -> Robot, repeated until an event needs a decision from Python.
     The simulation keeps references to the world and the attached maps.
     """
-    def __init__(self, world: WorldRaster, laser: LaserSimulator, robot: Robot, vfh: VfhPlus, dt: typing.SupportsFloat | typing.SupportsIndex = 0.1) -> None:
-        ...
-    def attach_dense(self, map: DenseGrid) -> None:
-        ...
-    def attach_supergrid(self, map: SuperGrid, window: Window) -> None:
-        ...
-    def clear_path(self) -> None:
-        ...
-    def last_ranges(self) -> numpy.typing.NDArray[numpy.float64]:
-        ...
-    def recorded_scans(self) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
+    def __init__(
+        self,
+        world: WorldRaster,
+        laser: LaserSimulator,
+        robot: Robot,
+        vfh: VfhPlus,
+        dt: typing.SupportsFloat | typing.SupportsIndex = 0.1,
+    ) -> None: ...
+    def attach_dense(self, map: DenseGrid) -> None: ...
+    def attach_supergrid(self, map: SuperGrid, window: Window) -> None: ...
+    def clear_path(self) -> None: ...
+    def last_ranges(self) -> numpy.typing.NDArray[numpy.float64]: ...
+    def recorded_scans(
+        self,
+    ) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
         """
         (poses (n, 3), ranges (n, beams)) of every recorded scan
         """
@@ -1322,85 +1470,114 @@ class Simulation:
         """
         step until an event or max_steps; returns the SimEvent
         """
-    def set_command(self, v: typing.SupportsFloat | typing.SupportsIndex, w: typing.SupportsFloat | typing.SupportsIndex, duration: typing.SupportsFloat | typing.SupportsIndex) -> None:
-        ...
-    def set_path(self, xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], params: FollowParams, keep_progress: bool = False) -> None:
+    def set_command(
+        self,
+        v: typing.SupportsFloat | typing.SupportsIndex,
+        w: typing.SupportsFloat | typing.SupportsIndex,
+        duration: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> None: ...
+    def set_path(
+        self,
+        xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+        params: FollowParams,
+        keep_progress: bool = False,
+    ) -> None:
         """
         follow a (k, 2) path of world points to its end; keep_progress keeps the goal's budgets
         """
-    def timings(self) -> dict:
-        ...
+    def timings(self) -> dict: ...
     def trajectory(self) -> numpy.typing.NDArray[numpy.float64]:
         """
         (k, 3) poses: the start, then one per step
         """
     @property
-    def blocked_steps(self) -> int:
-        ...
+    def blocked_steps(self) -> int: ...
     @property
-    def collisions(self) -> int:
-        ...
+    def collisions(self) -> int: ...
     @property
-    def has_path(self) -> bool:
-        ...
+    def has_path(self) -> bool: ...
     @property
-    def key(self) -> tuple[int, int]:
-        ...
+    def key(self) -> tuple[int, int]: ...
     @property
-    def path_length(self) -> float:
-        ...
+    def path_length(self) -> float: ...
     @property
-    def pose(self) -> tuple[float, float, float]:
-        ...
+    def pose(self) -> tuple[float, float, float]: ...
     @property
     def recording(self) -> bool:
         """
         keep every scan fed to the map (write-only switch)
         """
     @recording.setter
-    def recording(self, arg1: bool) -> None:
-        ...
+    def recording(self, arg1: bool) -> None: ...
     @property
-    def scans(self) -> int:
-        ...
+    def scans(self) -> int: ...
     @property
-    def steps(self) -> int:
-        ...
+    def steps(self) -> int: ...
     @property
-    def time(self) -> float:
-        ...
-def detect_gateways(supergrid: SuperGrid, key: typing.Any, lookahead_cells: typing.SupportsInt | typing.SupportsIndex = 5, min_width_cells: typing.SupportsInt | typing.SupportsIndex = 8) -> list:
+    def time(self) -> float: ...
+
+def detect_gateways(
+    supergrid: SuperGrid,
+    key: typing.Any,
+    lookahead_cells: typing.SupportsInt | typing.SupportsIndex = 5,
+    min_width_cells: typing.SupportsInt | typing.SupportsIndex = 8,
+) -> list:
     """
     Gateways of grid `key` (ix, iy) of a SuperGrid, ordered NORTH, EAST, SOUTH, WEST, then by first.
     An edge cell counts when it and lookahead_cells cells on each side of the edge, perpendicular to
     it, are free; runs of at least min_width_cells such cells are gateways. Absent neighbours are
     unknown and block.
     """
-def detect_gateways_patch(patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], origin: typing.Any, key: typing.Any, grid_cells: typing.SupportsInt | typing.SupportsIndex = 49, cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07, lookahead_cells: typing.SupportsInt | typing.SupportsIndex = 5, min_width_cells: typing.SupportsInt | typing.SupportsIndex = 8, p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45, p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55) -> list:
+
+def detect_gateways_patch(
+    patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
+    origin: typing.Any,
+    key: typing.Any,
+    grid_cells: typing.SupportsInt | typing.SupportsIndex = 49,
+    cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07,
+    lookahead_cells: typing.SupportsInt | typing.SupportsIndex = 5,
+    min_width_cells: typing.SupportsInt | typing.SupportsIndex = 8,
+    p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
+    p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+) -> list:
     """
     detect_gateways on a dense float32 log-odds array whose element [r, c] is global cell origin + (c, r);
     it must cover the grid plus lookahead_cells beyond each edge.
     """
-def distance_transform(obstacles: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8], spacing_x: typing.SupportsFloat | typing.SupportsIndex = 1.0, spacing_y: typing.SupportsFloat | typing.SupportsIndex = 1.0, border_is_obstacle: bool = False) -> numpy.typing.NDArray[numpy.float64]:
+
+def distance_transform(
+    obstacles: typing.Annotated[numpy.typing.ArrayLike, numpy.uint8],
+    spacing_x: typing.SupportsFloat | typing.SupportsIndex = 1.0,
+    spacing_y: typing.SupportsFloat | typing.SupportsIndex = 1.0,
+    border_is_obstacle: bool = False,
+) -> numpy.typing.NDArray[numpy.float64]:
     """
     Exact Euclidean distance transform (Felzenszwalb & Huttenlocher 2012).
-    
+
     obstacles: 2-D array, nonzero = obstacle; rows are y, columns x. Returns float64 distances from
     each cell centre to the nearest obstacle centre, with columns spacing_x and rows spacing_y apart;
     0 on obstacles, inf where there is none. border_is_obstacle: the ring just outside counts.
     """
+
 @typing.overload
-def extract_frontiers(patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], origin: typing.Any, region: typing.Any, params: FrontierParams, p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45, p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55) -> list[FrontierGroup]:
+def extract_frontiers(
+    patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
+    origin: typing.Any,
+    region: typing.Any,
+    params: FrontierParams,
+    p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
+    p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+) -> list[FrontierGroup]:
     """
     Frontiers of a region of a log-odds patch (paper §II-E).
-    
+
     A frontier cell is a free cell (probability < p_free) inside `region` with at least one unknown
     (log-odds exactly 0) 8-neighbour. Neighbours outside the region are read from the patch (its halo);
     neighbours outside the patch count as NOT unknown, so give the patch a one-cell halo to see unknown
     cells beyond the region's edge. Frontier cells are grouped 8-connected, groups smaller than
     `min_size` are dropped, and each group gets min(k, size) K-means representatives snapped to its
     cells (deterministic).
-    
+
     Args:
         patch: 2-D float32 array of log-odds, patch[row, col] = global cell (origin + (col, row));
             read without a copy when float32 and C-contiguous.
@@ -1409,22 +1586,32 @@ def extract_frontiers(patch: typing.Annotated[numpy.typing.ArrayLike, numpy.floa
         min_size, k, kmeans_iterations: see FrontierParams (or pass params=FrontierParams(...)).
         p_free, p_occupied: classification thresholds (SensorModel's); a cell is free when its
             probability is below p_free.
-    
+
     Returns:
         list of FrontierGroup ordered by their first cell in row-major order.
     """
+
 @typing.overload
-def extract_frontiers(patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], origin: typing.Any = (0, 0), region: typing.Any = None, min_size: typing.SupportsInt | typing.SupportsIndex = 3, k: typing.SupportsInt | typing.SupportsIndex = 1, p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45, p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55, kmeans_iterations: typing.SupportsInt | typing.SupportsIndex = 20) -> list[FrontierGroup]:
+def extract_frontiers(
+    patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
+    origin: typing.Any = (0, 0),
+    region: typing.Any = None,
+    min_size: typing.SupportsInt | typing.SupportsIndex = 3,
+    k: typing.SupportsInt | typing.SupportsIndex = 1,
+    p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
+    p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+    kmeans_iterations: typing.SupportsInt | typing.SupportsIndex = 20,
+) -> list[FrontierGroup]:
     """
     Frontiers of a region of a log-odds patch (paper §II-E).
-    
+
     A frontier cell is a free cell (probability < p_free) inside `region` with at least one unknown
     (log-odds exactly 0) 8-neighbour. Neighbours outside the region are read from the patch (its halo);
     neighbours outside the patch count as NOT unknown, so give the patch a one-cell halo to see unknown
     cells beyond the region's edge. Frontier cells are grouped 8-connected, groups smaller than
     `min_size` are dropped, and each group gets min(k, size) K-means representatives snapped to its
     cells (deterministic).
-    
+
     Args:
         patch: 2-D float32 array of log-odds, patch[row, col] = global cell (origin + (col, row));
             read without a copy when float32 and C-contiguous.
@@ -1433,31 +1620,56 @@ def extract_frontiers(patch: typing.Annotated[numpy.typing.ArrayLike, numpy.floa
         min_size, k, kmeans_iterations: see FrontierParams (or pass params=FrontierParams(...)).
         p_free, p_occupied: classification thresholds (SensorModel's); a cell is free when its
             probability is below p_free.
-    
+
     Returns:
         list of FrontierGroup ordered by their first cell in row-major order.
     """
+
 @typing.overload
-def extract_grid_frontiers(supergrid: SuperGrid, key: typing.Any, params: FrontierParams) -> list[FrontierGroup]:
+def extract_grid_frontiers(
+    supergrid: SuperGrid, key: typing.Any, params: FrontierParams
+) -> list[FrontierGroup]:
     """
     Frontiers of grid `key` of a SuperGrid (the paper's current grid), reading a one-cell halo of its
     neighbours (absent grids read unknown), with the super grid's sensor model.
     """
+
 @typing.overload
-def extract_grid_frontiers(supergrid: SuperGrid, key: typing.Any, min_size: typing.SupportsInt | typing.SupportsIndex = 3, k: typing.SupportsInt | typing.SupportsIndex = 1, kmeans_iterations: typing.SupportsInt | typing.SupportsIndex = 20) -> list[FrontierGroup]:
+def extract_grid_frontiers(
+    supergrid: SuperGrid,
+    key: typing.Any,
+    min_size: typing.SupportsInt | typing.SupportsIndex = 3,
+    k: typing.SupportsInt | typing.SupportsIndex = 1,
+    kmeans_iterations: typing.SupportsInt | typing.SupportsIndex = 20,
+) -> list[FrontierGroup]:
     """
     Frontiers of grid `key` of a SuperGrid (the paper's current grid), reading a one-cell halo of its
     neighbours (absent grids read unknown), with the super grid's sensor model.
     """
-def frontier_mask(patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32], region: typing.Any = None, p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45, p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55) -> numpy.typing.NDArray[numpy.uint8]:
+
+def frontier_mask(
+    patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
+    region: typing.Any = None,
+    p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
+    p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+) -> numpy.typing.NDArray[numpy.uint8]:
     """
     uint8 mask (region height x width) of frontier cells: 1 where a free cell of the region touches an
     unknown 8-neighbour inside the patch. See extract_frontiers.
     """
-def plan_in_supergrid(supergrid: SuperGrid, key: typing.Any, halo: typing.SupportsInt | typing.SupportsIndex, start: typing.Any, goals: typing.Any, params: PlannerParams = ...) -> list:
+
+def plan_in_supergrid(
+    supergrid: SuperGrid,
+    key: typing.Any,
+    halo: typing.SupportsInt | typing.SupportsIndex,
+    start: typing.Any,
+    goals: typing.Any,
+    params: PlannerParams = ...,
+) -> list:
     """
     One Dijkstra on grid `key` plus `halo` cells of its neighbours (edge penalty relative to the grid)
     from start (gx, gy); returns [(cost, path), ...] for each goal cell (inf and an empty path if
     unreachable). Start and goals must lie in the patch.
     """
-__version__: str = '0.1.0'
+
+__version__: str = "0.1.0"

@@ -1,8 +1,8 @@
 """The ``hybridmap`` command line (DESIGN §5).
 
-    hybridmap explore [WORLD] [options]      explore a world with a simulated robot
-    hybridmap map-log LOG --out DIR          build the hybrid map along a CARMEN laser log
-    hybridmap sweep ...                      run an experiment grid on Dask
+hybridmap explore [WORLD] [options]      explore a world with a simulated robot
+hybridmap map-log LOG --out DIR          build the hybrid map along a CARMEN laser log
+hybridmap sweep ...                      run an experiment grid on Dask
 """
 
 from __future__ import annotations
@@ -10,8 +10,9 @@ from __future__ import annotations
 import argparse
 import math
 import sys
+from collections.abc import Sequence
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any
 
 PROG = "hybridmap"
 
@@ -30,9 +31,13 @@ def _finite(name: str) -> Any:
         try:
             v = float(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} = {text!r} is invalid; accepted: a number") from None
+            raise argparse.ArgumentTypeError(
+                f"{name} = {text!r} is invalid; accepted: a number"
+            ) from None
         if not math.isfinite(v):
-            raise argparse.ArgumentTypeError(f"{name} = {text!r} is invalid; accepted: a finite number")
+            raise argparse.ArgumentTypeError(
+                f"{name} = {text!r} is invalid; accepted: a finite number"
+            )
         return v
 
     return parse
@@ -43,44 +48,128 @@ def _int(name: str) -> Any:
         try:
             return int(text)
         except ValueError:
-            raise argparse.ArgumentTypeError(f"{name} = {text!r} is invalid; accepted: an integer") from None
+            raise argparse.ArgumentTypeError(
+                f"{name} = {text!r} is invalid; accepted: an integer"
+            ) from None
 
     return parse
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(prog=PROG, description="Hybrid metric-topological mapping and exploration for 2D robots.")
+    p = _Parser(
+        prog=PROG, description="Hybrid metric-topological mapping and exploration for 2D robots."
+    )
     p.add_argument("--version", action="store_true", help="print the version and exit")
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
 
-    e = sub.add_parser("explore", help="explore a world with a simulated robot and write the maps",
-                       description="Explore WORLD (a built-in name, an image or a map_server .yaml; default: office).")
-    e.add_argument("world", nargs="?", default="office", metavar="WORLD",
-                   help="built-in name (office, caves), image (.png/.pgm) or ROS map_server .yaml")
+    e = sub.add_parser(
+        "explore",
+        help="explore a world with a simulated robot and write the maps",
+        description="Explore WORLD (a built-in name, an image or a map_server .yaml; default: office).",
+    )
+    e.add_argument(
+        "world",
+        nargs="?",
+        default="office",
+        metavar="WORLD",
+        help="built-in name (office, caves), image (.png/.pgm) or ROS map_server .yaml",
+    )
     g = e.add_mutually_exclusive_group()
-    g.add_argument("--size", nargs=2, type=_finite("--size"), metavar=("W", "H"), help="image world size in metres")
-    g.add_argument("--resolution", type=_finite("--resolution"), metavar="R", help="image world metres per pixel")
-    e.add_argument("--start", nargs=3, type=_finite("--start"), metavar=("X", "Y", "THETA"),
-                   help="start pose in the world frame (m, m, rad); default: the point of greatest clearance")
-    e.add_argument("--mapper", choices=("hybrid", "global"), default="hybrid", help="hybrid map or the global-grid baseline")
-    e.add_argument("--grid-cells", type=_int("--grid-cells"), default=49, metavar="N", help="grid side in cells (default 49)")
-    e.add_argument("--cell-size", type=_finite("--cell-size"), default=0.07, metavar="M", help="cell size in metres (default 0.07)")
-    e.add_argument("--laser-range", type=_finite("--laser-range"), default=4.0, metavar="M", help="laser range cap (default 4.0)")
-    e.add_argument("--noise", type=_finite("--noise"), default=0.01, metavar="SIGMA", help="range noise sigma in metres (default 0.01)")
-    e.add_argument("--dropout", type=_finite("--dropout"), default=0.0, metavar="P", help="probability a beam is dropped (default 0)")
-    e.add_argument("--seed", type=_int("--seed"), default=0, metavar="S", help="random seed (default 0)")
-    e.add_argument("--max-sim-time", type=_finite("--max-sim-time"), default=3600.0, metavar="S", help="simulated seconds before giving up (default 3600)")
-    e.add_argument("--reference", choices=("octomap",), default=None, help="also build an OctoMap from the same scans and compare")
+    g.add_argument(
+        "--size",
+        nargs=2,
+        type=_finite("--size"),
+        metavar=("W", "H"),
+        help="image world size in metres",
+    )
+    g.add_argument(
+        "--resolution",
+        type=_finite("--resolution"),
+        metavar="R",
+        help="image world metres per pixel",
+    )
+    e.add_argument(
+        "--start",
+        nargs=3,
+        type=_finite("--start"),
+        metavar=("X", "Y", "THETA"),
+        help="start pose in the world frame (m, m, rad); default: the point of greatest clearance",
+    )
+    e.add_argument(
+        "--mapper",
+        choices=("hybrid", "global"),
+        default="hybrid",
+        help="hybrid map or the global-grid baseline",
+    )
+    e.add_argument(
+        "--grid-cells",
+        type=_int("--grid-cells"),
+        default=49,
+        metavar="N",
+        help="grid side in cells (default 49)",
+    )
+    e.add_argument(
+        "--cell-size",
+        type=_finite("--cell-size"),
+        default=0.07,
+        metavar="M",
+        help="cell size in metres (default 0.07)",
+    )
+    e.add_argument(
+        "--laser-range",
+        type=_finite("--laser-range"),
+        default=4.0,
+        metavar="M",
+        help="laser range cap (default 4.0)",
+    )
+    e.add_argument(
+        "--noise",
+        type=_finite("--noise"),
+        default=0.01,
+        metavar="SIGMA",
+        help="range noise sigma in metres (default 0.01)",
+    )
+    e.add_argument(
+        "--dropout",
+        type=_finite("--dropout"),
+        default=0.0,
+        metavar="P",
+        help="probability a beam is dropped (default 0)",
+    )
+    e.add_argument(
+        "--seed", type=_int("--seed"), default=0, metavar="S", help="random seed (default 0)"
+    )
+    e.add_argument(
+        "--max-sim-time",
+        type=_finite("--max-sim-time"),
+        default=3600.0,
+        metavar="S",
+        help="simulated seconds before giving up (default 3600)",
+    )
+    e.add_argument(
+        "--reference",
+        choices=("octomap",),
+        default=None,
+        help="also build an OctoMap from the same scans and compare",
+    )
     e.add_argument("--out", default="out", metavar="DIR", help="output folder (default ./out)")
     e.add_argument("--no-progress", action="store_true", help="no progress bar")
-    e.add_argument("--print-log", action="store_true", help="print the state-machine log at the end")
+    e.add_argument(
+        "--print-log", action="store_true", help="print the state-machine log at the end"
+    )
 
     m = sub.add_parser("map-log", help="build the hybrid map along a recorded CARMEN laser log")
     m.add_argument("log", metavar="LOG", help="CARMEN log (FLASER lines), plain or gzip")
     m.add_argument("--out", default="out", metavar="DIR", help="output folder (default ./out)")
     m.add_argument("--cell-size", type=_finite("--cell-size"), default=0.07, metavar="M")
     m.add_argument("--grid-cells", type=_int("--grid-cells"), default=49, metavar="N")
-    m.add_argument("--max-range", type=_finite("--max-range"), default=8.0, metavar="M", help="range cap in metres (default 8)")
+    m.add_argument(
+        "--max-range",
+        type=_finite("--max-range"),
+        default=8.0,
+        metavar="M",
+        help="range cap in metres (default 8)",
+    )
     m.add_argument("--reference", choices=("octomap",), default=None)
     m.add_argument("--no-progress", action="store_true")
 
@@ -92,25 +181,50 @@ def build_parser() -> argparse.ArgumentParser:
         "(one row per run, rewritten after each run) and plots. A rerun with the same --out "
         "skips the runs already done; failed runs are rows with status 'failed', tried again.",
     )
-    s.add_argument("--worlds", nargs="+", default=["office"], metavar="WORLD",
-                   help="built-in names, images (.png/.pgm, with --size) or map_server .yaml "
-                   "files (default: office)")
-    s.add_argument("--mappers", nargs="+", default=["hybrid", "global"],
-                   choices=("hybrid", "global"))
+    s.add_argument(
+        "--worlds",
+        nargs="+",
+        default=["office"],
+        metavar="WORLD",
+        help="built-in names, images (.png/.pgm, with --size) or map_server .yaml "
+        "files (default: office)",
+    )
+    s.add_argument(
+        "--mappers", nargs="+", default=["hybrid", "global"], choices=("hybrid", "global")
+    )
     s.add_argument("--seeds", nargs="+", type=_int("--seeds"), default=[0], metavar="S")
-    s.add_argument("--grid-cells", nargs="+", type=_int("--grid-cells"), default=[49],
-                   metavar="N")
-    s.add_argument("--size", nargs=2, type=_finite("--size"), metavar=("W", "H"),
-                   help="size in metres of the image worlds (built-in and yaml worlds ignore it)")
-    s.add_argument("--max-sim-time", type=_finite("--max-sim-time"), default=3600.0,
-                   metavar="S", help="simulated seconds per run before giving up (default 3600)")
-    s.add_argument("--workers", type=_int("--workers"), default=2, metavar="N",
-                   help="worker processes of the local Dask cluster, one thread each (default 2)")
-    s.add_argument("--scheduler", default=None, metavar="ADDRESS",
-                   help="use an existing Dask scheduler (e.g. tcp://host:8786) instead")
+    s.add_argument("--grid-cells", nargs="+", type=_int("--grid-cells"), default=[49], metavar="N")
+    s.add_argument(
+        "--size",
+        nargs=2,
+        type=_finite("--size"),
+        metavar=("W", "H"),
+        help="size in metres of the image worlds (built-in and yaml worlds ignore it)",
+    )
+    s.add_argument(
+        "--max-sim-time",
+        type=_finite("--max-sim-time"),
+        default=3600.0,
+        metavar="S",
+        help="simulated seconds per run before giving up (default 3600)",
+    )
+    s.add_argument(
+        "--workers",
+        type=_int("--workers"),
+        default=2,
+        metavar="N",
+        help="worker processes of the local Dask cluster, one thread each (default 2)",
+    )
+    s.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDRESS",
+        help="use an existing Dask scheduler (e.g. tcp://host:8786) instead",
+    )
     s.add_argument("--out", default="sweep", metavar="DIR", help="output folder (default ./sweep)")
-    s.add_argument("--skip-failed", action="store_true",
-                   help="on a rerun, do not try failed runs again")
+    s.add_argument(
+        "--skip-failed", action="store_true", help="on a rerun, do not try failed runs again"
+    )
     s.add_argument("--no-progress", action="store_true", help="no progress bar")
     return p
 
@@ -147,8 +261,14 @@ def cmd_explore(a: argparse.Namespace) -> int:
             bar.refresh()
 
     try:
-        result = explore(world, cfg, seed=a.seed, start=tuple(a.start) if a.start else None, progress=progress,
-                         record_scans=a.reference == "octomap")
+        result = explore(
+            world,
+            cfg,
+            seed=a.seed,
+            start=tuple(a.start) if a.start else None,
+            progress=progress,
+            record_scans=a.reference == "octomap",
+        )
     finally:
         if bar is not None:
             bar.close()
@@ -188,21 +308,32 @@ def cmd_map_log(a: argparse.Namespace) -> int:
 
     # The parameters are checked before the (possibly long) log is read.
     _check_range("--max-range", a.max_range, a.cell_size, "the cell size, in metres")
-    ExplorationConfig(map=MapConfig(cell_size=a.cell_size, grid_cells=a.grid_cells),
-                      laser=LaserConfig(max_range=a.max_range, noise_sigma=0.0))
+    ExplorationConfig(
+        map=MapConfig(cell_size=a.cell_size, grid_cells=a.grid_cells),
+        laser=LaserConfig(max_range=a.max_range, noise_sigma=0.0),
+    )
     out = Path(a.out)
     _check_out(out)
-    result = map_log(a.log, cell_size=a.cell_size, grid_cells=a.grid_cells, max_range=a.max_range,
-                     progress=not a.no_progress, reference=a.reference, out=out)
+    result = map_log(
+        a.log,
+        cell_size=a.cell_size,
+        grid_cells=a.grid_cells,
+        max_range=a.max_range,
+        progress=not a.no_progress,
+        reference=a.reference,
+        out=out,
+    )
     result.save(out)
     s = result.stats
-    print(f"{s['world']}: {s['scans']} scans, {s['grids']} grids, {s['area_nodes']} area / "
-          f"{s['gateway_nodes']} gateway nodes -> {out}/")
+    print(
+        f"{s['world']}: {s['scans']} scans, {s['grids']} grids, {s['area_nodes']} area / "
+        f"{s['gateway_nodes']} gateway nodes -> {out}/"
+    )
     return 0
 
 
 def cmd_sweep(a: argparse.Namespace) -> int:
-    from .sweep import summary_table, run_sweep
+    from .sweep import run_sweep, summary_table
 
     out = Path(a.out)
     _check_out(out)
@@ -214,12 +345,17 @@ def cmd_sweep(a: argparse.Namespace) -> int:
     )  # fmt: skip
     rows = sw.grid_rows
     print(summary_table(rows))
-    print(f"{len(rows)} runs: {sw.executed} run now, {sw.skipped} already done, "
-          f"{sw.failed} failed -> {sw.csv}")
+    print(
+        f"{len(rows)} runs: {sw.executed} run now, {sw.skipped} already done, "
+        f"{sw.failed} failed -> {sw.csv}"
+    )
     for r in rows:
         if r["status"] == "failed":
-            print(f"{PROG}: failed: {r['world']} {r['mapper']} grid {r['grid_cells']} "
-                  f"seed {r['seed']}: {r['error']}", file=sys.stderr)
+            print(
+                f"{PROG}: failed: {r['world']} {r['mapper']} grid {r['grid_cells']} "
+                f"seed {r['seed']}: {r['error']}",
+                file=sys.stderr,
+            )
     return 1 if sw.failed else 0
 
 

@@ -70,9 +70,13 @@ class MapConfig:
         _prob("p_min", self.p_min, 0.0, 0.5, "a probability in (0, p_miss]")
         _prob("p_max", self.p_max, 0.5, 1.0, "a probability in [p_hit, 1)")
         if self.p_min > self.p_miss:
-            raise ConfigError(f"p_min = {self.p_min!r} is invalid; accepted: p_min <= p_miss ({self.p_miss})")
+            raise ConfigError(
+                f"p_min = {self.p_min!r} is invalid; accepted: p_min <= p_miss ({self.p_miss})"
+            )
         if self.p_max < self.p_hit:
-            raise ConfigError(f"p_max = {self.p_max!r} is invalid; accepted: p_max >= p_hit ({self.p_hit})")
+            raise ConfigError(
+                f"p_max = {self.p_max!r} is invalid; accepted: p_max >= p_hit ({self.p_hit})"
+            )
         _prob("p_free", self.p_free, 0.0, 0.5000001, "a probability in (0, 0.5]")
         _prob("p_occupied", self.p_occupied, 0.4999999, 1.0, "a probability in [0.5, 1)")
         _positive("gateway_lookahead", self.gateway_lookahead)
@@ -80,7 +84,9 @@ class MapConfig:
         _int_at_least("passage_tolerance_cells", self.passage_tolerance_cells, 0)
         _int_at_least("window_cells", self.window_cells, 0)
         if self.window_cells and self.window_cells % 2 == 0:
-            raise ConfigError(f"window_cells = {self.window_cells} is invalid; accepted: an odd integer, or 0 for auto")
+            raise ConfigError(
+                f"window_cells = {self.window_cells} is invalid; accepted: an odd integer, or 0 for auto"
+            )
         # A grid must be wide enough for gateway detection: its edge has to hold the narrowest
         # gateway, and the look-ahead past an edge must stay within the neighbouring grid.
         need = max(self.min_width_cells, self.lookahead_cells + 1)
@@ -119,12 +125,16 @@ class LaserConfig:
         _int_at_least("beams", self.beams, 2)
         v = _num("fov_deg", self.fov_deg)
         if not 0 < v <= 360:
-            raise ConfigError(f"fov_deg = {self.fov_deg!r} is invalid; accepted: degrees in (0, 360]")
+            raise ConfigError(
+                f"fov_deg = {self.fov_deg!r} is invalid; accepted: degrees in (0, 360]"
+            )
         _positive("laser_range", self.max_range)
         _non_negative("noise_sigma", self.noise_sigma)
         d = _num("dropout", self.dropout)
         if not 0 <= d < 1:
-            raise ConfigError(f"dropout = {self.dropout!r} is invalid; accepted: a probability in [0, 1)")
+            raise ConfigError(
+                f"dropout = {self.dropout!r} is invalid; accepted: a probability in [0, 1)"
+            )
 
 
 @dataclass(frozen=True)
@@ -158,7 +168,9 @@ class PlannerConfig:
         _positive("obstacle_influence", self.obstacle_influence)
         _positive("edge_margin", self.edge_margin)
         if self.algorithm not in ("dijkstra", "astar"):
-            raise ConfigError(f"algorithm = {self.algorithm!r} is invalid; accepted: 'dijkstra' or 'astar'")
+            raise ConfigError(
+                f"algorithm = {self.algorithm!r} is invalid; accepted: 'dijkstra' or 'astar'"
+            )
 
 
 @dataclass(frozen=True)
@@ -190,7 +202,9 @@ class ExplorationConfig:
                     f"{name} = {getattr(self, name)!r} is invalid; accepted: a {typ.__name__}"
                 )
         if self.mapper not in ("hybrid", "global"):
-            raise ConfigError(f"mapper = {self.mapper!r} is invalid; accepted: 'hybrid' or 'global'")
+            raise ConfigError(
+                f"mapper = {self.mapper!r} is invalid; accepted: 'hybrid' or 'global'"
+            )
         _positive("dt", self.dt)
         _positive("max_sim_time", self.max_sim_time)
         _non_negative("safety_distance", self.safety_distance)
@@ -222,7 +236,9 @@ class ExplorationConfig:
     def from_dict(cls, d: dict[str, Any]) -> ExplorationConfig:
         """The inverse of :meth:`to_dict`; unknown keys raise ConfigError naming them."""
         if not isinstance(d, dict):
-            raise ConfigError(f"config = {d!r} is invalid; accepted: a dict as written by to_dict()")
+            raise ConfigError(
+                f"config = {d!r} is invalid; accepted: a dict as written by to_dict()"
+            )
         d = dict(d)
         _check_keys("config", d, cls)
         for k, typ in _SECTIONS.items():

@@ -80,7 +80,10 @@ class Blacklist:
         return (d2 < self.radius**2).any(axis=1)
 
     def as_list(self) -> list[dict[str, Any]]:
-        return [{"x": round(a, 3), "y": round(b, 3), "kind": k, "reason": r} for a, b, k, r in self.points]
+        return [
+            {"x": round(a, 3), "y": round(b, 3), "kind": k, "reason": r}
+            for a, b, k, r in self.points
+        ]
 
 
 def _wrap(a: float) -> float:
@@ -124,6 +127,7 @@ class ExplorerBase:
         self.command: tuple[float, float, float] | None = None
         self.keep_progress = False
         self.spun = False
+        self.visited_gateways: set[str] = set()
 
     def set_state(self, new: State, why: str = "") -> None:
         if new != self.state:
@@ -148,7 +152,9 @@ class ExplorerBase:
     def decide(self, pose: tuple[float, float, float]) -> None:
         raise NotImplementedError
 
-    def react(self, event: str, pose: tuple[float, float, float], key: tuple[int, int] | None = None) -> None:
+    def react(
+        self, event: str, pose: tuple[float, float, float], key: tuple[int, int] | None = None
+    ) -> None:
         """One decision, on an event of the step loop (names of _core.SimEvent, lower case).
 
         Afterwards `self.goal` is the goal to follow (None: none), or `self.command` a fixed
@@ -176,7 +182,9 @@ class ExplorerBase:
                     self.recovery_phase = "look"
                     self.command = (0.0, w, abs(err) / abs(w))
                     return
-        elif event == "blocked" or (event in ("no_progress", "timeout") and self.failed_in_row >= 2):
+        elif event == "blocked" or (
+            event in ("no_progress", "timeout") and self.failed_in_row >= 2
+        ):
             if event != "blocked" and self.goal is not None:
                 self.give_up(event)
             self.start_recovery("no opening" if event == "blocked" else "goals keep failing")
@@ -193,11 +201,15 @@ class ExplorerBase:
         elif event == "replan_due" and self.goal is not None and self.goal.kind == "fallback":
             # Re-plan the dense-map path with what the map learnt (not a new budgeted fallback).
             self.timed_plan(lambda: self.replan_fallback(pose))
-            self.keep_progress = self.goal is not None and old_goal is not None and _same_place(self.goal, old_goal)
+            self.keep_progress = (
+                self.goal is not None and old_goal is not None and _same_place(self.goal, old_goal)
+            )
             return
         elif event == "replan_due" and self.goal is not None and self.goal.kind == "frontier":
             self.timed_plan(lambda: self.redecide(pose))
-            self.keep_progress = self.goal is not None and old_goal is not None and _same_place(self.goal, old_goal)
+            self.keep_progress = (
+                self.goal is not None and old_goal is not None and _same_place(self.goal, old_goal)
+            )
             return
         if self.is_stuck():
             self.stuck = True
@@ -227,7 +239,10 @@ class ExplorerBase:
         self.failed_in_row += 1
 
     def note_motion(self, pose: tuple[float, float, float]) -> None:
-        if self.last_pose is None or math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1]) > 0.3:
+        if (
+            self.last_pose is None
+            or math.hypot(pose[0] - self.last_pose[0], pose[1] - self.last_pose[1]) > 0.3
+        ):
             self.last_pose = (pose[0], pose[1])
             self.last_moved = self.t
             self.failed_in_row = 0
@@ -277,14 +292,23 @@ class ExplorerBase:
     # -- frontier goals (shared by both explorers) --------------------------------
 
     def choose_frontier(
-        self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], region: tuple[int, int, int, int] | None,
+        self,
+        planner: PatchPlanner,
+        patch: np.ndarray,
+        origin: tuple[int, int],
+        region: tuple[int, int, int, int] | None,
         model: Any,
     ) -> tuple[tuple[int, int], tuple[float, float]] | None:
         return self.frontier_goal(planner, patch, origin, region, model, note=True)
 
     def frontier_goal(
-        self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], region: tuple[int, int, int, int] | None,
-        model: Any, note: bool,
+        self,
+        planner: PatchPlanner,
+        patch: np.ndarray,
+        origin: tuple[int, int],
+        region: tuple[int, int, int, int] | None,
+        model: Any,
+        note: bool,
     ) -> tuple[tuple[int, int], tuple[float, float]] | None:
         """The reachable, non-blacklisted frontier representative of least path cost.
 
@@ -292,7 +316,13 @@ class ExplorerBase:
         stand, e.g. at a door jamb; the goal is then the cheapest reachable cell near it, or else
         the cheapest reachable cell of its group."""
         groups = _core.extract_frontiers(
-            patch, origin, region, self.cfg.frontier_min_size, self.cfg.frontier_k, model.p_free, model.p_occupied
+            patch,
+            origin,
+            region,
+            self.cfg.frontier_min_size,
+            self.cfg.frontier_k,
+            model.p_free,
+            model.p_occupied,
         )
         if not groups:
             return None
@@ -312,8 +342,12 @@ class ExplorerBase:
                     cells = np.asarray(grp.cells, dtype=np.int64).reshape(-1, 2)
                     costs = planner.cost_at(cells)
                     if region is not None:
-                        inside = ((cells[:, 0] - origin[0] >= region[0]) & (cells[:, 0] - origin[0] < region[0] + region[2])
-                                  & (cells[:, 1] - origin[1] >= region[1]) & (cells[:, 1] - origin[1] < region[1] + region[3]))
+                        inside = (
+                            (cells[:, 0] - origin[0] >= region[0])
+                            & (cells[:, 0] - origin[0] < region[0] + region[2])
+                            & (cells[:, 1] - origin[1] >= region[1])
+                            & (cells[:, 1] - origin[1] < region[1] + region[3])
+                        )
                         costs = np.where(inside, costs, np.inf)
                     k = int(np.argmin(costs)) if len(costs) else 0
                     if len(costs) == 0 or not np.isfinite(costs[k]):
@@ -343,7 +377,6 @@ class HybridExplorer(ExplorerBase):
         self.key: tuple[int, int] | None = None
         self.region = self.topo.region
         self.last_plan = -1e9
-        self.visited_gateways: set[str] = set()
         self.orphan_checked: dict[tuple[int, int], float] = {}
         self.chosen: Counter[str] = Counter()
         self.global_target: str | None = None
@@ -354,15 +387,23 @@ class HybridExplorer(ExplorerBase):
 
     # -- topology --------------------------------------------------------------
 
-    def grid_planner(self, key: tuple[int, int], pose: tuple[float, float, float]) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+    def grid_planner(
+        self, key: tuple[int, int], pose: tuple[float, float, float]
+    ) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
         return self.topo.grid_planner(key, pose)
 
-    def on_grid_change(self, old: tuple[int, int] | None, new: tuple[int, int], pose: tuple[float, float, float]) -> None:
+    def on_grid_change(
+        self, old: tuple[int, int] | None, new: tuple[int, int], pose: tuple[float, float, float]
+    ) -> None:
         area, entrance, left, planner = self.topo.on_grid_change(old, new, pose)
         g = self.hmap.graph
         # Whether the new area has frontiers is known at once: its reachable frontiers.
         patch, origin = planner.patch, planner.origin
-        g.set_frontiers(area, self.frontier_goal(planner, patch, origin, self.region, self.hmap.model, note=False) is not None)
+        g.set_frontiers(
+            area,
+            self.frontier_goal(planner, patch, origin, self.region, self.hmap.model, note=False)
+            is not None,
+        )
         for n in (entrance, left):
             if n is not None:
                 self.visited_gateways.add(n)
@@ -431,7 +472,11 @@ class HybridExplorer(ExplorerBase):
         if node is None or node not in g.graph or node in self.blacklist.nodes:
             return False
         if g.is_gateway(node):
-            return node not in self.visited_gateways and g.counterpart(node) is None and self.leads_somewhere(node)
+            return (
+                node not in self.visited_gateways
+                and g.counterpart(node) is None
+                and self.leads_somewhere(node)
+            )
         return bool(g.graph.nodes[node]["has_frontiers"])
 
     def link_orphans(self) -> None:
@@ -450,7 +495,11 @@ class HybridExplorer(ExplorerBase):
             for area in g.areas_in(key):
                 ax, ay = g.position(area)
                 planner, _, _ = self.grid_planner(key, (ax, ay, 0.0))
-                reach = {n: ok for n, ok in self.topo.reachable_gateways(key, planner).items() if n in nodes and ok}
+                reach = {
+                    n: ok
+                    for n, ok in self.topo.reachable_gateways(key, planner).items()
+                    if n in nodes and ok
+                }
                 if reach:
                     g.set_reachability(area, reach, merge=False)
                     nodes = [n for n in nodes if n not in reach]
@@ -467,27 +516,47 @@ class HybridExplorer(ExplorerBase):
         self.link_orphans()
         dist, _ = g.shortest_paths_from(cur)
         bad = self.blacklist.nodes | self.visited_gateways
-        gws = [n for n in g.unexplored_gateways() if n in dist and n not in bad and self.leads_somewhere(n)]
+        gws = [
+            n
+            for n in g.unexplored_gateways()
+            if n in dist and n not in bad and self.leads_somewhere(n)
+        ]
         if gws:
             return self.closest(gws, dist, pose)
         areas = [
-            a for a in g.areas_with_frontiers()
-            if a in dist and a != cur and a not in self.blacklist.nodes and self.chosen[f"grid{g.grid_of(a)}"] <= 6
+            a
+            for a in g.areas_with_frontiers()
+            if a in dist
+            and a != cur
+            and a not in self.blacklist.nodes
+            and self.chosen[f"grid{g.grid_of(a)}"] <= 6
         ]
         if areas:
             return self.closest(areas, dist, pose)
         return None
 
-    def closest(self, nodes: list[str], dist: dict[str, float], pose: tuple[float, float, float]) -> str | None:
+    def closest(
+        self, nodes: list[str], dist: dict[str, float], pose: tuple[float, float, float]
+    ) -> str | None:
         """The candidate closest to the robot: in a straight line (the paper), or along the
         graph (config.candidate_distance == 'graph')."""
         g = self.hmap.graph
         if self.cfg.candidate_distance == "graph":
-            return min(nodes, key=lambda n: (dist[n], math.hypot(g.position(n)[0] - pose[0], g.position(n)[1] - pose[1])))
+            return min(
+                nodes,
+                key=lambda n: (
+                    dist[n],
+                    math.hypot(g.position(n)[0] - pose[0], g.position(n)[1] - pose[1]),
+                ),
+            )
         return g.nearest(nodes, (pose[0], pose[1]))
 
     def choose_frontier(
-        self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], region: tuple[int, int, int, int] | None,
+        self,
+        planner: PatchPlanner,
+        patch: np.ndarray,
+        origin: tuple[int, int],
+        region: tuple[int, int, int, int] | None,
         model: Any,
     ) -> tuple[tuple[int, int], tuple[float, float]] | None:
         # A frontier out of reach from this area may belong to another area of the same grid,
@@ -499,8 +568,15 @@ class HybridExplorer(ExplorerBase):
         m = self.hmap.model
         n = self.cfg.map.grid_cells
         patch, origin = self.hmap.supergrid.grid_patch(key, 1)
-        groups = _core.extract_frontiers(patch, (int(origin[0]), int(origin[1])), (1, 1, n, n),
-                                         self.cfg.frontier_min_size, 1, m.p_free, m.p_occupied)
+        groups = _core.extract_frontiers(
+            patch,
+            (int(origin[0]), int(origin[1])),
+            (1, 1, n, n),
+            self.cfg.frontier_min_size,
+            1,
+            m.p_free,
+            m.p_occupied,
+        )
         reps = [np.asarray(gr.representatives).reshape(-1, 2) for gr in groups]
         if not reps:
             return np.zeros((0, 2))
@@ -518,7 +594,9 @@ class HybridExplorer(ExplorerBase):
         self.fallbacks += 1
         arr, origin = self.hmap.dense()
         start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
-        planner = PatchPlanner(arr, origin, self.cell, self.cfg, self.hmap.model, None, (int(start[0]), int(start[1])))
+        planner = PatchPlanner(
+            arr, origin, self.cell, self.cfg, self.hmap.model, None, (int(start[0]), int(start[1]))
+        )
         choice = self.frontier_goal(planner, arr, origin, None, self.hmap.model, note=True)
         if choice is None:
             return False
@@ -558,9 +636,15 @@ class HybridExplorer(ExplorerBase):
             for a in areas:
                 g.set_frontiers(a, True)
             into = [
-                gw for nb_edge, nb in (("S", (key[0], key[1] + 1)), ("N", (key[0], key[1] - 1)),
-                                       ("W", (key[0] + 1, key[1])), ("E", (key[0] - 1, key[1])))
-                for gw in g.gateways_in(nb) if g.graph.nodes[gw]["edge"] == nb_edge
+                gw
+                for nb_edge, nb in (
+                    ("S", (key[0], key[1] + 1)),
+                    ("N", (key[0], key[1] - 1)),
+                    ("W", (key[0] + 1, key[1])),
+                    ("E", (key[0] - 1, key[1])),
+                )
+                for gw in g.gateways_in(nb)
+                if g.graph.nodes[gw]["edge"] == nb_edge
             ]
             for gw in into:
                 self.visited_gateways.discard(gw)
@@ -582,14 +666,25 @@ class HybridExplorer(ExplorerBase):
             patch, origin = self.hmap.supergrid.grid_patch(key, halo)
             n = self.cfg.map.grid_cells + 2 * halo
             m = self.hmap.model
-            has = bool(_core.extract_frontiers(patch, (int(origin[0]), int(origin[1])), (1, 1, n - 2, n - 2),
-                                               self.cfg.frontier_min_size, 1, m.p_free, m.p_occupied))
+            has = bool(
+                _core.extract_frontiers(
+                    patch,
+                    (int(origin[0]), int(origin[1])),
+                    (1, 1, n - 2, n - 2),
+                    self.cfg.frontier_min_size,
+                    1,
+                    m.p_free,
+                    m.p_occupied,
+                )
+            )
             self.frontier_cache[key] = (self.t, has)
         if not has:
             self.visited_gateways.add(gateway)
         return has
 
-    def go_towards(self, target: str, pose: tuple[float, float, float], planner: PatchPlanner) -> bool:
+    def go_towards(
+        self, target: str, pose: tuple[float, float, float], planner: PatchPlanner
+    ) -> bool:
         """Follow the global path lazily: plan only to the next gateway of the current grid."""
         g = self.hmap.graph
         cur = g.current_area
@@ -606,7 +701,8 @@ class HybridExplorer(ExplorerBase):
         cell = self.topo.gateway_cell(node, self.cfg.crossing_overshoot)
         cost, best = planner.best_near(cell, 2)
         if best is None:
-            g.set_reachability(cur, {node: False})
+            if cur is not None:
+                g.set_reachability(cur, {node: False})
             return False
         goal_path = planner.path_world(best)
         self.goal = self.goal_from_path("gateway", goal_path, node=node, target=target)
@@ -627,9 +723,15 @@ class HybridExplorer(ExplorerBase):
         self.on_grid_change(old, key, pose)
         self.topology_time += self.clock() - t0
         across = None
-        if self.goal is not None and self.goal.node is not None and self.goal.node in self.hmap.graph.graph:
+        if (
+            self.goal is not None
+            and self.goal.node is not None
+            and self.goal.node in self.hmap.graph.graph
+        ):
             g0 = self.hmap.graph
-            across = neighbour_key(g0.grid_of(self.goal.node), g0.graph.nodes[self.goal.node]["edge"])
+            across = neighbour_key(
+                g0.grid_of(self.goal.node), g0.graph.nodes[self.goal.node]["edge"]
+            )
         if self.state == State.MOVING_GATEWAY and self.goal is not None and key == across:
             # Crossed: on to the next leg, planned in the new grid. A crossed gateway is
             # explored whether or not its other side matched (no second try). Any other grid
@@ -639,7 +741,9 @@ class HybridExplorer(ExplorerBase):
             tgt = self.global_target
             g = self.hmap.graph
             if tgt is not None and (
-                tgt == self.goal.node or tgt not in g.graph or (g.is_area(tgt) and g.grid_of(tgt) == key)
+                tgt == self.goal.node
+                or tgt not in g.graph
+                or (g.is_area(tgt) and g.grid_of(tgt) == key)
             ):
                 self.global_target = None  # the candidate is reached
             self.goals_reached += 1
@@ -661,7 +765,9 @@ class GlobalExplorer(ExplorerBase):
 
     name = "global"
 
-    def __init__(self, dense: Any, model: Any, cfg: ExplorationConfig, clock: Callable[[], float]) -> None:
+    def __init__(
+        self, dense: Any, model: Any, cfg: ExplorationConfig, clock: Callable[[], float]
+    ) -> None:
         super().__init__(cfg, clock)
         self.dense = dense
         self.model = model
@@ -673,7 +779,9 @@ class GlobalExplorer(ExplorerBase):
         origin = self.dense.origin
         origin = (int(origin[0]), int(origin[1]))
         start = self.dense.world_to_cell(pose[0], pose[1])
-        planner = PatchPlanner(arr, origin, self.cell, self.cfg, self.model, None, (int(start[0]), int(start[1])))
+        planner = PatchPlanner(
+            arr, origin, self.cell, self.cfg, self.model, None, (int(start[0]), int(start[1]))
+        )
         choice = self.choose_frontier(planner, arr, origin, None, self.model)
         if choice is None:
             self.set_state(State.DONE, "no frontiers")
@@ -685,6 +793,3 @@ class GlobalExplorer(ExplorerBase):
     def redecide(self, pose: tuple[float, float, float]) -> None:
         self.goal = None
         self.decide(pose)
-
-
-

@@ -122,7 +122,9 @@ def save_hybrid_map(
     for k in keys:
         a = grids[k]
         if a.ndim != 2 or a.shape[0] != a.shape[1] or (n is not None and a.shape[0] != n):
-            raise MapFileError(f"grid {k} has shape {a.shape}; accepted: N x N, the same N for all grids")
+            raise MapFileError(
+                f"grid {k} has shape {a.shape}; accepted: N x N, the same N for all grids"
+            )
         n = a.shape[0]
     head["grid_cells_stored"] = int(n or 0)
     blob = json.dumps(head, sort_keys=True).encode("utf-8")
@@ -139,11 +141,15 @@ def save_hybrid_map(
     return path
 
 
-def load_hybrid_map(path: str | os.PathLike[str]) -> tuple[dict[tuple[int, int], np.ndarray], dict[str, Any]]:
+def load_hybrid_map(
+    path: str | os.PathLike[str],
+) -> tuple[dict[tuple[int, int], np.ndarray], dict[str, Any]]:
     """Load and verify a saved hybrid map; any damage raises MapFileError, never a wrong map."""
     path = Path(path)
     if not path.is_file():
-        raise MapFileError(f"map file '{path}' does not exist; accepted: a file written by HybridMap.save")
+        raise MapFileError(
+            f"map file '{path}' does not exist; accepted: a file written by HybridMap.save"
+        )
     data = path.read_bytes()
     if len(data) < len(MAGIC) + 12 + 32 or not data.startswith(MAGIC):
         raise MapFileError(f"'{path}' is not a hybridmap file (bad magic or too short)")
@@ -169,10 +175,16 @@ def load_hybrid_map(path: str | os.PathLike[str]) -> tuple[dict[tuple[int, int],
     offset = start + hlen
     need = offset + len(keys) * n * n * 4
     if need != len(body):
-        raise MapFileError(f"'{path}' holds {len(body) - offset} grid bytes; expected {need - offset}")
+        raise MapFileError(
+            f"'{path}' holds {len(body) - offset} grid bytes; expected {need - offset}"
+        )
     grids: dict[tuple[int, int], np.ndarray] = {}
     for k in keys:
-        a = np.frombuffer(body, dtype="<f4", count=n * n, offset=offset).reshape(n, n).astype(np.float32)
+        a = (
+            np.frombuffer(body, dtype="<f4", count=n * n, offset=offset)
+            .reshape(n, n)
+            .astype(np.float32)
+        )
         grids[k] = a
         offset += n * n * 4
     return grids, head

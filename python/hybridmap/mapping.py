@@ -29,7 +29,9 @@ def beam_angles(laser: LaserConfig) -> np.ndarray:
 
 
 def sensor_model(cfg: MapConfig) -> Any:
-    return _core.SensorModel(cfg.p_hit, cfg.p_miss, cfg.p_min, cfg.p_max, cfg.p_free, cfg.p_occupied)
+    return _core.SensorModel(
+        cfg.p_hit, cfg.p_miss, cfg.p_min, cfg.p_max, cfg.p_free, cfg.p_occupied
+    )
 
 
 class HybridMap:
@@ -40,7 +42,9 @@ class HybridMap:
         self.laser = laser or LaserConfig()
         self.model = sensor_model(self.config)
         self.supergrid = _core.SuperGrid(self.config.grid_cells, self.config.cell_size, self.model)
-        side = self.config.window_cells or _core.Window.min_side(self.laser.max_range, self.config.cell_size)
+        side = self.config.window_cells or _core.Window.min_side(
+            self.laser.max_range, self.config.cell_size
+        )
         self.window = _core.Window(side, self.config.cell_size, self.model)
         self.graph = TopologicalMap(match_tolerance=self.config.passage_tolerance_cells)
         self.angles = beam_angles(self.laser)
@@ -144,7 +148,9 @@ class HybridMap:
         try:
             m = cls(MapConfig(**head["map_config"]), LaserConfig(**head["laser_config"]))
             if head["grid_cells_stored"] not in (0, m.config.grid_cells):
-                raise MapFileError(f"'{path}' stores grids of {head['grid_cells_stored']} cells; header says {m.config.grid_cells}")
+                raise MapFileError(
+                    f"'{path}' stores grids of {head['grid_cells_stored']} cells; header says {m.config.grid_cells}"
+                )
             for k, a in grids.items():
                 m.supergrid.grid_array(k, True)[:] = a
             m.graph = TopologicalMap.from_dict(head["graph"])

@@ -32,7 +32,11 @@ def write_outputs(result: Any, out: Path) -> Path:
     if world is not None:
         x0, y0 = world.origin
         occ = (world.occupancy, (x0, x0 + world.width_m, y0, y0 + world.height_m))
-    traj = result.trajectory[:, :2] if result.trajectory is not None and len(result.trajectory) else None
+    traj = (
+        result.trajectory[:, :2]
+        if result.trajectory is not None and len(result.trajectory)
+        else None
+    )
     name = result.stats.get("world", "")
     viz.plot_map(
         out / "map.png", arr, origin, cell, m.config.grid_cells,
@@ -41,8 +45,12 @@ def write_outputs(result: Any, out: Path) -> Path:
     )  # fmt: skip
     files = ["stats.json", "map.png", "map.pgm", "map.yaml"]
     if graph is not None:
-        viz.plot_topology(out / "topology.png", graph, title=f"{name}: topological map",
-                          grid_size_m=m.config.grid_size_m)
+        viz.plot_topology(
+            out / "topology.png",
+            graph,
+            title=f"{name}: topological map",
+            grid_size_m=m.config.grid_size_m,
+        )
         graph.to_graphml(out / "topology.graphml")
         files += ["topology.png", "topology.graphml"]
     m.write_map_server(out / "map")

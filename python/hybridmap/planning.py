@@ -41,7 +41,9 @@ class PatchPlanner:
         self.cell = cell
         self.patch = patch
         self.shape = patch.shape
-        self.planner = _core.LocalPlanner(patch, origin, cell, params, grid_rect, model.p_free, model.p_occupied)
+        self.planner = _core.LocalPlanner(
+            patch, origin, cell, params, grid_rect, model.p_free, model.p_occupied
+        )
         self.start = start_cell
         self.inside = self._inside(start_cell)
         if self.inside:
@@ -66,7 +68,10 @@ class PatchPlanner:
         return out
 
     def best_near(
-        self, cell: tuple[int, int], radius_cells: int, region: tuple[int, int, int, int] | None = None
+        self,
+        cell: tuple[int, int],
+        radius_cells: int,
+        region: tuple[int, int, int, int] | None = None,
     ) -> tuple[float, tuple[int, int] | None]:
         """Cheapest reachable cell within a disc around `cell` (cost plus distance to it),
         optionally only inside `region` (x0, y0, w, h in patch columns/rows)."""
@@ -93,7 +98,6 @@ class PatchPlanner:
         return (cells + 0.5) * self.cell
 
 
-
 class TopologyUpdater:
     """Keeps a HybridMap's graph in step with its grids (paper §II-C): gateway re-detection in the
     old and new grid on every grid change, a new current area linked to the entrance and to every
@@ -110,7 +114,9 @@ class TopologyUpdater:
         self.version = 0
         self._cache: tuple[Any, Any] | None = None
 
-    def grid_planner(self, key: tuple[int, int], pose: tuple[float, float, float]) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+    def grid_planner(
+        self, key: tuple[int, int], pose: tuple[float, float, float]
+    ) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
         """A planner search from `pose` over grid `key` plus its halo.
 
         Searches are reused while the map has not changed (the same number of scans) and the
@@ -160,8 +166,13 @@ class TopologyUpdater:
         entrance = left = None
         if old is not None and abs(old[0] - new[0]) + abs(old[1] - new[1]) == 1:
             entrance = g.entrance_for(new, old, (pose[0], pose[1]))
-            edge = {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}[(new[0] - old[0], new[1] - old[1])]
-            left = g.nearest([n for n in g.gateways_in(old) if g.graph.nodes[n]["edge"] == edge], (pose[0], pose[1]))
+            edge = {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}[
+                (new[0] - old[0], new[1] - old[1])
+            ]
+            left = g.nearest(
+                [n for n in g.gateways_in(old) if g.graph.nodes[n]["edge"] == edge],
+                (pose[0], pose[1]),
+            )
         prev = g.current_area
         if left is not None and prev is not None and prev in g.graph and g.grid_of(prev) == old:
             # The robot drove from its area through `left`: that area reaches the gateway.
@@ -174,7 +185,12 @@ class TopologyUpdater:
         g.set_frontiers(area, True)
         return area, entrance, left, planner
 
-    def reevaluate(self, key: tuple[int, int], pose: tuple[float, float, float], planner: PatchPlanner | None = None) -> str:
+    def reevaluate(
+        self,
+        key: tuple[int, int],
+        pose: tuple[float, float, float],
+        planner: PatchPlanner | None = None,
+    ) -> str:
         """Re-detect a grid's gateways and the current area's reachability (§II-C)."""
         g = self.hmap.graph
         self.hmap.update_gateways(key)

@@ -69,7 +69,9 @@ class GlobalGridMap:
 
     def integrate(self, ranges: np.ndarray, pose: Any, drop_invalid: bool = False) -> int:
         self.scans += 1
-        return int(self.grid.integrate(pose, ranges, self.angles, self.laser.max_range, drop_invalid))
+        return int(
+            self.grid.integrate(pose, ranges, self.angles, self.laser.max_range, drop_invalid)
+        )
 
     def dense(self) -> tuple[np.ndarray, tuple[int, int]]:
         o = self.grid.origin
@@ -87,17 +89,28 @@ class GlobalGridMap:
 
         arr, o = self.dense()
         c = self.config.cell_size
-        return write_map_server(stem, arr, (o[0] * c, o[1] * c), c, self.model.free_threshold, self.model.occupied_threshold)
+        return write_map_server(
+            stem,
+            arr,
+            (o[0] * c, o[1] * c),
+            c,
+            self.model.free_threshold,
+            self.model.occupied_threshold,
+        )
 
 
-def reference_free(world: World, cell: float, radius: float, start_xy: tuple[float, float]) -> tuple[np.ndarray, tuple[int, int]]:
+def reference_free(
+    world: World, cell: float, radius: float, start_xy: tuple[float, float]
+) -> tuple[np.ndarray, tuple[int, int]]:
     """Map-resolution mask of the reachable free space: cells lying wholly in free space whose
     centre the robot's footprint can cover (within its radius of a reachable centre position).
 
     Returns (mask with rows = y, origin cell)."""
     reach = np.asarray(world.raster.reachable_mask(start_xy[0], start_xy[1], radius), dtype=bool)
     # Footprint sweep: pixels within `radius` of a reachable centre.
-    dist = np.asarray(_core.distance_transform(reach.astype(np.uint8), world.res_x, world.res_y, False))
+    dist = np.asarray(
+        _core.distance_transform(reach.astype(np.uint8), world.res_x, world.res_y, False)
+    )
     swept = dist <= radius
     free = ~np.asarray(world.occupancy, dtype=bool)
     x0, y0 = world.origin
@@ -124,7 +137,12 @@ def reference_free(world: World, cell: float, radius: float, start_xy: tuple[flo
     return ok, (gx0, gy0)
 
 
-def coverage(map_states: np.ndarray, map_origin: tuple[int, int], ref: np.ndarray, ref_origin: tuple[int, int]) -> float:
+def coverage(
+    map_states: np.ndarray,
+    map_origin: tuple[int, int],
+    ref: np.ndarray,
+    ref_origin: tuple[int, int],
+) -> float:
     """Share of the reference free cells that the map marks free."""
     total = int(ref.sum())
     if total == 0:
@@ -197,8 +215,13 @@ def explore(
         explorer = GlobalExplorer(hmap.grid, hmap.model, cfg, cpu)
         loop.attach_dense(hmap.grid)
     follow = {
-        kind: _core.FollowParams(cfg.goal_tolerance, 0.6, explorer.replan_period if kind == "frontier" else 0.0,
-                                 cfg.stuck_time, cfg.goal_timeout)
+        kind: _core.FollowParams(
+            cfg.goal_tolerance,
+            0.6,
+            explorer.replan_period if kind == "frontier" else 0.0,
+            cfg.stuck_time,
+            cfg.goal_timeout,
+        )
         for kind in ("frontier", "gateway")
     }
     steps_max = int(math.ceil(cfg.max_sim_time / cfg.dt - 1e-9))
@@ -245,8 +268,11 @@ def explore(
             loop.clear_path()
         elif explorer.goal is not before or event == "replan_due":
             g = explorer.goal
-            loop.set_path(g.path if len(g.path) else np.array([g.xy]), follow["gateway" if g.kind == "gateway" else "frontier"],
-                          explorer.keep_progress)
+            loop.set_path(
+                g.path if len(g.path) else np.array([g.xy]),
+                follow["gateway" if g.kind == "gateway" else "frontier"],
+                explorer.keep_progress,
+            )
         explorer_time += time.perf_counter() - t0
     t = loop.time
     sim_time = round(t, 6)
@@ -299,7 +325,13 @@ def explore(
     if getattr(hmap, "graph", None) is not None:
         stats["topology_events"] = dict(sorted(hmap.graph.event_counts().items()))
     return Result(
-        stats=stats, map=hmap, trajectory=trajectory, world=world, config=cfg, log=list(explorer.log), scans=scans
+        stats=stats,
+        map=hmap,
+        trajectory=trajectory,
+        world=world,
+        config=cfg,
+        log=list(explorer.log),
+        scans=scans,
     )
 
 

@@ -738,7 +738,9 @@ class TopologicalMap:
             self.graph.add_edge(u, v, kind=kind, weight=self._distance(u, v))
 
     def _crossed(self, gateway: str) -> bool:
-        return any(d["kind"] == PASSAGE and d.get("crossed", False) for d in self.graph[gateway].values())
+        return any(
+            d["kind"] == PASSAGE and d.get("crossed", False) for d in self.graph[gateway].values()
+        )
 
     def add_crossing(self, left: str, entrance: str) -> bool:
         """The robot drove from gateway `left` of one grid through gateway `entrance` of the grid
@@ -848,7 +850,11 @@ class TopologicalMap:
                     used.add(b)
             for a in ours:
                 for nbr, data in list(self.graph[a].items()):
-                    if data["kind"] == PASSAGE and wanted.get(a) != nbr and not data.get("crossed", False):
+                    if (
+                        data["kind"] == PASSAGE
+                        and wanted.get(a) != nbr
+                        and not data.get("crossed", False)
+                    ):
                         self.graph.remove_edge(a, nbr)
                         self.log.append({"event": "passage_removed", "gateways": (a, nbr)})
             for a, b in wanted.items():

@@ -401,7 +401,11 @@ class World:
         assert best_mask is not None
         k = int(np.argmax(np.where(best_mask, clear, -1.0)))
         py, px = divmod(k, clear.shape[1])
-        return (self.origin[0] + (px + 0.5) * self.res_x, self.origin[1] + (py + 0.5) * self.res_y, 0.0)
+        return (
+            self.origin[0] + (px + 0.5) * self.res_x,
+            self.origin[1] + (py + 0.5) * self.res_y,
+            0.0,
+        )
 
     def reachable_mask(
         self, start_xy: Sequence[float] | None = None, radius: float = DEFAULT_RADIUS
@@ -530,7 +534,13 @@ def _open_image(path: Path) -> Any:
     try:
         im = Image.open(path)
         im.load()
-    except (UnidentifiedImageError, OSError, ValueError, SyntaxError, Image.DecompressionBombError) as exc:
+    except (
+        UnidentifiedImageError,
+        OSError,
+        ValueError,
+        SyntaxError,
+        Image.DecompressionBombError,
+    ) as exc:
         if im is not None:
             im.close()  # a header that opened but data that did not load: release the file
         raise WorldError(

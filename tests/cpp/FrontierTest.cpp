@@ -49,14 +49,13 @@ std::set<std::pair<long long, long long>> as_set(const std::vector<Cell>& cells)
   return s;
 }
 
-bool adjacent8(const Cell& a, const Cell& b) {
-  return a != b && std::abs(a.x - b.x) <= 1 && std::abs(a.y - b.y) <= 1;
-}
+bool adjacent8(const Cell& a, const Cell& b) { return a != b && std::abs(a.x - b.x) <= 1 && std::abs(a.y - b.y) <= 1; }
 
 /// The cell of the group nearest to (mx, my), ties to the first in row-major order.
 Cell nearest_row_major(const FrontierGroup& g, double mx, double my) {
   std::vector<Cell> cells = g.cells;
-  std::sort(cells.begin(), cells.end(), [](const Cell& a, const Cell& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
+  std::sort(cells.begin(), cells.end(),
+            [](const Cell& a, const Cell& b) { return a.y != b.y ? a.y < b.y : a.x < b.x; });
   Cell best = cells.front();
   double best_d = std::numeric_limits<double>::infinity();
   for (const Cell& c : cells) {
@@ -113,8 +112,8 @@ TEST(Frontier, SingleRepresentativeIsTheGroupCellNearestItsMean) {
 
 TEST(Frontier, TwoSeparatedBlobsGiveTwoGroupsOrderedByFirstCell) {
   Patch p = make_patch(30, 20, kUnknown);
-  fill_rect(p, 18, 2, 22, 6, kFree);   // lower, right
-  fill_rect(p, 2, 10, 6, 14, kFree);   // upper, left
+  fill_rect(p, 18, 2, 22, 6, kFree);  // lower, right
+  fill_rect(p, 2, 10, 6, 14, kFree);  // upper, left
   const auto groups = extract_frontiers(p, SensorModel());
   ASSERT_EQ(groups.size(), 2u);
   EXPECT_EQ(groups[0].cells.front(), (Cell{18, 2}));
@@ -153,8 +152,8 @@ TEST(Frontier, GroupSmallerThanMinSizeIsDropped) {
 TEST(Frontier, OnlyFreeCellsNextToUnknownAreFrontier) {
   Patch p = make_patch(12, 12, kUnknown);
   fill_rect(p, 2, 2, 9, 9, kFree);
-  fill_rect(p, 2, 2, 9, 2, kOcc);        // bottom row occupied: walls next to unknown are no frontier
-  p.data(5, 2) = -0.1f;                  // uncertain (p ~ 0.475): neither free nor occupied
+  fill_rect(p, 2, 2, 9, 2, kOcc);  // bottom row occupied: walls next to unknown are no frontier
+  p.data(5, 2) = -0.1f;            // uncertain (p ~ 0.475): neither free nor occupied
   FrontierParams params;
   params.min_size = 1;
   const auto groups = extract_frontiers(p, SensorModel(), params);

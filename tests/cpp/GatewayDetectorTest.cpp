@@ -110,11 +110,11 @@ TEST(GatewayDetector, AllFourEdgesInOrderNorthEastSouthWest) {
   SuperGrid sg(kN, kCell);
   solid_grids(sg, -1, -1, 1, 1);
   const LogOdds f = free_value(sg);
-  fill(sg, 5, 30, 14, kN + 10, f);         // north: x 5..14
-  fill(sg, 30, 20, kN + 10, 30, f);        // east: y 20..30
-  fill(sg, 30, -10, 40, 10, f);            // south: x 30..40
-  fill(sg, -10, 3, 10, 12, f);             // west: y 3..12
-  fill(sg, -10, 40, 10, 47, f);            // west: y 40..47, a second gateway on that edge
+  fill(sg, 5, 30, 14, kN + 10, f);   // north: x 5..14
+  fill(sg, 30, 20, kN + 10, 30, f);  // east: y 20..30
+  fill(sg, 30, -10, 40, 10, f);      // south: x 30..40
+  fill(sg, -10, 3, 10, 12, f);       // west: y 3..12
+  fill(sg, -10, 40, 10, 47, f);      // west: y 40..47, a second gateway on that edge
   const auto gs = detect_gateways(sg, GridKey{0, 0});
   ASSERT_EQ(gs.size(), 5u);
   EXPECT_EQ(gs[0].edge, Edge::North);
@@ -262,10 +262,14 @@ TEST(GatewayDetector, MatchesTheDefinitionCellByCellOnRandomMaps) {
     for (CellIndex y = -n; y < 2 * n; ++y)
       for (CellIndex x = -n; x < 2 * n; ++x) {
         const double v = u(rng);
-        if (v < 0.03) sg.set(Cell{x, y}, sg.model().clamp_max());
-        else if (v < 0.05) sg.set(Cell{x, y}, 0.0f);
-        else if (v < 0.06) sg.set(Cell{x, y}, 0.05f);
-        else sg.set(Cell{x, y}, sg.model().clamp_min());
+        if (v < 0.03)
+          sg.set(Cell{x, y}, sg.model().clamp_max());
+        else if (v < 0.05)
+          sg.set(Cell{x, y}, 0.0f);
+        else if (v < 0.06)
+          sg.set(Cell{x, y}, 0.05f);
+        else
+          sg.set(Cell{x, y}, sg.model().clamp_min());
       }
     GatewayParams p;
     p.lookahead_cells = 1 + static_cast<int>(rng() % 3);
@@ -279,10 +283,18 @@ TEST(GatewayDetector, MatchesTheDefinitionCellByCellOnRandomMaps) {
         for (int t = -p.lookahead_cells; t <= p.lookahead_cells; ++t) {
           Cell c;
           switch (e) {
-            case Edge::North: c = Cell{i, n - 1 + t}; break;
-            case Edge::South: c = Cell{i, -t}; break;
-            case Edge::East: c = Cell{n - 1 + t, i}; break;
-            case Edge::West: c = Cell{-t, i}; break;
+            case Edge::North:
+              c = Cell{i, n - 1 + t};
+              break;
+            case Edge::South:
+              c = Cell{i, -t};
+              break;
+            case Edge::East:
+              c = Cell{n - 1 + t, i};
+              break;
+            case Edge::West:
+              c = Cell{-t, i};
+              break;
           }
           all = all && sg.model().is_free(sg.get(c));
         }

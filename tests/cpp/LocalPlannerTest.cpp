@@ -271,7 +271,8 @@ TEST(LocalPlanner, PathsNeverEnterCellsWithinTheRobotRadiusOutsideTheEscapeZone)
     for (int q = 0; q < 40; ++q) {
       const Cell goal{100 + static_cast<CellIndex>(rng() % 60), -50 + static_cast<CellIndex>(rng() % 60)};
       for (const Cell& c : planner.path(goal)) {
-        const double from_start = 0.07 * std::hypot(static_cast<double>(c.x - start.x), static_cast<double>(c.y - start.y));
+        const double from_start =
+            0.07 * std::hypot(static_cast<double>(c.x - start.x), static_cast<double>(c.y - start.y));
         if (from_start <= prm.start_escape_radius + 1e-9 || c == start) continue;
         EXPECT_GT(clr(c.y + 50, c.x - 100), prm.robot_radius);
         EXPECT_EQ(planner.traversable()(c.y + 50, c.x - 100), 1);
@@ -285,7 +286,7 @@ TEST(LocalPlanner, PathsNeverEnterCellsWithinTheRobotRadiusOutsideTheEscapeZone)
 TEST(LocalPlanner, StartEscapeLetsARobotTooCloseToAWallLeave) {
   Patch p = make_patch(40, 40, Cell{0, 0});
   for (int r = 0; r < 40; ++r) p.data(r, 0) = kOcc;  // wall along x = 0
-  const Cell start{2, 20};                          // 0.14 m from the wall: clearance < radius
+  const Cell start{2, 20};                           // 0.14 m from the wall: clearance < radius
   const Cell goal{30, 20};
   PlannerParams prm;
   LocalPlanner with_escape(p, kModel, 0.07, prm);

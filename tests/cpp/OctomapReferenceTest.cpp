@@ -46,16 +46,19 @@ void walk_beam(double x0, double y0, double angle, double range, double max_rang
 }
 
 // States of a rectangle read from the reference, as sets.
-void read_states(const hm::OctomapReference& ref, hm::Cell origin, hm::CellIndex w, hm::CellIndex h, CellSet& free_cells,
-                 CellSet& occupied_cells, CellSet& other_observed) {
+void read_states(const hm::OctomapReference& ref, hm::Cell origin, hm::CellIndex w, hm::CellIndex h,
+                 CellSet& free_cells, CellSet& occupied_cells, CellSet& other_observed) {
   const hm::StateArray s = ref.states(origin, w, h);
   for (hm::CellIndex r = 0; r < h; ++r) {
     for (hm::CellIndex c = 0; c < w; ++c) {
       const auto cell = std::make_pair(origin.x + c, origin.y + r);
       const auto st = static_cast<hm::CellState>(s(r, c));
-      if (st == hm::CellState::Free) free_cells.insert(cell);
-      else if (st == hm::CellState::Occupied) occupied_cells.insert(cell);
-      else if (st == hm::CellState::Uncertain) other_observed.insert(cell);
+      if (st == hm::CellState::Free)
+        free_cells.insert(cell);
+      else if (st == hm::CellState::Occupied)
+        occupied_cells.insert(cell);
+      else if (st == hm::CellState::Uncertain)
+        other_observed.insert(cell);
     }
   }
 }

@@ -92,7 +92,7 @@ TEST(SuperGrid, BoundingBoxAndDenseExportCoverAllGrids) {
 TEST(SuperGrid, AddBlockSkipsGridsWithNoUpdate) {
   SuperGrid sg(4, 1.0);
   LogOddsArray block = LogOddsArray::Zero(8, 8);  // covers grids (0..1, 0..1) from origin (0, 0)
-  block(1, 1) = 0.5f;                              // only grid (0, 0) gets an update
+  block(1, 1) = 0.5f;                             // only grid (0, 0) gets an update
   sg.add_block(Cell{0, 0}, block.data(), 8, 8, 8);
   EXPECT_EQ(sg.grid_count(), 1u);
   EXPECT_FLOAT_EQ(sg.get(Cell{1, 1}), 0.5f);

@@ -155,8 +155,8 @@ TEST(Vfh, OpenSpaceHeadsStraightToTheTarget) {
 
   vfh.reset();
   const double bearing = deg(30.0);
-  const VfhCommand side = vfh.compute(Pose2D{1, 2, 0}, s.ranges, s.angles, kMaxRange, 1 + 5 * std::cos(bearing),
-                                      2 + 5 * std::sin(bearing));
+  const VfhCommand side =
+      vfh.compute(Pose2D{1, 2, 0}, s.ranges, s.angles, kMaxRange, 1 + 5 * std::cos(bearing), 2 + 5 * std::sin(bearing));
   EXPECT_NEAR(side.direction, bearing, 1e-9);
   EXPECT_GT(side.v, 0.0);
   EXPECT_GT(side.w, 0.0);

@@ -153,7 +153,7 @@ TEST(WorldRaster, DiscMayTouchButNotOverlapAWall) {
   StateArray a = StateArray::Zero(10, 10);
   a.col(5).setOnes();  // wall covering x in [0.5, 0.6)
   const WorldRaster world(a, 0.1, 0.1);
-  EXPECT_TRUE(world.disc_free(0.3, 0.5, 0.2));    // touches x = 0.5
+  EXPECT_TRUE(world.disc_free(0.3, 0.5, 0.2));  // touches x = 0.5
   EXPECT_FALSE(world.disc_free(0.3, 0.5, 0.2001));
   EXPECT_FALSE(world.disc_free(0.2, 0.5, 0.25));  // reaches the wall
   EXPECT_FALSE(world.disc_free(0.1, 0.5, 0.15));  // reaches the left border

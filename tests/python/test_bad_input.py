@@ -17,9 +17,11 @@ from collections.abc import Callable
 from pathlib import Path
 from typing import Any
 
-import hybridmap
 import numpy as np
 import pytest
+from PIL import Image
+
+import hybridmap
 from hybridmap import (
     ConfigError,
     ExplorationConfig,
@@ -34,7 +36,6 @@ from hybridmap import (
     explore,
 )
 from hybridmap.logs import LogFormatError, read_carmen
-from PIL import Image
 
 PREFIX = "hybridmap: error: "
 RES = 0.05  # metres per pixel of the drawn test images

@@ -12,11 +12,12 @@ import sys
 from pathlib import Path
 from typing import Any
 
-import hybridmap
 import numpy as np
 import pytest
-from hybridmap import ExplorationConfig, HybridMap, LaserConfig, Result, World, explore
 from PIL import Image
+
+import hybridmap
+from hybridmap import ExplorationConfig, HybridMap, LaserConfig, Result, World, explore
 
 #: Stats that measure the machine, not the run.
 WALL_CLOCK = {"wall_time_s", "real_time_factor", "timings_s", "planning_cpu_s"}

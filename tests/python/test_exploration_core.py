@@ -6,6 +6,7 @@ import math
 
 import numpy as np
 import pytest
+
 from hybridmap import _core
 
 FREE = -1.0

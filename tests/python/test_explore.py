@@ -48,7 +48,9 @@ def test_every_state_change_is_logged_and_counted(run: hm.Result) -> None:
     assert "LOCAL_EXPLORATION->GLOBAL_EXPLORATION" in counts
 
 
-def test_the_graph_spans_every_grid_the_robot_entered_and_connects_its_areas(run: hm.Result) -> None:
+def test_the_graph_spans_every_grid_the_robot_entered_and_connects_its_areas(
+    run: hm.Result,
+) -> None:
     g = run.map.graph
     c = run.config.map.grid_size_m
     entered = {(int(np.floor(x / c)), int(np.floor(y / c))) for x, y in run.trajectory[:, :2]}
@@ -73,7 +75,15 @@ def test_stats_name_every_parameter_and_the_stage_timings(run: hm.Result) -> Non
 def test_outputs_are_written_and_load_back(run: hm.Result, tmp_path: Path) -> None:
     out = run.save(tmp_path / "out")
     stats = json.loads((out / "stats.json").read_text())
-    for f in ("stats.json", "map.png", "topology.png", "topology.graphml", "map.pgm", "map.yaml", "map.hmap"):
+    for f in (
+        "stats.json",
+        "map.png",
+        "topology.png",
+        "topology.graphml",
+        "map.pgm",
+        "map.yaml",
+        "map.hmap",
+    ):
         assert (out / f).is_file(), f
         assert f in stats["files"]
     # map_server files: PGM trinary values, yaml origin in the world frame at the map's corner

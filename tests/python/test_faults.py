@@ -13,8 +13,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hybridmap import ExplorationConfig, HybridMap, LaserConfig, Result, World, _core, explore
 from PIL import Image
+
+from hybridmap import ExplorationConfig, HybridMap, LaserConfig, Result, World, _core, explore
 
 RES = 0.05
 W, H = 8.0, 6.0

@@ -16,10 +16,11 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hybridmap import HybridMap, World, WorldError, _core
-from hybridmap.logs import LogFormatError, read_carmen
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
+
+from hybridmap import HybridMap, World, WorldError, _core
+from hybridmap.logs import LogFormatError, read_carmen
 
 FAST = settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 MODEL = _core.SensorModel()

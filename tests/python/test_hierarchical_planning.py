@@ -8,6 +8,7 @@ import math
 import networkx as nx
 import numpy as np
 import pytest
+
 from hybridmap import hierarchy as H
 from hybridmap.config import MapConfig
 from hybridmap.topology import TopologicalMap

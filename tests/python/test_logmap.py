@@ -12,6 +12,7 @@ from typing import Any
 import networkx as nx
 import numpy as np
 import pytest
+
 from hybridmap import HybridMap
 from hybridmap.cli import main
 from hybridmap.config import ConfigError

@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from hybridmap.logs import (
     NO_RETURN_RANGE,
     LaserLog,

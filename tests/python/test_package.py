@@ -25,14 +25,35 @@ def test_public_api_is_exported() -> None:
 
 
 def test_help_lists_the_commands() -> None:
-    out = subprocess.run([sys.executable, "-m", "hybridmap", "--help"], capture_output=True, text=True,
-                         env=_env(), check=True).stdout
+    out = subprocess.run(
+        [sys.executable, "-m", "hybridmap", "--help"],
+        capture_output=True,
+        text=True,
+        env=_env(),
+        check=True,
+    ).stdout
     for cmd in ("explore", "map-log", "sweep"):
         assert cmd in out
-    explore = subprocess.run([sys.executable, "-m", "hybridmap", "explore", "--help"], capture_output=True,
-                             text=True, env=_env(), check=True).stdout
-    for flag in ("--size", "--resolution", "--start", "--mapper", "--grid-cells", "--cell-size", "--laser-range",
-                 "--seed", "--max-sim-time", "--out", "--no-progress"):
+    explore = subprocess.run(
+        [sys.executable, "-m", "hybridmap", "explore", "--help"],
+        capture_output=True,
+        text=True,
+        env=_env(),
+        check=True,
+    ).stdout
+    for flag in (
+        "--size",
+        "--resolution",
+        "--start",
+        "--mapper",
+        "--grid-cells",
+        "--cell-size",
+        "--laser-range",
+        "--seed",
+        "--max-sim-time",
+        "--out",
+        "--no-progress",
+    ):
         assert flag in explore
 
 

@@ -15,9 +15,10 @@ from pathlib import Path
 import networkx as nx
 import numpy as np
 import pytest
+from PIL import Image
+
 from hybridmap import ExplorationConfig, HybridMap, MapFileError, World, explore, io
 from hybridmap.io import FORMAT_VERSION, MAGIC, atomic_write, load_hybrid_map, save_hybrid_map
-from PIL import Image
 
 PREFIX_LEN = len(MAGIC) + 12  # magic, u32 version, u64 header length
 

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+
 from hybridmap import _core
 from hybridmap.logs import read_carmen
 from hybridmap.reference import (

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+
 from hybridmap.cli import main
 from hybridmap.logmap import map_log
 from hybridmap.reference import LABELS, attach_octomap_reference

@@ -12,10 +12,11 @@ from typing import Any
 
 import numpy as np
 import pytest
+from PIL import Image
+
 from hybridmap import cli
 from hybridmap.config import ConfigError
 from hybridmap.sweep import COLUMNS, read_results, run_sweep, summarize
-from PIL import Image
 
 # None of these fire with the Dask of our CI image; they are here for other versions, whose comm
 # teardown (sockets closed after the test, in garbage collection) or deprecations are not ours.

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import networkx as nx
 import pytest
+
 from hybridmap.topology import (
     GatewayInfo,
     TopologicalMap,

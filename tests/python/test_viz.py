@@ -6,9 +6,10 @@ import os
 
 import numpy as np
 import pytest
+from PIL import Image
+
 from hybridmap.topology import GatewayInfo, TopologicalMap
 from hybridmap.viz import DPI, FIGSIZE, plot_map, plot_topology
-from PIL import Image
 
 N = 49
 CS = 0.07

@@ -10,9 +10,10 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from PIL import Image
+
 from hybridmap import _core
 from hybridmap.world import BUILTIN_WORLDS, World, WorldError
-from PIL import Image
 
 RADIUS = 0.25
 

@@ -35,7 +35,9 @@ class DenseGrid {
   Cell world_to_cell(double x, double y) const;
   /// Dense copy of any rectangle (cells outside the stored area read as unknown).
   Patch patch(Cell origin, CellIndex width, CellIndex height) const;
-  std::size_t memory_bytes() const { return sizeof(*this) + data_.capacity() * (sizeof(float) + sizeof(std::uint32_t)); }
+  std::size_t memory_bytes() const {
+    return sizeof(*this) + data_.capacity() * (sizeof(float) + sizeof(std::uint32_t));
+  }
 
  private:
   double cell_;

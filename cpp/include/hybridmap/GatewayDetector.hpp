@@ -24,10 +24,10 @@ Edge opposite(Edge e);
 /// A metric gateway (paper §II-C): a maximal run of edge cells that are free with clearance on
 /// both sides of the edge.
 struct Gateway {
-  GridKey key;       ///< grid the gateway belongs to
-  Edge edge;         ///< edge of that grid it lies on
-  int first = 0;     ///< first cell of the run along the edge, local coordinate (x for N/S, y for E/W)
-  int last = 0;      ///< last cell of the run (inclusive)
+  GridKey key;            ///< grid the gateway belongs to
+  Edge edge;              ///< edge of that grid it lies on
+  int first = 0;          ///< first cell of the run along the edge, local coordinate (x for N/S, y for E/W)
+  int last = 0;           ///< last cell of the run (inclusive)
   double center_x = 0.0;  ///< world x of the centre of the run on the line between the two grids
   double center_y = 0.0;  ///< world y of the centre of the run on the line between the two grids
   double width = 0.0;     ///< (last - first + 1) * cell size, metres

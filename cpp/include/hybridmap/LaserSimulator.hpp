@@ -14,12 +14,12 @@ namespace hybridmap {
 
 /// Parameters of the simulated laser (DESIGN section 2).
 struct LaserParams {
-  int n_beams = 181;                         ///< number of beams, >= 2
-  double fov = 3.14159265358979323846;       ///< field of view in radians, in (0, 2 pi]
-  double max_range = 4.0;                    ///< range cap in metres, finite and > 0
-  double noise_sigma = 0.01;                 ///< std. dev. of Gaussian range noise in metres, >= 0
-  double dropout = 0.0;                      ///< probability that a beam returns NaN, in [0, 1]
-  std::uint64_t seed = 0;                    ///< seed of the noise generator
+  int n_beams = 181;                    ///< number of beams, >= 2
+  double fov = 3.14159265358979323846;  ///< field of view in radians, in (0, 2 pi]
+  double max_range = 4.0;               ///< range cap in metres, finite and > 0
+  double noise_sigma = 0.01;            ///< std. dev. of Gaussian range noise in metres, >= 0
+  double dropout = 0.0;                 ///< probability that a beam returns NaN, in [0, 1]
+  std::uint64_t seed = 0;               ///< seed of the noise generator
 };
 
 /// Simulates scans on a WorldRaster. Beam i points at heading - fov/2 + i * fov/(n_beams - 1).

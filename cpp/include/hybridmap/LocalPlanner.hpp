@@ -68,8 +68,8 @@ class LocalPlanner {
   /// @param[in] params     cost weights (validated)
   /// @param[in] grid_rect  the grid inside the patch, for the edge penalty; none = no edge penalty
   /// @throws InvalidArgument for an empty patch, bad cell size, bad params or a rectangle outside the patch.
-  LocalPlanner(const Patch& patch, const SensorModel& model, double cell_size, const PlannerParams& params = PlannerParams(),
-               std::optional<GridRect> grid_rect = std::nullopt);
+  LocalPlanner(const Patch& patch, const SensorModel& model, double cell_size,
+               const PlannerParams& params = PlannerParams(), std::optional<GridRect> grid_rect = std::nullopt);
 
   /// Dijkstra from `start` (global cell) to every cell of the patch.
   /// @throws InvalidArgument if start is outside the patch.
@@ -127,8 +127,8 @@ class LocalPlanner {
   double step_cost(Index v, int dir) const { return step_len_[dir] * enter_[static_cast<std::size_t>(v)]; }
 
   template <bool Directional, bool AStar>
-  void run(Index start, Index goal, std::vector<double>& dist, std::vector<Index>& parent, std::vector<std::uint32_t>* stamp,
-           std::uint32_t gen);
+  void run(Index start, Index goal, std::vector<double>& dist, std::vector<Index>& parent,
+           std::vector<std::uint32_t>* stamp, std::uint32_t gen);
 
   Cell origin_;
   CellIndex width_ = 0, height_ = 0;

@@ -88,7 +88,9 @@ class OctomapReference {
   /// @throws InvalidArgument for a negative width or height.
   LogOddsArray slice(Cell origin, CellIndex width, CellIndex height) const;
   /// The slice as a Patch (same data, with its origin).
-  Patch patch(Cell origin, CellIndex width, CellIndex height) const { return Patch{origin, slice(origin, width, height)}; }
+  Patch patch(Cell origin, CellIndex width, CellIndex height) const {
+    return Patch{origin, slice(origin, width, height)};
+  }
   /// SensorModel::classify of every cell of slice(origin, width, height).
   StateArray states(Cell origin, CellIndex width, CellIndex height) const;
 

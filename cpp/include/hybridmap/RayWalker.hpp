@@ -33,8 +33,10 @@ inline std::int64_t walk_ray(double x0, double y0, double x1, double y1, Visit&&
   constexpr double inf = std::numeric_limits<double>::infinity();
   const double tdx = sx != 0 ? std::abs(1.0 / dx) : inf;
   const double tdy = sy != 0 ? std::abs(1.0 / dy) : inf;
-  double tmx = sx > 0 ? (static_cast<double>(ix) + 1.0 - x0) * tdx : (sx < 0 ? (x0 - static_cast<double>(ix)) * tdx : inf);
-  double tmy = sy > 0 ? (static_cast<double>(iy) + 1.0 - y0) * tdy : (sy < 0 ? (y0 - static_cast<double>(iy)) * tdy : inf);
+  double tmx =
+      sx > 0 ? (static_cast<double>(ix) + 1.0 - x0) * tdx : (sx < 0 ? (x0 - static_cast<double>(ix)) * tdx : inf);
+  double tmy =
+      sy > 0 ? (static_cast<double>(iy) + 1.0 - y0) * tdy : (sy < 0 ? (y0 - static_cast<double>(iy)) * tdy : inf);
   // Cells still to cross on each axis: the walk ends exactly in the end point's cell even when
   // rounding makes tmx and tmy tie at a corner.
   std::int64_t nx = ex > ix ? ex - ix : ix - ex;

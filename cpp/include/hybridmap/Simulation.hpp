@@ -101,7 +101,7 @@ class Simulation {
   DenseGrid* dense_ = nullptr;
   std::vector<double> ranges_;
   std::vector<double> traj_;
-  std::vector<double> path_;  // x0, y0, x1, y1, ...
+  std::vector<double> path_;       // x0, y0, x1, y1, ...
   std::vector<double> remaining_;  // path length from point i to the end
   std::size_t path_index_ = 0;
   FollowParams follow_;

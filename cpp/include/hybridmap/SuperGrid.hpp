@@ -32,7 +32,9 @@ class SuperGrid {
   /// Local coordinates of a global cell inside its grid, each in [0, N).
   Cell local_of(Cell c) const;
   /// Global cell of local (0, 0) of a grid.
-  Cell grid_origin(GridKey k) const { return Cell{static_cast<CellIndex>(k.ix) * n_, static_cast<CellIndex>(k.iy) * n_}; }
+  Cell grid_origin(GridKey k) const {
+    return Cell{static_cast<CellIndex>(k.ix) * n_, static_cast<CellIndex>(k.iy) * n_};
+  }
   GridKey key_of_world(double x, double y) const { return key_of(world_to_cell(x, y)); }
 
   // --- cells ---

@@ -76,10 +76,10 @@ struct VfhParams {
 
 /// Output of one VFH+ step.
 struct VfhCommand {
-  double v = 0.0;             ///< forward speed, m/s, in [0, v_max] (never backwards)
-  double w = 0.0;             ///< turn rate, rad/s, in [-w_max, w_max]; positive = left
-  bool blocked = false;       ///< no opening in the masked histogram: v = 0, turning to the target side
-  double direction = 0.0;     ///< chosen steering direction (world, rad, in (-pi, pi]); target direction when blocked
+  double v = 0.0;          ///< forward speed, m/s, in [0, v_max] (never backwards)
+  double w = 0.0;          ///< turn rate, rad/s, in [-w_max, w_max]; positive = left
+  bool blocked = false;    ///< no opening in the masked histogram: v = 0, turning to the target side
+  double direction = 0.0;  ///< chosen steering direction (world, rad, in (-pi, pi]); target direction when blocked
   double obstacle_distance = 0.0;  ///< nearest scan point (m), +infinity when no beam returned
 };
 
