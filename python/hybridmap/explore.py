@@ -101,6 +101,7 @@ class ExplorerBase:
     """What both explorers share: goal following, progress checks, blacklisting, recovery."""
 
     name = "base"
+    give_up_unreachable = True  # frontiers the planner cannot reach are blacklisted at once
 
     def __init__(self, cfg: ExplorationConfig, clock: Callable[[], float]) -> None:
         self.cfg = cfg
@@ -299,7 +300,9 @@ class ExplorerBase:
         region: tuple[int, int, int, int] | None,
         model: Any,
     ) -> tuple[tuple[int, int], tuple[float, float]] | None:
-        return self.frontier_goal(planner, patch, origin, region, model, note=True)
+        return self.frontier_goal(
+            planner, patch, origin, region, model, note=self.give_up_unreachable
+        )
 
     def frontier_goal(
         self,
@@ -369,6 +372,9 @@ class HybridExplorer(ExplorerBase):
     """The paper's explorer: local frontiers in the current grid, global search over the graph."""
 
     name = "hybrid"
+    # A frontier out of reach from this area may belong to another area of the same grid,
+    # reached through another gateway: it is not given up when the local search misses it.
+    give_up_unreachable = False
 
     def __init__(self, hmap: HybridMap, cfg: ExplorationConfig, clock: Callable[[], float]) -> None:
         super().__init__(cfg, clock)
@@ -550,18 +556,6 @@ class HybridExplorer(ExplorerBase):
                 ),
             )
         return g.nearest(nodes, (pose[0], pose[1]))
-
-    def choose_frontier(
-        self,
-        planner: PatchPlanner,
-        patch: np.ndarray,
-        origin: tuple[int, int],
-        region: tuple[int, int, int, int] | None,
-        model: Any,
-    ) -> tuple[tuple[int, int], tuple[float, float]] | None:
-        # A frontier out of reach from this area may belong to another area of the same grid,
-        # reached through another gateway: it is not given up here.
-        return self.frontier_goal(planner, patch, origin, region, model, note=False)
 
     def grid_frontier_reps(self, key: tuple[int, int]) -> np.ndarray:
         """World centres (k, 2) of a grid's frontier representatives that are not blacklisted."""
