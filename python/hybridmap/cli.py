@@ -234,7 +234,13 @@ def _progress_bar(enabled: bool, total: float, unit: str) -> Any:
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, unit=unit, dynamic_ncols=True, file=sys.stderr)
+    return tqdm(
+        total=total,
+        unit=unit,
+        dynamic_ncols=True,
+        file=sys.stderr,
+        bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} {unit} [{elapsed}<{remaining}]{postfix}",
+    )
 
 
 def cmd_explore(a: argparse.Namespace) -> int:
@@ -257,7 +263,12 @@ def cmd_explore(a: argparse.Namespace) -> int:
     def progress(info: dict[str, Any]) -> None:
         if bar is not None:
             bar.n = min(info["sim_time"], cfg.max_sim_time)
-            bar.set_postfix(grids=info["grids"], nodes=info["nodes"], refresh=False)
+            bar.set_postfix(
+                coverage=f"{info['coverage']:.3f}",
+                grids=info["grids"],
+                nodes=info["nodes"],
+                refresh=False,
+            )
             bar.refresh()
 
     try:
@@ -272,6 +283,11 @@ def cmd_explore(a: argparse.Namespace) -> int:
     finally:
         if bar is not None:
             bar.close()
+    if bar is not None:  # the bar stopped at its last update: say where the run really ended
+        print(
+            f"{PROG}: exploration ended ({result.stats['termination']}) at {result.stats['sim_time_s']:.0f} s simulated",
+            file=sys.stderr,
+        )
     if a.reference == "octomap":
         from .reference import attach_octomap_reference
 

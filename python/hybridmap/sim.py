@@ -228,6 +228,8 @@ def explore(
     termination = "time_limit"
     explorer_time = 0.0
     next_progress = progress_every
+    ref_free: tuple[np.ndarray, tuple[int, int]] | None = None
+    shown_cov, shown_at = 0.0, -1e9
     loop.recording = record_scans
     chunk = max(1, int(round(progress_every / cfg.dt))) if progress is not None else steps_max
     event = "idle"
@@ -240,7 +242,21 @@ def explore(
         event = ev.name.lower()
         if progress is not None and loop.time >= next_progress:
             next_progress += progress_every
-            progress({"sim_time": loop.time, "grids": _grids(hmap), "nodes": _nodes(hmap)})
+            if ref_free is None:  # once, and only for a progress display
+                ref_free = reference_free(
+                    world, cfg.map.cell_size, cfg.robot.radius, (start[0], start[1])
+                )
+            if loop.time - shown_at >= 30.0:  # a dense copy of the map: not at every update
+                states, sorigin = hmap.states()
+                shown_cov, shown_at = coverage(states, sorigin, *ref_free), loop.time
+            progress(
+                {
+                    "sim_time": loop.time,
+                    "coverage": shown_cov,
+                    "grids": _grids(hmap),
+                    "nodes": _nodes(hmap),
+                }
+            )
         if ev == _core.SimEvent.STEP_LIMIT:
             continue
         # Decisions that never let time advance (a goal reached as soon as it is set, again
@@ -287,8 +303,9 @@ def explore(
     timings["topology"] = getattr(explorer, "topology_time", 0.0)
     timings["planning"] = explorer.planning_time
     states, sorigin = hmap.states()
-    ref, rorigin = reference_free(world, cfg.map.cell_size, cfg.robot.radius, (start[0], start[1]))
-    cov = coverage(states, sorigin, ref, rorigin)
+    if ref_free is None:
+        ref_free = reference_free(world, cfg.map.cell_size, cfg.robot.radius, (start[0], start[1]))
+    cov = coverage(states, sorigin, *ref_free)
     counts = hmap.graph.counts() if getattr(hmap, "graph", None) is not None else {}
     stats: dict[str, Any] = {
         "world": world.name,

@@ -116,3 +116,15 @@ def test_a_time_limit_ends_the_run_as_time_limit() -> None:
     r = hm.explore(two_rooms(), hm.ExplorationConfig(max_sim_time=5), seed=0)
     assert r.stats["termination"] == "time_limit"
     assert r.stats["sim_time_s"] == pytest.approx(5.0)
+
+
+def test_progress_reports_sim_time_coverage_grids_and_nodes() -> None:
+    seen: list[dict[str, float]] = []
+    r = hm.explore(
+        two_rooms(), hm.ExplorationConfig(max_sim_time=120), seed=1, progress=seen.append
+    )
+    assert len(seen) >= 2
+    assert all({"sim_time", "coverage", "grids", "nodes"} <= set(s) for s in seen)
+    times = [s["sim_time"] for s in seen]
+    assert times == sorted(times) and times[-1] <= r.stats["sim_time_s"]
+    assert 0.0 < seen[-1]["coverage"] <= r.stats["coverage"] + 1e-9
