@@ -296,9 +296,16 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   // 4. Candidate directions from the valleys (VFH+ §4).
   double best_dir = target_dir;
   double best_cost = kInf;
+  // Sectors the laser does not cover hold no obstacle only because nothing was seen there: a
+  // direction in them is taken only when no seen one is open (else the robot spins, turning
+  // towards an unseen opening that closes as soon as it comes into view).
+  double fov_half = 0.0;
+  for (std::size_t i = 0; i < scan.size; ++i) fov_half = std::max(fov_half, std::abs(scan.angles[i]));
+  fov_half += alpha_;
   auto consider = [&](double c) {
-    const double cost = P.mu1 * angle_distance(c, target_dir) + P.mu2 * angle_distance(c, theta) +
-                        P.mu3 * angle_distance(c, previous_direction_);
+    double cost = P.mu1 * angle_distance(c, target_dir) + P.mu2 * angle_distance(c, theta) +
+                  P.mu3 * angle_distance(c, previous_direction_);
+    if (angle_distance(c, theta) > fov_half) cost += P.mu1 * kTwoPi;
     if (cost < best_cost) {
       best_cost = cost;
       best_dir = c;
