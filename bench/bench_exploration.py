@@ -119,7 +119,7 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--scheduler", default=None, help="an existing Dask scheduler address")
-    ap.add_argument("--max-sim-time", type=float, default=3600.0)
+    ap.add_argument("--max-sim-time", type=float, default=7200.0)
     ap.add_argument("--out-dir", type=Path, default=RESULTS)
     a = ap.parse_args(argv)
     worlds = QUICK_WORLDS if a.quick else WORLDS

@@ -76,6 +76,7 @@ void VfhParams::validate() const {
   require(finite_positive(density_max), "density_max", density_max, "a finite value > 0");
   require(finite_positive(slow_distance), "slow_distance", slow_distance, "a finite distance > 0 (m)");
   require(finite_positive(arrival_distance), "arrival_distance", arrival_distance, "a finite distance > 0 (m)");
+  require(finite_positive(narrow_speed), "narrow_speed", narrow_speed, "a finite speed > 0 (m/s)");
 }
 
 VfhPlus::VfhPlus(const VfhParams& params) : params_(params) {
@@ -281,6 +282,42 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     free_count += masked_[k] == 0 ? 1 : 0;
   }
 
+  // 3b. A narrow passage (see VfhParams::follow_clear_segment): the target direction is blocked
+  //     in the histogram, but the laser sees the straight segment to the target keep r_{r+s} from
+  //     every scan point. Only for a target near enough that every point that could come within
+  //     r_{r+s} of the segment is among the histogram's points (within the reach).
+  bool clear_segment = false;
+  const double target_rel = wrap(target_dir - theta);
+  const double length = target_distance;
+  if (P.follow_clear_segment && length > 0.0 && length + rs <= reach + 1e-9 && target_rel >= fov_lo &&
+      target_rel <= fov_hi && masked_[static_cast<std::size_t>(sector_of(target_dir))] != 0) {
+    const double ux = std::cos(target_dir), uy = std::sin(target_dir);
+    clear_segment = true;
+    for (std::size_t i = 0; i < px_.size() && clear_segment; ++i) {
+      const double along = std::clamp(px_[i] * ux + py_[i] * uy, 0.0, length);
+      const double ex = px_[i] - along * ux, ey = py_[i] - along * uy;
+      if (ex * ex + ey * ey < rs * rs) clear_segment = false;
+    }
+  }
+  if (clear_segment) {
+    const double err = target_rel;
+    cmd.direction = wrap(target_dir);
+    cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
+    cmd.v = 0.0;
+    // Through a passage the histogram calls blocked, move only when nearly facing along it.
+    if (std::abs(err) <= std::min(P.turn_in_place_angle, 3.0 * alpha_)) {
+      double v = std::min(P.v_max, P.narrow_speed) * (1.0 - std::abs(cmd.w) / P.w_max);
+      v *= std::min(1.0, free_travel / P.slow_distance);
+      v *= std::min(1.0, target_distance / P.arrival_distance);
+      cmd.v = std::clamp(v, 0.0, P.v_max);
+    }
+    has_previous_ = true;
+    previous_direction_ = cmd.direction;
+    previous_v_ = cmd.v;
+    previous_w_ = cmd.w;
+    return cmd;
+  }
+
   if (free_count == 0) {
     // No opening: stop and turn toward the target side so that the caller can recover.
     const double err = wrap(target_dir - theta);
@@ -296,16 +333,9 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   // 4. Candidate directions from the valleys (VFH+ §4).
   double best_dir = target_dir;
   double best_cost = kInf;
-  // Sectors the laser does not cover hold no obstacle only because nothing was seen there: a
-  // direction in them is taken only when no seen one is open (else the robot spins, turning
-  // towards an unseen opening that closes as soon as it comes into view).
-  double fov_half = 0.0;
-  for (std::size_t i = 0; i < scan.size; ++i) fov_half = std::max(fov_half, std::abs(scan.angles[i]));
-  fov_half += alpha_;
   auto consider = [&](double c) {
-    double cost = P.mu1 * angle_distance(c, target_dir) + P.mu2 * angle_distance(c, theta) +
-                  P.mu3 * angle_distance(c, previous_direction_);
-    if (angle_distance(c, theta) > fov_half) cost += P.mu1 * kTwoPi;
+    const double cost = P.mu1 * angle_distance(c, target_dir) + P.mu2 * angle_distance(c, theta) +
+                        P.mu3 * angle_distance(c, previous_direction_);
     if (cost < best_cost) {
       best_cost = cost;
       best_dir = c;

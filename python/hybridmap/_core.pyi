@@ -984,6 +984,8 @@ class VfhParams:
         arrival_distance: typing.SupportsFloat | typing.SupportsIndex = 0.3,
         ignore_beyond_target: bool = True,
         remember_unseen: bool = False,
+        follow_clear_segment: bool = True,
+        narrow_speed: typing.SupportsFloat | typing.SupportsIndex = 0.2,
     ) -> None: ...
     def validate(self) -> None:
         """
@@ -1015,6 +1017,13 @@ class VfhParams:
         """
     @density_max.setter
     def density_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def follow_clear_segment(self) -> bool:
+        """
+        follow the segment to a target in view that keeps r_r + d_s from every scan point, even where the histogram blocks its direction
+        """
+    @follow_clear_segment.setter
+    def follow_clear_segment(self, arg0: bool) -> None: ...
     @property
     def ignore_beyond_target(self) -> bool:
         """
@@ -1050,6 +1059,13 @@ class VfhParams:
         """
     @mu3.setter
     def mu3(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def narrow_speed(self) -> float:
+        """
+        speed cap on such a segment (m/s)
+        """
+    @narrow_speed.setter
+    def narrow_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def remember_unseen(self) -> bool:
         """
@@ -1499,6 +1515,11 @@ class Simulation:
     @property
     def key(self) -> tuple[int, int]: ...
     @property
+    def last_command(self) -> VfhCommand:
+        """
+        the last VFH+ command the loop computed (VfhCommand)
+        """
+    @property
     def path_length(self) -> float: ...
     @property
     def pose(self) -> tuple[float, float, float]: ...
@@ -1515,6 +1536,11 @@ class Simulation:
     def steps(self) -> int: ...
     @property
     def time(self) -> float: ...
+    @property
+    def vfh(self) -> VfhPlus:
+        """
+        the loop's VFH+ (histograms of the last step)
+        """
 
 def detect_gateways(
     supergrid: SuperGrid,

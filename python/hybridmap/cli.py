@@ -142,9 +142,9 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument(
         "--max-sim-time",
         type=_finite("--max-sim-time"),
-        default=3600.0,
+        default=7200.0,
         metavar="S",
-        help="simulated seconds before giving up (default 3600)",
+        help="simulated seconds before giving up (default 7200)",
     )
     e.add_argument(
         "--reference",
@@ -204,9 +204,9 @@ def build_parser() -> argparse.ArgumentParser:
     s.add_argument(
         "--max-sim-time",
         type=_finite("--max-sim-time"),
-        default=3600.0,
+        default=7200.0,
         metavar="S",
-        help="simulated seconds per run before giving up (default 3600)",
+        help="simulated seconds per run before giving up (default 7200)",
     )
     s.add_argument(
         "--workers",

@@ -183,8 +183,14 @@ class ExplorationConfig:
     planner: PlannerConfig = field(default_factory=PlannerConfig)
     mapper: str = "hybrid"
     dt: float = 0.1
-    max_sim_time: float = 3600.0
+    max_sim_time: float = 7200.0
     safety_distance: float = 0.05
+    # VFH+ keeps what left its 180 deg view (its certainty grid does, in the paper); without it
+    # an obstacle at the edge of the view turns the robot back and forth on the spot.
+    vfh_memory: bool = True
+    # VFH+ follows the segment to the path's carrot where the laser sees it clear by radius +
+    # safety although the histogram (obstacles enlarged over whole sectors) blocks it: clutter.
+    vfh_clear_segment: bool = True
     # Frontiers shorter than the narrowest passage the robot fits through (2 x (radius + safety)
     # = 0.6 m) are mostly walls seen at grazing angles: 10 cells of 0.07 m.
     frontier_min_size: int = 10
@@ -208,6 +214,11 @@ class ExplorationConfig:
         _positive("dt", self.dt)
         _positive("max_sim_time", self.max_sim_time)
         _non_negative("safety_distance", self.safety_distance)
+        for name in ("vfh_memory", "vfh_clear_segment"):
+            if not isinstance(getattr(self, name), bool):
+                raise ConfigError(
+                    f"{name} = {getattr(self, name)!r} is invalid; accepted: True or False"
+                )
         _int_at_least("frontier_min_size", self.frontier_min_size, 1)
         _int_at_least("frontier_k", self.frontier_k, 1)
         _positive("goal_tolerance", self.goal_tolerance)

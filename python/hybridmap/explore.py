@@ -153,6 +153,9 @@ class ExplorerBase:
     def decide(self, pose: tuple[float, float, float]) -> None:
         raise NotImplementedError
 
+    def crossing_failed(self, gateway: str) -> None:
+        """Hook: the crossing point of `gateway` was reached without changing grid."""
+
     def react(
         self, event: str, pose: tuple[float, float, float], key: tuple[int, int] | None = None
     ) -> None:
@@ -171,6 +174,7 @@ class ExplorerBase:
                 # At the crossing point without having changed grid: this gateway does not
                 # take the robot across (no second try).
                 self.visited_gateways.add(self.goal.node)
+                self.crossing_failed(self.goal.node)
             g0 = self.goal
             self.note_arrival()
             self.set_state(State.LOCAL_EXPLORATION, "goal reached")
@@ -390,6 +394,7 @@ class HybridExplorer(ExplorerBase):
         self.revived: Counter[tuple[int, int]] = Counter()
         self.fallbacks = 0
         self.topology_time = 0.0
+        self.failed_crossings: set[str] = set()
 
     # -- topology --------------------------------------------------------------
 
@@ -676,20 +681,46 @@ class HybridExplorer(ExplorerBase):
             self.visited_gateways.add(gateway)
         return has
 
+    def crossing_failed(self, gateway: str) -> None:
+        """A gateway whose crossing point does not take the robot across leaves the global
+        paths from the current area (else every candidate behind it sends the robot back to the
+        same point, again and again without time passing)."""
+        self.failed_crossings.add(gateway)
+        self.cut_crossing(gateway)
+
+    def cut_crossing(self, gateway: str) -> None:
+        g = self.hmap.graph
+        cur = g.current_area
+        if (
+            cur is not None
+            and cur in g.graph
+            and gateway in g.graph
+            and g.grid_of(gateway) == g.grid_of(cur)
+            and g.graph.has_edge(cur, gateway)
+        ):
+            g.set_reachability(cur, {gateway: False})
+
     def go_towards(
         self, target: str, pose: tuple[float, float, float], planner: PatchPlanner
     ) -> bool:
         """Follow the global path lazily: plan only to the next gateway of the current grid."""
         g = self.hmap.graph
         cur = g.current_area
-        path = g.global_path(cur, target) if cur is not None else None
-        if not path:
-            return False
-        if g.is_area(target) and g.grid_of(target) == self.key and len(path) <= 1:
-            g.set_frontiers(target, False)
-            return False
-        # First gateway of the current grid on the path: cross it.
-        node = next((n for n in path[1:] if g.is_gateway(n) and g.grid_of(n) == self.key), None)
+        node: str | None = None
+        for _ in range(4):
+            path = g.global_path(cur, target) if cur is not None else None
+            if not path:
+                return False
+            if g.is_area(target) and g.grid_of(target) == self.key and len(path) <= 1:
+                g.set_frontiers(target, False)
+                return False
+            # First gateway of the current grid on the path: cross it.
+            node = next((n for n in path[1:] if g.is_gateway(n) and g.grid_of(n) == self.key), None)
+            if node is None or node not in self.failed_crossings:
+                break
+            # A re-evaluation linked a crossing that failed before: cut it again, plan again.
+            self.cut_crossing(node)
+            node = None
         if node is None:
             return False
         cell = self.topo.gateway_cell(node, self.cfg.crossing_overshoot)

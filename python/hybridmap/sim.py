@@ -202,6 +202,8 @@ def explore(
     vp = _core.VfhParams()
     vp.robot_radius = cfg.robot.radius
     vp.safety_distance = cfg.safety_distance
+    vp.remember_unseen = cfg.vfh_memory
+    vp.follow_clear_segment = cfg.vfh_clear_segment
     vp.v_max = cfg.robot.v_max
     vp.w_max = math.radians(cfg.robot.w_max_deg)
     vfh = _core.VfhPlus(vp)

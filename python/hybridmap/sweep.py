@@ -592,7 +592,7 @@ def run_sweep(
     seeds: Sequence[int] = (0,),
     grid_cells: Sequence[int] = (49,),
     size: tuple[float, float] | None = None,
-    max_sim_time: float = 3600.0,
+    max_sim_time: float = 7200.0,
     workers: int = 2,
     scheduler: str | None = None,
     out: str | os.PathLike[str] = "sweep",

@@ -324,6 +324,85 @@ TEST(Vfh, PassesThroughADoorWiderThanTheEnlargedRobot) {
   }
 }
 
+/// Closed loop after a carrot 0.6 m ahead along the line y = 0 (how the simulation follows a
+/// planned path: the target is the path point a lookahead ahead of the robot). blocked_steps
+/// counts the steps that moved while the histogram blocked the target's direction.
+SimRun follow_line(VfhPlus& vfh, Pose2D pose, const std::vector<Segment>& world, int steps) {
+  SimRun run;
+  run.poses.push_back(pose);
+  run.min_clearance = clearance(pose.x, pose.y, world);
+  for (int i = 0; i < steps; ++i) {
+    const Scan s = cast_scan(pose, world);
+    const double tx = std::min(pose.x + 0.6, 4.5), ty = 0.0;
+    const VfhCommand c = vfh.compute(pose, s.ranges, s.angles, kMaxRange, tx, ty);
+    const double target_dir = std::atan2(ty - pose.y, tx - pose.x);
+    if (vfh.masked_histogram()[static_cast<std::size_t>(vfh.sector_of(target_dir))] != 0 && c.v > 0.0 &&
+        std::abs(wrap(c.direction - target_dir)) < 1e-12) {
+      // Moving towards the target although the histogram blocks its direction: the clear segment.
+      ++run.blocked_steps;
+      EXPECT_LE(c.v, vfh.params().narrow_speed + 1e-12);
+    }
+    for (int j = 1; j <= 10; ++j) {
+      const Pose2D q = integrate(pose, c.v, c.w, kDt * j / 10.0);
+      run.min_clearance = std::min(run.min_clearance, clearance(q.x, q.y, world));
+    }
+    pose = integrate(pose, c.v, c.w, kDt);
+    run.poses.push_back(pose);
+  }
+  return run;
+}
+
+TEST(Vfh, FollowsAClearSegmentThroughADoorTheHistogramCallsBlocked) {
+  // A door 6 cm wider than 2 (r + s), but every jamb point is enlarged over whole 5 deg sectors,
+  // so the histogram blocks the door's axis. The segment to a carrot on the axis keeps r + s
+  // from the jambs: followed, slowly, without touching them.
+  VfhPlus vfh;
+  const double rs = vfh.params().robot_radius + vfh.params().safety_distance;
+  const auto world = wall_with_gap(2.0 * rs + 0.06);
+  const SimRun run = follow_line(vfh, Pose2D{0.0, 0.0, 0.0}, world, 400);
+  EXPECT_GT(run.blocked_steps, 0) << "the histogram blocked the way at some step";
+  EXPECT_GT(run.poses.back().x, 2.6) << "through the door";
+  EXPECT_GT(run.min_clearance, vfh.params().robot_radius);
+
+  // The paper's VFH+ alone stops in front of it.
+  VfhParams p;
+  p.follow_clear_segment = false;
+  VfhPlus plain(p);
+  const SimRun stopped = follow_line(plain, Pose2D{0.0, 0.0, 0.0}, world, 400);
+  EXPECT_EQ(stopped.blocked_steps, 0);
+  for (const Pose2D& q : stopped.poses) ASSERT_LT(q.x, 2.0);
+}
+
+TEST(Vfh, NoClearSegmentThroughADoorNarrowerThanTheEnlargedRobot) {
+  // The robot would fit, but not with its safety distance on both sides.
+  VfhPlus vfh;
+  ASSERT_GT(vfh.params().safety_distance, 0.04);
+  const auto world = wall_with_gap(2.0 * vfh.params().robot_radius + 0.06);
+  const SimRun run = follow_line(vfh, Pose2D{0.0, 0.0, 0.0}, world, 400);
+  for (const Pose2D& q : run.poses) ASSERT_LT(q.x, 2.0);
+  EXPECT_GT(run.min_clearance, vfh.params().robot_radius);
+}
+
+TEST(Vfh, NoClearSegmentTowardATargetOutOfView) {
+  // Behind the robot the laser sees nothing, so nothing shows that the way there is clear.
+  VfhPlus vfh;
+  const Scan s = sparse_scan({{-60, 0.5},
+                              {-50, 0.5},
+                              {-40, 0.5},
+                              {-30, 0.5},
+                              {-20, 0.5},
+                              {-10, 0.5},
+                              {0, 0.5},
+                              {10, 0.5},
+                              {20, 0.5},
+                              {30, 0.5},
+                              {40, 0.5},
+                              {50, 0.5},
+                              {60, 0.5}});
+  const VfhCommand c = vfh.compute(Pose2D{0, 0, 0}, s.ranges, s.angles, kMaxRange, -0.5, 0.0);
+  EXPECT_EQ(c.v, 0.0);
+}
+
 TEST(Vfh, RefusesAGapNarrowerThanTheRobot) {
   const auto world = wall_with_gap(0.4);  // < 2 * robot_radius
   for (double start_y : {-0.3, 0.0, 0.2}) {

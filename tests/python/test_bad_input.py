@@ -489,6 +489,12 @@ API_CASES: list[tuple[str, Callable[[Path], Any], type[Exception], list[str]]] =
         ["max_sim_time = nan"],
     ),
     (
+        "config-vfh-memory-not-bool",
+        lambda d: ExplorationConfig(vfh_memory="yes"),  # type: ignore[arg-type]
+        ConfigError,
+        ["vfh_memory = 'yes'", "True or False"],
+    ),
+    (
         "config-cell-above-range",
         lambda d: ExplorationConfig(map=MapConfig(cell_size=0.2), laser=LaserConfig(max_range=0.1)),
         ConfigError,

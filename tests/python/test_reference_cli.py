@@ -105,9 +105,11 @@ def test_explore_reference_block_files_and_agreement(
     out, stats = explore_run
     ref = _check_block(out, stats)
     # A 20 s run at a 4 m cap in a large office: most beams are no-returns and the ring of their
-    # end cells weighs ~1 % (measured agreement 0.9895 after 30 s); everything else agrees.
+    # end cells weighs ~1 % (measured agreement 0.991 after 20 s). Other disagreements are the
+    # corner cells a beam only grazes (as on the log below): measured 0.1-0.3 % of the compared
+    # cells, depending on the path driven; a frame or angle mistake makes it several per cent.
     assert ref["agreement"] > 0.97
-    assert _off_construction_share(ref) < 0.002
+    assert _off_construction_share(ref) < 0.006
 
 
 def test_without_reference_no_octomap_files_are_written(data_dir: Path, tmp_path: Path) -> None:

@@ -67,6 +67,14 @@ struct VfhParams {
   /// certainty grid); the scan replaces them wherever it looks. When false (default, the
   /// design's rule), directions a 180 deg laser does not see count as free.
   bool remember_unseen = false;
+  /// Narrow passages: the histogram enlarges every obstacle point over whole sectors (by
+  /// asin(r_{r+s} / d)), so near clutter it can block the direction of a target that the
+  /// straight segment to it keeps r_{r+s} clear of every scan point. When true (default) and the
+  /// target lies in the field of view, such a segment is followed, at no more than
+  /// narrow_speed. When false, the histogram alone decides (the VFH+ paper).
+  bool follow_clear_segment = true;
+  /// Speed cap (m/s) while following a clear segment through a blocked direction; > 0.
+  double narrow_speed = 0.2;
 
   /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
   double b() const { return (a - 1.0) / (window_radius * window_radius); }
