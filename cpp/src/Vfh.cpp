@@ -195,15 +195,22 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   if (P.remember_unseen) {
     // Remembered points outside the field of view stay (the world is static); those inside it are
     // replaced by what the scan sees now. Points beyond the window are forgotten.
+    // In view or not from the robot-frame components, by the sides of the view's boundary
+    // directions (no trigonometry for the points the scan replaces).
     std::size_t kept = 0;
-    const double fov_margin = 1e-9;
+    const double clo = std::cos(fov_lo), slo = std::sin(fov_lo), chi = std::cos(fov_hi), shi = std::sin(fov_hi);
+    const bool convex_view = fov_hi - fov_lo <= kPi;
+    const double r2 = P.window_radius * P.window_radius;
     for (std::size_t i = 0; i < mem_x_.size(); ++i) {
       const double dx = mem_x_[i] - pose.x, dy = mem_y_[i] - pose.y;
-      const double d = std::hypot(dx, dy);
-      if (d > P.window_radius || d <= 0.0) continue;
-      const double rel = wrap(std::atan2(dy, dx) - theta);
-      if (rel >= fov_lo - fov_margin && rel <= fov_hi + fov_margin) continue;
-      add_point(dx, dy, d, rel, std::cos(rel), std::sin(rel));
+      const double d2 = dx * dx + dy * dy;
+      if (d2 > r2 || d2 <= 0.0) continue;
+      const double fx = dx * ct + dy * st, fy = dy * ct - dx * st;  // robot frame
+      const double d = std::sqrt(d2), eps = 1e-9 * d;
+      const bool after_lo = clo * fy - slo * fx >= -eps;   // counter-clockwise of the right edge
+      const bool before_hi = fx * shi - fy * chi >= -eps;  // clockwise of the left edge
+      if (convex_view ? (after_lo && before_hi) : (after_lo || before_hi)) continue;
+      add_point(dx, dy, d, std::atan2(fy, fx), fx / d, fy / d);
       mem_x_[kept] = mem_x_[i];
       mem_y_[kept] = mem_y_[i];
       ++kept;
@@ -282,24 +289,26 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     free_count += masked_[k] == 0 ? 1 : 0;
   }
 
-  // 3b. A narrow passage (see VfhParams::follow_clear_segment): the target direction is blocked
-  //     in the histogram, but the laser sees the straight segment to the target keep r_{r+s} from
-  //     every scan point. Only for a target near enough that every point that could come within
-  //     r_{r+s} of the segment is among the histogram's points (within the reach).
-  bool clear_segment = false;
+  // 3b. A narrow passage (see VfhParams::follow_clear_segment), as a last resort: the histogram
+  //     offers no opening within 90 deg of the target, the target direction is blocked in it,
+  //     but the laser sees the straight segment to the target keep r_{r+s} from every scan point.
+  //     Only for a target near enough that every point that could come within r_{r+s} of the
+  //     segment is among the histogram's points (within the reach).
   const double target_rel = wrap(target_dir - theta);
-  const double length = target_distance;
-  if (P.follow_clear_segment && length > 0.0 && length + rs <= reach + 1e-9 && target_rel >= fov_lo &&
-      target_rel <= fov_hi && masked_[static_cast<std::size_t>(sector_of(target_dir))] != 0) {
+  auto segment_clear = [&]() {
+    const double length = target_distance;
+    if (!P.follow_clear_segment || length <= 0.0 || length + rs > reach + 1e-9 || target_rel < fov_lo ||
+        target_rel > fov_hi || masked_[static_cast<std::size_t>(sector_of(target_dir))] == 0)
+      return false;
     const double ux = std::cos(target_dir), uy = std::sin(target_dir);
-    clear_segment = true;
-    for (std::size_t i = 0; i < px_.size() && clear_segment; ++i) {
+    for (std::size_t i = 0; i < px_.size(); ++i) {
       const double along = std::clamp(px_[i] * ux + py_[i] * uy, 0.0, length);
       const double ex = px_[i] - along * ux, ey = py_[i] - along * uy;
-      if (ex * ex + ey * ey < rs * rs) clear_segment = false;
+      if (ex * ex + ey * ey < rs * rs) return false;
     }
-  }
-  if (clear_segment) {
+    return true;
+  };
+  auto follow_segment = [&]() {
     const double err = target_rel;
     cmd.direction = wrap(target_dir);
     cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
@@ -316,8 +325,9 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     previous_v_ = cmd.v;
     previous_w_ = cmd.w;
     return cmd;
-  }
+  };
 
+  if (free_count == 0 && segment_clear()) return follow_segment();
   if (free_count == 0) {
     // No opening: stop and turn toward the target side so that the caller can recover.
     const double err = wrap(target_dir - theta);
@@ -364,6 +374,8 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       }
     }
   }
+
+  if (angle_distance(best_dir, target_dir) > 0.5 * kPi && segment_clear()) return follow_segment();
 
   // 5. Speed and turn rate.
   double err = wrap(best_dir - theta);
