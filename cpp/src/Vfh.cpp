@@ -77,6 +77,8 @@ void VfhParams::validate() const {
   require(finite_positive(slow_distance), "slow_distance", slow_distance, "a finite distance > 0 (m)");
   require(finite_positive(arrival_distance), "arrival_distance", arrival_distance, "a finite distance > 0 (m)");
   require(finite_positive(narrow_speed), "narrow_speed", narrow_speed, "a finite speed > 0 (m/s)");
+  require(std::isfinite(segment_deviation) && segment_deviation >= 0.0 && segment_deviation <= kPi, "segment_deviation",
+          segment_deviation, "an angle in [0, pi] (rad)");
 }
 
 VfhPlus::VfhPlus(const VfhParams& params) : params_(params) {
@@ -290,7 +292,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   }
 
   // 3b. A narrow passage (see VfhParams::follow_clear_segment), as a last resort: the histogram
-  //     offers no opening within 90 deg of the target, the target direction is blocked in it,
+  //     offers no opening within segment_deviation of the target, the target direction is blocked in it,
   //     but the laser sees the straight segment to the target keep r_{r+s} from every scan point.
   //     Only for a target near enough that every point that could come within r_{r+s} of the
   //     segment is among the histogram's points (within the reach).
@@ -375,7 +377,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     }
   }
 
-  if (angle_distance(best_dir, target_dir) > 0.5 * kPi && segment_clear()) return follow_segment();
+  if (angle_distance(best_dir, target_dir) > P.segment_deviation && segment_clear()) return follow_segment();
 
   // 5. Speed and turn rate.
   double err = wrap(best_dir - theta);

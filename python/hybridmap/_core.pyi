@@ -986,6 +986,7 @@ class VfhParams:
         remember_unseen: bool = False,
         follow_clear_segment: bool = True,
         narrow_speed: typing.SupportsFloat | typing.SupportsIndex = 0.2,
+        segment_deviation: typing.SupportsFloat | typing.SupportsIndex = 0.7853981633974483,
     ) -> None: ...
     def validate(self) -> None:
         """
@@ -1094,6 +1095,13 @@ class VfhParams:
         """
     @sector_deg.setter
     def sector_deg(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def segment_deviation(self) -> float:
+        """
+        follow a clear segment only when the best opening is farther than this from the target (rad)
+        """
+    @segment_deviation.setter
+    def segment_deviation(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def slow_distance(self) -> float:
         """

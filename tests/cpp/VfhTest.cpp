@@ -430,6 +430,9 @@ TEST(Vfh, InvalidArgumentsThrow) {
   bad([](VfhParams& p) { p.v_max = std::nan(""); });
   bad([](VfhParams& p) { p.turn_in_place_angle = 4.0; });
   bad([](VfhParams& p) { p.slow_distance = 0.0; });
+  bad([](VfhParams& p) { p.narrow_speed = 0.0; });
+  bad([](VfhParams& p) { p.segment_deviation = -0.1; });
+  bad([](VfhParams& p) { p.segment_deviation = 4.0; });
   try {
     VfhParams p;
     p.sector_deg = 7.0;

@@ -75,6 +75,11 @@ struct VfhParams {
   bool follow_clear_segment = true;
   /// Speed cap (m/s) while following a clear segment through a blocked direction; > 0.
   double narrow_speed = 0.2;
+  /// The clear segment is a last resort: taken only when VFH+'s best opening deviates from the
+  /// target direction by more than this (rad, in [0, pi]; 45 deg), or there is none. Narrow gaps
+  /// of one or two sectors open and close as the robot turns, and VFH+ alone then turns back
+  /// and forth between such a gap and a wide opening off to the side.
+  double segment_deviation = 0.78539816339744830962;
 
   /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
   double b() const { return (a - 1.0) / (window_radius * window_radius); }
