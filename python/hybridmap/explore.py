@@ -125,6 +125,7 @@ class ExplorerBase:
         self.last_pose: tuple[float, float] | None = None
         self.visits: Counter[tuple[int, int]] = Counter()
         self.replan_period = 1.0
+        self.fallback_replan_period = 10.0
         self.command: tuple[float, float, float] | None = None
         self.keep_progress = False
         self.spun = False
@@ -593,8 +594,16 @@ class HybridExplorer(ExplorerBase):
         self.fallbacks += 1
         arr, origin = self.hmap.dense()
         start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
+        # A rare rescue over the whole map: without the zigzag term (half the search).
         planner = PatchPlanner(
-            arr, origin, self.cell, self.cfg, self.hmap.model, None, (int(start[0]), int(start[1]))
+            arr,
+            origin,
+            self.cell,
+            self.cfg,
+            self.hmap.model,
+            None,
+            (int(start[0]), int(start[1])),
+            turn_penalty=False,
         )
         choice = self.frontier_goal(planner, arr, origin, None, self.hmap.model, note=True)
         if choice is None:

@@ -14,6 +14,19 @@ from .config import ExplorationConfig
 _OUTWARD = {"N": (0, 1), "S": (0, -1), "E": (1, 0), "W": (-1, 0)}
 
 
+_DISCS: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+
+
+def _disc(radius: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Row, column offsets and distances (cells) of a disc of `radius`, in row-major order."""
+    if radius not in _DISCS:
+        yy, xx = np.mgrid[-radius : radius + 1, -radius : radius + 1]
+        d = np.hypot(xx, yy)
+        inside = d <= radius
+        _DISCS[radius] = (yy[inside], xx[inside], d[inside])
+    return _DISCS[radius]
+
+
 class PatchPlanner:
     """One C++ LocalPlanner search on a patch; costs and paths to many goals at once."""
 
@@ -26,13 +39,16 @@ class PatchPlanner:
         model: Any,
         grid_rect: tuple[int, int, int, int] | None,
         start_cell: tuple[int, int],
+        turn_penalty: bool = True,
     ) -> None:
+        """`turn_penalty` False: no zigzag term (w_turn = 0), a search over cells instead of
+        (cell, heading) states, about half the time."""
         p = cfg.planner
         params = _core.PlannerParams()
         # Plan with the clearance VFH+ keeps (radius + safety), or the robot is sent where its
         # obstacle avoidance will not take it.
         params.robot_radius = cfg.robot.radius + cfg.safety_distance
-        params.w_turn = p.w_turn
+        params.w_turn = p.w_turn if turn_penalty else 0.0
         params.w_obstacle = p.w_obstacle
         params.obstacle_influence = p.obstacle_influence
         params.w_edge = p.w_edge if grid_rect is not None else 0.0
@@ -79,19 +95,17 @@ class PatchPlanner:
         bx0, by0, bx1, by1 = 0, 0, self.shape[1], self.shape[0]
         if region is not None:
             bx0, by0, bx1, by1 = region[0], region[1], region[0] + region[2], region[1] + region[3]
-        x0, x1 = max(bx0, x - radius_cells), min(bx1, x + radius_cells + 1)
-        y0, y1 = max(by0, y - radius_cells), min(by1, y + radius_cells + 1)
-        if x0 >= x1 or y0 >= y1:
+        dy, dx, dist = _disc(radius_cells)
+        xs, ys = dx + x, dy + y
+        ok = (xs >= bx0) & (xs < bx1) & (ys >= by0) & (ys < by1)
+        if not ok.any():
             return math.inf, None
-        sub = self.costs[y0:y1, x0:x1]
-        yy, xx = np.mgrid[y0:y1, x0:x1]
-        d = np.hypot(xx - x, yy - y)
-        score = np.where(d <= radius_cells, sub + 2.0 * d * self.cell, np.inf)
-        k = int(np.argmin(score))
-        if not np.isfinite(score.flat[k]):
+        xs, ys = xs[ok], ys[ok]
+        score = self.costs[ys, xs] + 2.0 * dist[ok] * self.cell
+        k = int(np.argmin(score))  # the first of equals in row-major order, as over the window
+        if not np.isfinite(score[k]):
             return math.inf, None
-        r, c = divmod(k, score.shape[1])
-        return float(score.flat[k]), (int(c + x0 + self.origin[0]), int(r + y0 + self.origin[1]))
+        return float(score[k]), (int(xs[k] + self.origin[0]), int(ys[k] + self.origin[1]))
 
     def path_world(self, goal: tuple[int, int]) -> np.ndarray:
         cells = np.asarray(self.planner.path(goal), dtype=np.float64).reshape(-1, 2)

@@ -216,15 +216,16 @@ def explore(
         hmap = GlobalGridMap(cfg)
         explorer = GlobalExplorer(hmap.grid, hmap.model, cfg, cpu)
         loop.attach_dense(hmap.grid)
+    # Re-planning periods: a frontier goal every replan_period; a fallback goal (planned over
+    # the whole map, tens of ms) less often; a gateway leg never (followed lazily, §II-F).
+    replan = {
+        "frontier": explorer.replan_period,
+        "fallback": explorer.fallback_replan_period,
+        "gateway": 0.0,
+    }
     follow = {
-        kind: _core.FollowParams(
-            cfg.goal_tolerance,
-            0.6,
-            explorer.replan_period if kind == "frontier" else 0.0,
-            cfg.stuck_time,
-            cfg.goal_timeout,
-        )
-        for kind in ("frontier", "gateway")
+        kind: _core.FollowParams(cfg.goal_tolerance, 0.6, period, cfg.stuck_time, cfg.goal_timeout)
+        for kind, period in replan.items()
     }
     steps_max = int(math.ceil(cfg.max_sim_time / cfg.dt - 1e-9))
     termination = "time_limit"
@@ -288,7 +289,7 @@ def explore(
             g = explorer.goal
             loop.set_path(
                 g.path if len(g.path) else np.array([g.xy]),
-                follow["gateway" if g.kind == "gateway" else "frontier"],
+                follow[g.kind if g.kind in follow else "frontier"],
                 explorer.keep_progress,
             )
         explorer_time += time.perf_counter() - t0
