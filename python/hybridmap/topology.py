@@ -169,6 +169,9 @@ def as_gateway_info(gateway: Any) -> GatewayInfo:
     )
 
 
+_EDGE_RANK = {e: i for i, e in enumerate(EDGES)}
+
+
 def _id_number(node: str) -> int:
     return int(node[1:])
 
@@ -283,11 +286,10 @@ class TopologicalMap:
 
     def gateways_in(self, key: Any) -> list[str]:
         """Gateway nodes of grid ``key``, ordered by edge (N, E, S, W) and then by first cell."""
-        nodes = [n for n in self.nodes_in(key) if self.graph.nodes[n]["kind"] == GATEWAY]
-        nodes.sort(
-            key=lambda n: (EDGES.index(self.graph.nodes[n]["edge"]), self.graph.nodes[n]["first"])
-        )
-        return nodes
+        nodes = self.graph.nodes
+        gws = [n for n in self.nodes_in(key) if nodes[n]["kind"] == GATEWAY]
+        gws.sort(key=lambda n: (_EDGE_RANK[nodes[n]["edge"]], nodes[n]["first"]))
+        return gws
 
     def area_nodes(self) -> list[str]:
         return self._sorted(n for n, d in self.graph.nodes(data=True) if d["kind"] == AREA)
@@ -335,11 +337,10 @@ class TopologicalMap:
 
     def unexplored_gateways(self) -> list[str]:
         """Gateway nodes with no passage edge to a counterpart: they may lead somewhere new."""
-        return [
-            n
-            for n in self.gateway_nodes()
-            if not any(d["kind"] == PASSAGE for d in self.graph[n].values())
-        ]
+        crossed = {n for u, v, k in self.graph.edges(data="kind") if k == PASSAGE for n in (u, v)}
+        return self._sorted(
+            n for n, kind in self.graph.nodes(data="kind") if kind == GATEWAY and n not in crossed
+        )
 
     def entrance_for(self, key: Any, from_key: Any, xy: Any) -> str | None:
         """The gateway of grid ``key`` on the edge facing grid ``from_key`` (an edge neighbour)
