@@ -77,10 +77,6 @@ The simulation keeps references to the world and the attached maps.
                                const GridKey k = s.current_key();
                                return py::make_tuple(k.ix, k.iy);
                              })
-      .def_property_readonly("last_command", &Simulation::last_command,
-                             "the last VFH+ command the loop computed (VfhCommand)")
-      .def_property_readonly("vfh", &Simulation::vfh, py::return_value_policy::reference_internal,
-                             "the loop's VFH+ (histograms of the last step)")
       .def("last_ranges",
            [](const Simulation& s) {
              const auto& r = s.last_ranges();

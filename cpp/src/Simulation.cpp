@@ -175,7 +175,6 @@ SimEvent Simulation::run(std::int64_t max_steps) {
       const auto a = Clock::now();
       const ScanView view{ranges_.data(), laser_.angles().data(), ranges_.size(), laser_.max_range()};
       const VfhCommand cmd = vfh_.compute(p, view, tx, ty);
-      last_cmd_ = cmd;
       timings_.vfh += seconds(a, Clock::now());
       v = cmd.v;
       w = cmd.w;

@@ -296,9 +296,8 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   //     but the laser sees the straight segment to the target keep r_{r+s} from every scan point.
   //     Only for a target near enough that every point that could come within r_{r+s} of the
   //     segment is among the histogram's points (within the reach).
-  const double target_rel = wrap(target_dir - theta);
   auto segment_clear = [&]() {
-    const double length = target_distance;
+    const double length = target_distance, target_rel = wrap(target_dir - theta);
     if (!P.follow_clear_segment || length <= 0.0 || length + rs > reach + 1e-9 || target_rel < fov_lo ||
         target_rel > fov_hi || masked_[static_cast<std::size_t>(sector_of(target_dir))] == 0)
       return false;
@@ -310,27 +309,9 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     }
     return true;
   };
-  auto follow_segment = [&]() {
-    const double err = target_rel;
-    cmd.direction = wrap(target_dir);
-    cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
-    cmd.v = 0.0;
-    // Through a passage the histogram calls blocked, move only when nearly facing along it.
-    if (std::abs(err) <= std::min(P.turn_in_place_angle, 3.0 * alpha_)) {
-      double v = std::min(P.v_max, P.narrow_speed) * (1.0 - std::abs(cmd.w) / P.w_max);
-      v *= std::min(1.0, free_travel / P.slow_distance);
-      v *= std::min(1.0, target_distance / P.arrival_distance);
-      cmd.v = std::clamp(v, 0.0, P.v_max);
-    }
-    has_previous_ = true;
-    previous_direction_ = cmd.direction;
-    previous_v_ = cmd.v;
-    previous_w_ = cmd.w;
-    return cmd;
-  };
-
-  if (free_count == 0 && segment_clear()) return follow_segment();
-  if (free_count == 0) {
+  // Through a narrow passage the robot heads for the target itself (see step 5).
+  bool narrow = free_count == 0 && segment_clear();
+  if (free_count == 0 && !narrow) {
     // No opening: stop and turn toward the target side so that the caller can recover.
     const double err = wrap(target_dir - theta);
     cmd.blocked = true;
@@ -355,7 +336,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   };
   if (free_count == n_) {
     consider(target_dir);
-  } else {
+  } else if (free_count > 0) {
     int start = 0;
     while (masked_[start] == 0) ++start;  // a blocked sector: valleys begin after it
     const double s_half = 0.5 * P.wide_valley_sectors;
@@ -377,7 +358,8 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     }
   }
 
-  if (angle_distance(best_dir, target_dir) > P.segment_deviation && segment_clear()) return follow_segment();
+  if (!narrow && angle_distance(best_dir, target_dir) > P.segment_deviation) narrow = segment_clear();
+  if (narrow) best_dir = target_dir;
 
   // 5. Speed and turn rate.
   double err = wrap(best_dir - theta);
@@ -387,12 +369,16 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   cmd.direction = wrap(best_dir);
   cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
   const double rel_dir = wrap(best_dir - theta);
-  const bool stop_to_turn = turns_in_place && beyond_limits(rel_dir, rel_dir, speed_right, speed_left);
-  if (std::abs(err) > P.turn_in_place_angle || stop_to_turn) {
+  const bool stop_to_turn = !narrow && turns_in_place && beyond_limits(rel_dir, rel_dir, speed_right, speed_left);
+  // Through a narrow passage: move only when nearly facing along it, at no more than
+  // narrow_speed (the obstacle density there says nothing about the clear segment).
+  const double move_angle = narrow ? std::min(P.turn_in_place_angle, 3.0 * alpha_) : P.turn_in_place_angle;
+  if (std::abs(err) > move_angle || stop_to_turn) {
     cmd.v = 0.0;
   } else {
     const double h_c = std::min(primary_[sector_of(theta)], P.density_max);
-    double v = P.v_max * (1.0 - h_c / P.density_max) * (1.0 - std::abs(cmd.w) / P.w_max);
+    const double v_top = narrow ? std::min(P.v_max, P.narrow_speed) : P.v_max * (1.0 - h_c / P.density_max);
+    double v = v_top * (1.0 - std::abs(cmd.w) / P.w_max);
     v *= std::min(1.0, free_travel / P.slow_distance);
     v *= std::min(1.0, target_distance / P.arrival_distance);
     cmd.v = std::clamp(v, 0.0, P.v_max);

@@ -1523,11 +1523,6 @@ class Simulation:
     @property
     def key(self) -> tuple[int, int]: ...
     @property
-    def last_command(self) -> VfhCommand:
-        """
-        the last VFH+ command the loop computed (VfhCommand)
-        """
-    @property
     def path_length(self) -> float: ...
     @property
     def pose(self) -> tuple[float, float, float]: ...
@@ -1544,11 +1539,6 @@ class Simulation:
     def steps(self) -> int: ...
     @property
     def time(self) -> float: ...
-    @property
-    def vfh(self) -> VfhPlus:
-        """
-        the loop's VFH+ (histograms of the last step)
-        """
 
 def detect_gateways(
     supergrid: SuperGrid,

@@ -698,6 +698,7 @@ class HybridExplorer(ExplorerBase):
         self.cut_crossing(gateway)
 
     def cut_crossing(self, gateway: str) -> None:
+        """Remove the current area's link to `gateway`, if it has one."""
         g = self.hmap.graph
         cur = g.current_area
         if (

@@ -289,7 +289,7 @@ def explore(
             g = explorer.goal
             loop.set_path(
                 g.path if len(g.path) else np.array([g.xy]),
-                follow[g.kind if g.kind in follow else "frontier"],
+                follow[g.kind],
                 explorer.keep_progress,
             )
         explorer_time += time.perf_counter() - t0

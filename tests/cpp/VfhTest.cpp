@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <utility>
 #include <vector>
 
 #include "hybridmap/Vfh.hpp"
@@ -100,20 +101,31 @@ struct SimRun {
   std::vector<Pose2D> poses;  // pose after every step (and the start)
   double min_clearance = kInf;
   int blocked_steps = 0;
+  int narrow_steps = 0;  // steps moving straight at the target although its sector is blocked
 };
 
-/// Closed loop: scan, VFH+, integrate; clearance checked at 10 points per step.
-SimRun simulate(VfhPlus& vfh, Pose2D pose, double tx, double ty, const std::vector<Segment>& world, int steps) {
+/// Closed loop: scan, VFH+, integrate; clearance checked at 10 points per step. `target` gives
+/// the target for the pose of each step.
+template <class Target>
+SimRun simulate_towards(VfhPlus& vfh, Pose2D pose, Target target, const std::vector<Segment>& world, int steps) {
   SimRun run;
   run.poses.push_back(pose);
   run.min_clearance = clearance(pose.x, pose.y, world);
   for (int i = 0; i < steps; ++i) {
     const Scan s = cast_scan(pose, world);
+    const auto [tx, ty] = target(pose);
     const VfhCommand c = vfh.compute(pose, s.ranges, s.angles, kMaxRange, tx, ty);
     EXPECT_GE(c.v, 0.0);
     EXPECT_LE(c.v, vfh.params().v_max + 1e-12);
     EXPECT_LE(std::abs(c.w), vfh.params().w_max + 1e-12);
     run.blocked_steps += c.blocked ? 1 : 0;
+    const double target_dir = std::atan2(ty - pose.y, tx - pose.x);
+    if (vfh.masked_histogram()[static_cast<std::size_t>(vfh.sector_of(target_dir))] != 0 && c.v > 0.0 &&
+        std::abs(wrap(c.direction - target_dir)) < 1e-12) {
+      // Moving towards the target although the histogram blocks its direction: the clear segment.
+      ++run.narrow_steps;
+      EXPECT_LE(c.v, vfh.params().narrow_speed + 1e-12);
+    }
     for (int j = 1; j <= 10; ++j) {
       const Pose2D q = integrate(pose, c.v, c.w, kDt * j / 10.0);
       run.min_clearance = std::min(run.min_clearance, clearance(q.x, q.y, world));
@@ -122,6 +134,27 @@ SimRun simulate(VfhPlus& vfh, Pose2D pose, double tx, double ty, const std::vect
     run.poses.push_back(pose);
   }
   return run;
+}
+
+/// Closed loop towards a fixed target.
+SimRun simulate(VfhPlus& vfh, Pose2D pose, double tx, double ty, const std::vector<Segment>& world, int steps) {
+  return simulate_towards(
+      vfh, pose,
+      [&](const Pose2D&) {
+        return std::pair{tx, ty};
+      },
+      world, steps);
+}
+
+/// Closed loop after a carrot 0.6 m ahead along the line y = 0 (how the simulation follows a
+/// planned path: the target is the path point a lookahead ahead of the robot).
+SimRun follow_line(VfhPlus& vfh, Pose2D pose, const std::vector<Segment>& world, int steps) {
+  return simulate_towards(
+      vfh, pose,
+      [](const Pose2D& p) {
+        return std::pair{std::min(p.x + 0.6, 4.5), 0.0};
+      },
+      world, steps);
 }
 
 /// A wall along x = x0 .. x0 + thickness, spanning y in [y_lo, y_hi], as its four faces.
@@ -324,34 +357,6 @@ TEST(Vfh, PassesThroughADoorWiderThanTheEnlargedRobot) {
   }
 }
 
-/// Closed loop after a carrot 0.6 m ahead along the line y = 0 (how the simulation follows a
-/// planned path: the target is the path point a lookahead ahead of the robot). blocked_steps
-/// counts the steps that moved while the histogram blocked the target's direction.
-SimRun follow_line(VfhPlus& vfh, Pose2D pose, const std::vector<Segment>& world, int steps) {
-  SimRun run;
-  run.poses.push_back(pose);
-  run.min_clearance = clearance(pose.x, pose.y, world);
-  for (int i = 0; i < steps; ++i) {
-    const Scan s = cast_scan(pose, world);
-    const double tx = std::min(pose.x + 0.6, 4.5), ty = 0.0;
-    const VfhCommand c = vfh.compute(pose, s.ranges, s.angles, kMaxRange, tx, ty);
-    const double target_dir = std::atan2(ty - pose.y, tx - pose.x);
-    if (vfh.masked_histogram()[static_cast<std::size_t>(vfh.sector_of(target_dir))] != 0 && c.v > 0.0 &&
-        std::abs(wrap(c.direction - target_dir)) < 1e-12) {
-      // Moving towards the target although the histogram blocks its direction: the clear segment.
-      ++run.blocked_steps;
-      EXPECT_LE(c.v, vfh.params().narrow_speed + 1e-12);
-    }
-    for (int j = 1; j <= 10; ++j) {
-      const Pose2D q = integrate(pose, c.v, c.w, kDt * j / 10.0);
-      run.min_clearance = std::min(run.min_clearance, clearance(q.x, q.y, world));
-    }
-    pose = integrate(pose, c.v, c.w, kDt);
-    run.poses.push_back(pose);
-  }
-  return run;
-}
-
 TEST(Vfh, FollowsAClearSegmentThroughADoorTheHistogramCallsBlocked) {
   // A door 6 cm wider than 2 (r + s), but every jamb point is enlarged over whole 5 deg sectors,
   // so the histogram blocks the door's axis. The segment to a carrot on the axis keeps r + s
@@ -360,7 +365,7 @@ TEST(Vfh, FollowsAClearSegmentThroughADoorTheHistogramCallsBlocked) {
   const double rs = vfh.params().robot_radius + vfh.params().safety_distance;
   const auto world = wall_with_gap(2.0 * rs + 0.06);
   const SimRun run = follow_line(vfh, Pose2D{0.0, 0.0, 0.0}, world, 400);
-  EXPECT_GT(run.blocked_steps, 0) << "the histogram blocked the way at some step";
+  EXPECT_GT(run.narrow_steps, 0) << "the histogram blocked the way at some step";
   EXPECT_GT(run.poses.back().x, 2.6) << "through the door";
   EXPECT_GT(run.min_clearance, vfh.params().robot_radius);
 
@@ -369,7 +374,7 @@ TEST(Vfh, FollowsAClearSegmentThroughADoorTheHistogramCallsBlocked) {
   p.follow_clear_segment = false;
   VfhPlus plain(p);
   const SimRun stopped = follow_line(plain, Pose2D{0.0, 0.0, 0.0}, world, 400);
-  EXPECT_EQ(stopped.blocked_steps, 0);
+  EXPECT_EQ(stopped.narrow_steps, 0);
   for (const Pose2D& q : stopped.poses) ASSERT_LT(q.x, 2.0);
 }
 

@@ -79,10 +79,6 @@ class Simulation {
   Robot& robot() { return robot_; }
   const LaserSimulator& laser() const { return laser_; }
   const std::vector<double>& last_ranges() const { return ranges_; }
-  /// The VFH+ instance the loop drives with (its histograms are those of the last step).
-  const VfhPlus& vfh() const { return vfh_; }
-  /// The last VFH+ command computed by the loop (zero before the first).
-  const VfhCommand& last_command() const { return last_cmd_; }
   /// Poses after every step (x, y, theta triples), starting with the initial pose.
   const std::vector<double>& trajectory() const { return traj_; }
   const SimTimings& timings() const { return timings_; }
@@ -99,7 +95,6 @@ class Simulation {
   LaserSimulator laser_;
   Robot robot_;
   VfhPlus vfh_;
-  VfhCommand last_cmd_{};
   double dt_;
   SuperGrid* sg_ = nullptr;
   Window* window_ = nullptr;
