@@ -5,6 +5,7 @@
 
 #include <cstring>
 #include <iomanip>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -273,6 +274,18 @@ void register_planning(py::module_& m) {
       .def(
           "costs", [](const LocalPlanner& pl) { return owned_array(pl.costs()); },
           "float64 array shaped like the patch (rows = y): cost of every cell, inf if unreachable")
+      .def(
+          "best_near",
+          [](const LocalPlanner& pl, const py::handle& center, int radius, const py::object& region) -> py::tuple {
+            Cell best{};
+            const double score = pl.best_near(to_cell(center), radius, to_rect(region), &best);
+            if (!(score < std::numeric_limits<double>::infinity())) return py::make_tuple(score, py::none());
+            return py::make_tuple(score, py::make_tuple(best.x, best.y));
+          },
+          py::arg("center"), py::arg("radius"), py::arg("region") = py::none(),
+          "(score, (gx, gy)) of the cell within `radius` cells of `center` (a disc) and inside `region`\n"
+          "(x0, y0, width, height in patch columns/rows, or None) that minimises cost + 2 * distance (m);\n"
+          "the first in row-major order on ties; (inf, None) if none is reachable")
       .def(
           "plan_astar",
           [](LocalPlanner& pl, const py::handle& start, const py::handle& goal) {

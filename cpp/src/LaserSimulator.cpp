@@ -21,10 +21,10 @@ struct PixelRay {
   double u0, v0, u1, v1;
 };
 
-PixelRay to_pixels(const WorldRaster& world, double x, double y, double angle, double max_range) {
+PixelRay to_pixels(const WorldRaster& world, double x, double y, double cos_a, double sin_a, double max_range) {
   return {(x - world.origin_x()) / world.res_x(), (y - world.origin_y()) / world.res_y(),
-          (x + max_range * std::cos(angle) - world.origin_x()) / world.res_x(),
-          (y + max_range * std::sin(angle) - world.origin_y()) / world.res_y()};
+          (x + max_range * cos_a - world.origin_x()) / world.res_x(),
+          (y + max_range * sin_a - world.origin_y()) / world.res_y()};
 }
 
 double range_of(double t_hit, double max_range) {
@@ -33,8 +33,8 @@ double range_of(double t_hit, double max_range) {
 }
 
 // Reference traversal: every pixel along the ray.
-double trace_pixels(const WorldRaster& world, double x, double y, double angle, double max_range) {
-  const PixelRay r = to_pixels(world, x, y, angle, max_range);
+double trace_pixels(const WorldRaster& world, double x, double y, double cos_a, double sin_a, double max_range) {
+  const PixelRay r = to_pixels(world, x, y, cos_a, sin_a, max_range);
   const std::int64_t w = world.width();
   const std::int64_t h = world.height();
   const std::uint8_t* occ = world.occupancy().data();
@@ -49,51 +49,62 @@ double trace_pixels(const WorldRaster& world, double x, double y, double angle, 
   return range_of(t_hit, max_range);
 }
 
-// Two-level traversal (same result): walk_ray over blocks of kBlockSide^2 pixels, skipping blocks
-// that are entirely free, and walk_ray over the pixels of the other blocks from where the ray
-// enters them. Blocks beyond the raster are solid, and their boundary is the raster's edge.
-double trace_blocks(const WorldRaster& world, double x, double y, double angle, double max_range) {
-  const PixelRay r = to_pixels(world, x, y, angle, max_range);
-  constexpr std::int64_t B = WorldRaster::kBlockSide;
-  constexpr double inv_b = 1.0 / static_cast<double>(B);
+// A run shorter than this is walked pixel by pixel; a walk hands back to jumping on entering a
+// pixel with at least kResumeRun of free run (so every jump-walk round advances >= 1 pixel).
+constexpr unsigned kMinRun = 2;
+constexpr unsigned kResumeRun = 3;
+
+// Fast traversal (the same first occupied pixel): jump along the ray by the free run of the pixel
+// the ray is in (WorldRaster::free_run(): no occupied pixel within that distance), and walk_ray
+// pixel by pixel where the run is short, i.e. next to obstacles and the border.
+double trace_free_runs(const WorldRaster& world, double x, double y, double cos_a, double sin_a, double max_range) {
+  const PixelRay r = to_pixels(world, x, y, cos_a, sin_a, max_range);
   const std::int64_t w = world.width();
   const std::int64_t h = world.height();
-  const std::int64_t bw = world.blocks().cols();
-  const std::int64_t bh = world.blocks().rows();
   const std::uint8_t* occ = world.occupancy().data();
-  const std::uint8_t* blocks = world.blocks().data();
+  const std::uint8_t* run = world.free_run().data();
   const double du = r.u1 - r.u0;
   const double dv = r.v1 - r.v0;
-  double t_hit = -1.0;
-  walk_ray(r.u0 * inv_b, r.v0 * inv_b, r.u1 * inv_b, r.v1 * inv_b, [&](std::int64_t bx, std::int64_t by, double tb) {
-    if (bx < 0 || by < 0 || bx >= bw || by >= bh) {
-      t_hit = tb;  // a block wholly outside: the ray meets the solid border on entering it
-      return false;
+  const double t_per_pixel = 1.0 / std::sqrt(du * du + dv * dv);  // finite: max_range > 0
+  double t = 0.0;
+  for (;;) {
+    for (;;) {
+      const double u = r.u0 + t * du;
+      const double v = r.v0 + t * dv;
+      if (!(u >= 0.0 && v >= 0.0)) break;            // outside (or NaN): the walk reports the border
+      const auto ix = static_cast<std::int64_t>(u);  // floor, as u, v >= 0
+      const auto iy = static_cast<std::int64_t>(v);
+      if (ix >= w || iy >= h) break;
+      const unsigned jump = run[iy * w + ix];
+      if (jump < kMinRun) break;
+      t += jump * t_per_pixel;
+      if (t >= 1.0) return max_range;
     }
-    if (blocks[by * bw + bx] == 0) return true;
-    const std::int64_t px_lo = bx * B, py_lo = by * B;
-    const double us = r.u0 + tb * du;
-    const double vs = r.v0 + tb * dv;
-    const double span = 1.0 - tb;
-    bool entered = false;
-    bool hit = false;
-    walk_ray(us, vs, r.u1, r.v1, [&](std::int64_t ix, std::int64_t iy, double tl) {
-      if (ix < px_lo || iy < py_lo || ix >= px_lo + B || iy >= py_lo + B) {
-        // Outside the block: either the entry point rounded onto the neighbouring pixel (skip it),
-        // or the ray has left the block without a hit.
-        return !entered && tl == 0.0;
-      }
-      entered = true;
-      if (ix >= w || iy >= h || occ[iy * w + ix] != 0) {
-        t_hit = tb + tl * span;
-        hit = true;
+    const double span = 1.0 - t;
+    double t_hit = -1.0;
+    double t_resume = -1.0;
+    unsigned jump = 0;
+    bool first = true;
+    walk_ray(r.u0 + t * du, r.v0 + t * dv, r.u1, r.v1, [&](std::int64_t ix, std::int64_t iy, double tl) {
+      if (ix < 0 || iy < 0 || ix >= w || iy >= h || occ[iy * w + ix] != 0) {
+        t_hit = t + tl * span;
         return false;
       }
+      const unsigned j = run[iy * w + ix];
+      if (!first && j >= kResumeRun) {
+        // The entry point lies on this pixel's boundary, where its run still holds.
+        t_resume = t + tl * span;
+        jump = j;
+        return false;
+      }
+      first = false;
       return true;
     });
-    return !hit;
-  });
-  return range_of(t_hit, max_range);
+    if (t_hit >= 0.0) return range_of(t_hit, max_range);
+    if (t_resume < 0.0) return max_range;  // walked to the end of the segment
+    t = t_resume + jump * t_per_pixel;
+    if (t >= 1.0) return max_range;
+  }
 }
 
 void check_ray(double x, double y, double angle, double max_range) {
@@ -130,6 +141,12 @@ LaserSimulator::LaserSimulator(const LaserParams& params) : params_(params), rng
   angles_.resize(static_cast<std::size_t>(params.n_beams));
   const double step = params.fov / static_cast<double>(params.n_beams - 1);
   for (int i = 0; i < params.n_beams; ++i) angles_[static_cast<std::size_t>(i)] = -0.5 * params.fov + i * step;
+  beam_cos_.resize(angles_.size());
+  beam_sin_.resize(angles_.size());
+  for (std::size_t i = 0; i < angles_.size(); ++i) {
+    beam_cos_[i] = std::cos(angles_[i]);
+    beam_sin_[i] = std::sin(angles_[i]);
+  }
 }
 
 void LaserSimulator::reseed(std::uint64_t seed) {
@@ -139,12 +156,12 @@ void LaserSimulator::reseed(std::uint64_t seed) {
 
 double LaserSimulator::cast(const WorldRaster& world, double x, double y, double angle, double max_range) {
   check_ray(x, y, angle, max_range);
-  return trace_blocks(world, x, y, angle, max_range);
+  return trace_free_runs(world, x, y, std::cos(angle), std::sin(angle), max_range);
 }
 
 double LaserSimulator::cast_pixelwise(const WorldRaster& world, double x, double y, double angle, double max_range) {
   check_ray(x, y, angle, max_range);
-  return trace_pixels(world, x, y, angle, max_range);
+  return trace_pixels(world, x, y, std::cos(angle), std::sin(angle), max_range);
 }
 
 void LaserSimulator::scan_into(const WorldRaster& world, const Pose2D& pose, double* out) {
@@ -156,8 +173,13 @@ void LaserSimulator::scan_into(const WorldRaster& world, const Pose2D& pose, dou
   const double below_cap = std::nextafter(R, 0.0);
   std::normal_distribution<double> noise(0.0, params_.noise_sigma > 0.0 ? params_.noise_sigma : 1.0);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  // Beam directions: the fixed beam offsets rotated by the heading (one sin/cos per scan).
+  const double ch = std::cos(pose.theta);
+  const double sh = std::sin(pose.theta);
   for (std::size_t i = 0; i < angles_.size(); ++i) {
-    double r = trace_blocks(world, pose.x, pose.y, pose.theta + angles_[i], R);
+    const double c = ch * beam_cos_[i] - sh * beam_sin_[i];
+    const double s = sh * beam_cos_[i] + ch * beam_sin_[i];
+    double r = trace_free_runs(world, pose.x, pose.y, c, s, R);
     const bool hit = r < R;
     if (params_.dropout > 0.0 && uniform(rng_) < params_.dropout) {
       out[i] = std::numeric_limits<double>::quiet_NaN();

@@ -213,8 +213,22 @@ void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::
     }
   };
 
-  heap_.clear();
-  auto push = [&](double key, Index s) { heap_.push(HeapEntry{key, s}); };
+  // Dijkstra: a bucket queue one cell length wide (every step costs at least that; the factor
+  // below keeps rounding from putting a successor into its parent's bucket). A*: a binary heap,
+  // whose reduced step costs can be zero.
+  if constexpr (AStar) {
+    heap_.clear();
+  } else {
+    buckets_.reset(cell_ * (1.0 - 1e-9));
+    settled_.assign(nstates, 0);
+  }
+  auto push = [&](double key, Index s) {
+    if constexpr (AStar) {
+      heap_.push(HeapEntry{key, s});
+    } else {
+      buckets_.push(key, s);
+    }
+  };
   const double h0 = heuristic(start);
   if constexpr (Directional) {
     // The robot's heading is not modelled: the first step may go any way at no turning cost.
@@ -226,12 +240,22 @@ void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::
     put(static_cast<std::size_t>(start), 0.0, -1);
     push(h0, start);
   }
-  while (!heap_.empty()) {
-    const HeapEntry e = heap_.pop();
-    const Index s = e.state;
+  for (;;) {
+    Index s;
+    double g;
+    if constexpr (AStar) {
+      if (heap_.empty()) break;
+      const HeapEntry e = heap_.pop();
+      s = e.state;
+      g = get(static_cast<std::size_t>(s));
+      if (e.key > g + heuristic(Directional ? (s >> 3) : s)) continue;  // stale entry
+    } else {
+      if (!buckets_.pop(s)) break;
+      if (settled_[static_cast<std::size_t>(s)]) continue;  // queued again since
+      settled_[static_cast<std::size_t>(s)] = 1;
+      g = D[s];
+    }
     const Index u = Directional ? (s >> 3) : s;
-    const double g = get(static_cast<std::size_t>(s));
-    if (e.key > g + heuristic(u)) continue;  // stale entry
     if constexpr (AStar) {
       if (u == goal) return;
     }
@@ -282,6 +306,16 @@ void LocalPlanner::search(Cell start) {
   } else {
     run<false, false>(start_index_, -1, dist_, parent_, nullptr, 0);
   }
+  cell_cost_.resize(static_cast<std::size_t>(width_ * height_));
+  for (CellIndex r = 0; r < height_; ++r) {
+    for (CellIndex c = 0; c < width_; ++c) {
+      const std::size_t i = static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1);
+      double best = dist_[directional_ ? i * 8 : i];
+      if (directional_)
+        for (int d = 1; d < 8; ++d) best = std::min(best, dist_[i * 8 + d]);
+      cell_cost_[static_cast<std::size_t>(r * width_ + c)] = best;
+    }
+  }
   searched_ = true;
 }
 
@@ -322,16 +356,41 @@ std::vector<Cell> LocalPlanner::path(Cell goal) const {
 DoubleArray LocalPlanner::costs() const {
   if (!searched_) throw std::logic_error("LocalPlanner::costs called before search()");
   DoubleArray out(height_, width_);
-  for (CellIndex r = 0; r < height_; ++r) {
-    for (CellIndex c = 0; c < width_; ++c) {
-      const std::size_t i = static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1);
-      double best = dist_[directional_ ? i * 8 : i];
-      if (directional_)
-        for (int d = 1; d < 8; ++d) best = std::min(best, dist_[i * 8 + d]);
-      out(r, c) = best;
+  std::copy(cell_cost_.begin(), cell_cost_.end(), out.data());
+  return out;
+}
+
+double LocalPlanner::best_near(Cell center, int radius, const std::optional<GridRect>& region, Cell* best) const {
+  if (!searched_) throw std::logic_error("LocalPlanner::best_near called before search()");
+  if (radius < 0) {
+    throw InvalidArgument("radius = " + std::to_string(radius) + " is invalid; accepted: an integer >= 0 (cells)");
+  }
+  CellIndex bx0 = 0, by0 = 0, bx1 = width_, by1 = height_;
+  if (region) {
+    bx0 = std::max<CellIndex>(bx0, region->x0);
+    by0 = std::max<CellIndex>(by0, region->y0);
+    bx1 = std::min<CellIndex>(bx1, region->x0 + region->width);
+    by1 = std::min<CellIndex>(by1, region->y0 + region->height);
+  }
+  const CellIndex cx = center.x - origin_.x, cy = center.y - origin_.y;
+  const CellIndex r = radius;
+  double best_score = kInf;
+  for (CellIndex dy = -r; dy <= r; ++dy) {
+    const CellIndex y = cy + dy;
+    if (y < by0 || y >= by1) continue;
+    for (CellIndex dx = -r; dx <= r; ++dx) {
+      const CellIndex x = cx + dx;
+      if (x < bx0 || x >= bx1 || dx * dx + dy * dy > r * r) continue;  // == hypot(dx, dy) > r for integers
+      const double c = cell_cost_[static_cast<std::size_t>(y * width_ + x)];
+      if (!(c < best_score)) continue;  // the distance term only adds
+      const double score = c + 2.0 * std::hypot(static_cast<double>(dx), static_cast<double>(dy)) * cell_;
+      if (score < best_score) {
+        best_score = score;
+        if (best) *best = Cell{origin_.x + x, origin_.y + y};
+      }
     }
   }
-  return out;
+  return best_score;
 }
 
 std::vector<Cell> LocalPlanner::plan_astar(Cell start, Cell goal, double* cost) {

@@ -65,8 +65,8 @@ std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, Invali
   const int half = side_ / 2;
   const double sx = sensor.x / cell_;
   const double sy = sensor.y / cell_;
-  const CellIndex cx = static_cast<CellIndex>(std::floor(sx));
-  const CellIndex cy = static_cast<CellIndex>(std::floor(sy));
+  const CellIndex cx = floor_int(sx);
+  const CellIndex cy = floor_int(sy);
   origin_ = Cell{cx - half, cy - half};
   // Rays are walked in global cell units so that the window and the dense baseline see the
   // very same floating-point end points (and so the very same cells).
@@ -96,10 +96,10 @@ std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, Invali
       return true;
     });
     if (is_hit) d[lasty * side + lastx] |= 2;
-    const int ex0 = static_cast<int>(static_cast<CellIndex>(std::floor(std::min(sx, ex))) - ox);
-    const int ex1 = static_cast<int>(static_cast<CellIndex>(std::floor(std::max(sx, ex))) - ox);
-    const int ey0 = static_cast<int>(static_cast<CellIndex>(std::floor(std::min(sy, ey))) - oy);
-    const int ey1 = static_cast<int>(static_cast<CellIndex>(std::floor(std::max(sy, ey))) - oy);
+    const int ex0 = static_cast<int>(floor_int(std::min(sx, ex)) - ox);
+    const int ex1 = static_cast<int>(floor_int(std::max(sx, ex)) - ox);
+    const int ey0 = static_cast<int>(floor_int(std::min(sy, ey)) - oy);
+    const int ey1 = static_cast<int>(floor_int(std::max(sy, ey)) - oy);
     x0 = std::min(x0, ex0);
     x1 = std::max(x1, ex1);
     y0 = std::min(y0, ey0);

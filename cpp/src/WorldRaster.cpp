@@ -44,17 +44,14 @@ WorldRaster::WorldRaster(const StateArray& occupancy, double res_x, double res_y
   require_finite("y0", y0);
   occ_ = (occupancy != 0).cast<std::uint8_t>();
   occupied_count_ = static_cast<std::int64_t>(occ_.cast<std::int64_t>().sum());
-  const std::int64_t b = kBlockSide;
-  const std::int64_t bw = (width() + b - 1) / b;
-  const std::int64_t bh = (height() + b - 1) / b;
-  blocks_ = StateArray::Zero(bh, bw);
-  // Blocks sticking out past the raster's right or top edge contain outside (occupied) pixels.
-  if (width() % b != 0) blocks_.col(bw - 1).setOnes();
-  if (height() % b != 0) blocks_.row(bh - 1).setOnes();
-  for (std::int64_t py = 0; py < height(); ++py) {
-    const std::uint8_t* row = occ_.data() + py * width();
-    std::uint8_t* brow = blocks_.data() + (py / b) * bw;
-    for (std::int64_t px = 0; px < width(); ++px) brow[px / b] |= row[px];
+  // A point p of a pixel lies within sqrt(2)/2 of its centre c, and an occupied pixel square q
+  // within sqrt(2)/2 of its own centre: |p - q| >= D - sqrt(2) for the centre distance D. The
+  // margin below keeps the run strictly shorter than that bound whatever the rounding.
+  const DoubleArray d = distance_transform(occ_, 1.0, 1.0, true);
+  free_run_.resize(height(), width());
+  for (Eigen::Index i = 0; i < d.size(); ++i) {
+    const double run = std::floor(d.data()[i] - 1.41421356237309504880 - 1e-6);
+    free_run_.data()[i] = static_cast<std::uint8_t>(run <= 0.0 ? 0.0 : std::min(run, double{kMaxFreeRun}));
   }
 }
 

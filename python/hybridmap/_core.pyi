@@ -828,6 +828,17 @@ class LocalPlanner:
         grid_rect: (x0, y0, width, height) of the grid in patch columns/rows for the edge penalty, or None.
         p_free / p_occupied: a cell is free below p_free, occupied above p_occupied (unknown = log-odds 0).
         """
+    def best_near(
+        self,
+        center: typing.Any,
+        radius: typing.SupportsInt | typing.SupportsIndex,
+        region: typing.Any = None,
+    ) -> tuple:
+        """
+        (score, (gx, gy)) of the cell within `radius` cells of `center` (a disc) and inside `region`
+        (x0, y0, width, height in patch columns/rows, or None) that minimises cost + 2 * distance (m);
+        the first in row-major order on ties; (inf, None) if none is reachable
+        """
     def contains(self, cell: typing.Any) -> bool: ...
     def cost(self, goal: typing.Any) -> float:
         """

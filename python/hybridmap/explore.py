@@ -526,7 +526,7 @@ class HybridExplorer(ExplorerBase):
         if cur is None or cur not in g.graph:
             return None
         self.link_orphans()
-        dist, _ = g.shortest_paths_from(cur)
+        dist = g.distances_from(cur)
         bad = self.blacklist.nodes | self.visited_gateways
         gws = [
             n

@@ -14,19 +14,6 @@ from .config import ExplorationConfig
 _OUTWARD = {"N": (0, 1), "S": (0, -1), "E": (1, 0), "W": (-1, 0)}
 
 
-_DISCS: dict[int, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-
-
-def _disc(radius: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Row, column offsets and distances (cells) of a disc of `radius`, in row-major order."""
-    if radius not in _DISCS:
-        yy, xx = np.mgrid[-radius : radius + 1, -radius : radius + 1]
-        d = np.hypot(xx, yy)
-        inside = d <= radius
-        _DISCS[radius] = (yy[inside], xx[inside], d[inside])
-    return _DISCS[radius]
-
-
 class PatchPlanner:
     """One C++ LocalPlanner search on a patch; costs and paths to many goals at once."""
 
@@ -89,23 +76,13 @@ class PatchPlanner:
         radius_cells: int,
         region: tuple[int, int, int, int] | None = None,
     ) -> tuple[float, tuple[int, int] | None]:
-        """Cheapest reachable cell within a disc around `cell` (cost plus distance to it),
-        optionally only inside `region` (x0, y0, w, h in patch columns/rows)."""
-        x, y = cell[0] - self.origin[0], cell[1] - self.origin[1]
-        bx0, by0, bx1, by1 = 0, 0, self.shape[1], self.shape[0]
-        if region is not None:
-            bx0, by0, bx1, by1 = region[0], region[1], region[0] + region[2], region[1] + region[3]
-        dy, dx, dist = _disc(radius_cells)
-        xs, ys = dx + x, dy + y
-        ok = (xs >= bx0) & (xs < bx1) & (ys >= by0) & (ys < by1)
-        if not ok.any():
+        """Cheapest reachable cell within a disc around `cell` (cost plus twice the distance to
+        it), optionally only inside `region` (x0, y0, w, h in patch columns/rows); the first in
+        row-major order on ties (LocalPlanner.best_near)."""
+        if not self.inside:
             return math.inf, None
-        xs, ys = xs[ok], ys[ok]
-        score = self.costs[ys, xs] + 2.0 * dist[ok] * self.cell
-        k = int(np.argmin(score))  # the first of equals in row-major order, as over the window
-        if not np.isfinite(score[k]):
-            return math.inf, None
-        return float(score[k]), (int(xs[k] + self.origin[0]), int(ys[k] + self.origin[1]))
+        score, best = self.planner.best_near(cell, radius_cells, region)
+        return float(score), best
 
     def path_world(self, goal: tuple[int, int]) -> np.ndarray:
         cells = np.asarray(self.planner.path(goal), dtype=np.float64).reshape(-1, 2)

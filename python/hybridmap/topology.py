@@ -285,11 +285,24 @@ class TopologicalMap:
         return [n for n in self.nodes_in(key) if self.graph.nodes[n]["kind"] == AREA]
 
     def gateways_in(self, key: Any) -> list[str]:
-        """Gateway nodes of grid ``key``, ordered by edge (N, E, S, W) and then by first cell."""
+        """Gateway nodes of grid ``key``, ordered by edge (N, E, S, W), then by first cell, then
+        by creation."""
         nodes = self.graph.nodes
-        gws = [n for n in self.nodes_in(key) if nodes[n]["kind"] == GATEWAY]
-        gws.sort(key=lambda n: (_EDGE_RANK[nodes[n]["edge"]], nodes[n]["first"]))
-        return gws
+        ranked = []
+        for n in self._by_grid.get(_as_key(key), ()):
+            d = nodes[n]
+            if d["kind"] == GATEWAY:
+                ranked.append((_EDGE_RANK[d["edge"]], d["first"], n[0], _id_number(n), n))
+        ranked.sort()
+        return [r[-1] for r in ranked]
+
+    def _gateways_by_edge(self, key: tuple[int, int]) -> dict[str, list[str]]:
+        """gateways_in(key) split by edge, each list in the same order."""
+        out: dict[str, list[str]] = {e: [] for e in EDGES}
+        nodes = self.graph.nodes
+        for n in self.gateways_in(key):
+            out[nodes[n]["edge"]].append(n)
+        return out
 
     def area_nodes(self) -> list[str]:
         return self._sorted(n for n, d in self.graph.nodes(data=True) if d["kind"] == AREA)
@@ -392,6 +405,11 @@ class TopologicalMap:
             return list(nx.dijkstra_path(self.graph, source, target, weight="weight"))
         except nx.NetworkXNoPath:
             return None
+
+    def distances_from(self, source: str) -> dict[str, float]:
+        """One Dijkstra from ``source``: the distance to every reachable node (no paths)."""
+        self._require(source)
+        return dict(nx.single_source_dijkstra_path_length(self.graph, source, weight="weight"))
 
     def shortest_paths_from(self, source: str) -> tuple[dict[str, float], dict[str, list[str]]]:
         """One Dijkstra from ``source``: (distance, path) to every reachable node."""
@@ -826,11 +844,12 @@ class TopologicalMap:
         """Links each gateway of ``key`` to the matching gateway across its edge (at most one),
         and unlinks passages that no longer match."""
         tol = self.match_tolerance
+        by_edge = self._gateways_by_edge(key)
         for edge in EDGES:
-            ours = [g for g in self.gateways_in(key) if self.graph.nodes[g]["edge"] == edge]
+            ours = by_edge[edge]
             nkey = neighbour_key(key, edge)
             facing = _OPPOSITE[edge]
-            theirs = [g for g in self.gateways_in(nkey) if self.graph.nodes[g]["edge"] == facing]
+            theirs = self._gateways_by_edge(nkey)[facing] if ours else []
             pairs = []
             for a in ours:
                 da = self.graph.nodes[a]
@@ -870,8 +889,9 @@ class TopologicalMap:
         return node
 
     def _set_current(self, area: str | None) -> None:
-        for n in self.area_nodes():
-            self.graph.nodes[n]["current"] = n == area
+        for n, d in self.graph.nodes(data=True):
+            if d["kind"] == AREA:
+                d["current"] = n == area
         self._current = area
 
     def _merge_areas(self, survivor: str, absorbed: str) -> None:

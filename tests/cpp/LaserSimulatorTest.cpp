@@ -261,8 +261,12 @@ TEST(LaserSimulator, NoiselessScanEqualsCastPerBeam) {
   LaserSimulator laser(noiseless());
   const Pose2D pose{1.2, 3.1, 2.0};
   const auto r = laser.scan(world, pose);
-  for (std::size_t i = 0; i < r.size(); ++i)
-    EXPECT_EQ(r[i], LaserSimulator::cast(world, pose.x, pose.y, pose.theta + laser.angles()[i], 4.0));
+  // A scan rotates precomputed beam directions by the heading: the same rays to rounding.
+  for (std::size_t i = 0; i < r.size(); ++i) {
+    const double one = LaserSimulator::cast(world, pose.x, pose.y, pose.theta + laser.angles()[i], 4.0);
+    EXPECT_NEAR(r[i], one, 1e-9) << "beam " << i;
+    EXPECT_EQ(r[i] == 4.0, one == 4.0) << "beam " << i;
+  }
 }
 
 TEST(LaserSimulator, SensorInsideAnObstacleOrOutsideTheWorldReadsZero) {
@@ -275,9 +279,9 @@ TEST(LaserSimulator, SensorInsideAnObstacleOrOutsideTheWorldReadsZero) {
   EXPECT_NEAR(LaserSimulator::cast(world, 0.25, 0.15, kPi, 4.0), 0.25, 1e-12);
 }
 
-TEST(LaserSimulator, BlockTraversalGivesThePixelWalkRange) {
-  // Sizes that are and are not multiples of the block side, sparse and dense obstacles,
-  // anisotropic pixels, starts inside, on block edges and outside the raster.
+TEST(LaserSimulator, FreeRunTraversalGivesThePixelWalkRange) {
+  // Sparse (long jumps) and dense obstacles, anisotropic pixels, starts inside, on pixel edges and
+  // outside the raster, axis-aligned rays.
   std::mt19937 rng(17);
   for (int trial = 0; trial < 12; ++trial) {
     const int w = 20 + 13 * trial, h = 16 + 7 * trial;
@@ -292,7 +296,7 @@ TEST(LaserSimulator, BlockTraversalGivesThePixelWalkRange) {
     std::uniform_real_distribution<double> ua(-kPi, kPi);
     for (int k = 0; k < 400; ++k) {
       double x = ux(rng), y = uy(rng);
-      if (k % 10 == 0) x = -0.7 + 8 * rx * (k % 3);  // exactly on a block boundary
+      if (k % 10 == 0) x = -0.7 + 8 * rx * (k % 3);  // exactly on a pixel boundary
       if (k % 10 == 1) y = 0.3 + 8 * ry;
       double ang = ua(rng);
       if (k % 7 == 0) ang = (k % 4) * kPi / 2;  // axis-aligned

@@ -440,6 +440,59 @@ TEST(LocalPlanner, ClearanceIsDistanceToTheNearestOccupiedCellInMetres) {
   EXPECT_TRUE(LocalPlanner(empty, kModel, 0.07).clearance().isInf().all());
 }
 
+TEST(LocalPlanner, BestNearIsTheBruteForceMinimumOfCostPlusTwiceTheDistance) {
+  // Against a direct scan of costs(): the disc, the region, centres outside the patch, and the
+  // first cell in row-major order on ties (a uniform open patch has many equal scores).
+  std::mt19937 rng(7);
+  int found = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 8 + static_cast<int>(rng() % 10), h = 8 + static_cast<int>(rng() % 10);
+    const Cell origin{static_cast<CellIndex>(rng() % 50) - 25, static_cast<CellIndex>(rng() % 50) - 25};
+    const Patch p = trial % 4 == 0 ? make_patch(w, h, origin) : random_patch(rng, w, h, origin);
+    LocalPlanner planner(p, kModel, 0.07, PlannerParams());
+    planner.search(Cell{origin.x + w / 2, origin.y + h / 2});
+    const DoubleArray costs = planner.costs();
+    for (int q = 0; q < 30; ++q) {
+      const Cell center{origin.x - 3 + static_cast<CellIndex>(rng() % (w + 6)),
+                        origin.y - 3 + static_cast<CellIndex>(rng() % (h + 6))};
+      const int radius = static_cast<int>(rng() % 5);
+      std::optional<GridRect> region;
+      if (q % 3 == 0) region = GridRect{1, 2, w - 3, h - 4};
+      double want = kInf;
+      Cell want_cell{};
+      for (int r = 0; r < h; ++r)
+        for (int c = 0; c < w; ++c) {
+          if (region &&
+              (c < region->x0 || c >= region->x0 + region->width || r < region->y0 || r >= region->y0 + region->height))
+            continue;
+          const double dx = static_cast<double>(origin.x + c - center.x);
+          const double dy = static_cast<double>(origin.y + r - center.y);
+          if (std::hypot(dx, dy) > radius) continue;
+          const double score = costs(r, c) + 2.0 * std::hypot(dx, dy) * 0.07;
+          if (score < want) {
+            want = score;
+            want_cell = Cell{origin.x + c, origin.y + r};
+          }
+        }
+      Cell got_cell{-999, -999};
+      const double got = planner.best_near(center, radius, region, &got_cell);
+      SCOPED_TRACE(testing::Message() << "trial " << trial << ", query " << q);
+      EXPECT_EQ(got, want);
+      if (want < kInf) {
+        ++found;
+        EXPECT_EQ(got_cell, want_cell);
+      } else {
+        EXPECT_EQ(got_cell, (Cell{-999, -999}));  // left alone
+      }
+    }
+  }
+  EXPECT_GT(found, 300);
+  LocalPlanner planner(make_patch(5, 5, Cell{0, 0}), kModel, 0.07);
+  EXPECT_THROW(planner.best_near(Cell{0, 0}, 1, std::nullopt, nullptr), std::logic_error);
+  planner.search(Cell{2, 2});
+  EXPECT_THROW(planner.best_near(Cell{0, 0}, -1, std::nullopt, nullptr), InvalidArgument);
+}
+
 TEST(LocalPlanner, RejectsInvalidArguments) {
   const Patch p = make_patch(10, 10, Cell{0, 0});
   PlannerParams bad;

@@ -244,19 +244,30 @@ TEST(WorldRaster, ReachableFreeIsTheSweptFreeSpaceOfTheStartRoom) {
       }
 }
 
-TEST(WorldRaster, BlocksMarkEveryBlockHoldingAnObstacleOrOutsidePixels) {
-  const int h = 21, w = 35;  // not multiples of the block side
-  const WorldRaster world(random_raster(h, w, 0.01, 5), 0.1, 0.1);
-  const std::int64_t b = WorldRaster::kBlockSide;
-  const auto& blocks = world.blocks();
-  ASSERT_EQ(blocks.rows(), (h + b - 1) / b);
-  ASSERT_EQ(blocks.cols(), (w + b - 1) / b);
-  for (std::int64_t by = 0; by < blocks.rows(); ++by) {
-    for (std::int64_t bx = 0; bx < blocks.cols(); ++bx) {
-      bool any = false;
-      for (std::int64_t py = by * b; py < (by + 1) * b; ++py)
-        for (std::int64_t px = bx * b; px < (bx + 1) * b; ++px) any = any || world.occupied(px, py);
-      EXPECT_EQ(blocks(by, bx) != 0, any) << "block (" << bx << ", " << by << ")";
+TEST(WorldRaster, FreeRunIsTheLargestSafeJumpFromAnyPointOfAPixel) {
+  // Brute force over every pixel: a run (> 0) plus the two half diagonals stays below the
+  // distance to every occupied pixel centre and to every centre of the solid border around the
+  // raster, and one more pixel of run would not (unless the run is at its cap).
+  for (unsigned seed : {5u, 6u}) {
+    const int h = 21, w = 35;
+    const WorldRaster world(random_raster(h, w, seed == 5 ? 0.01 : 0.0, seed), 0.1, 0.05);
+    const auto& run = world.free_run();
+    ASSERT_EQ(run.rows(), h);
+    ASSERT_EQ(run.cols(), w);
+    for (int py = 0; py < h; ++py) {
+      for (int px = 0; px < w; ++px) {
+        double nearest = std::numeric_limits<double>::infinity();
+        for (int qy = -1; qy <= h; ++qy)
+          for (int qx = -1; qx <= w; ++qx)
+            if (world.occupied(qx, qy)) nearest = std::min(nearest, std::hypot(qx - px, qy - py));
+        const double r = run(py, px);
+        if (r > 0) {
+          EXPECT_LT(r + std::sqrt(2.0), nearest) << "pixel (" << px << ", " << py << ")";
+        }
+        if (r < WorldRaster::kMaxFreeRun) {
+          EXPECT_GE(r + 1.0 + std::sqrt(2.0), nearest - 1e-5) << "pixel (" << px << ", " << py << ")";
+        }
+      }
     }
   }
 }

@@ -48,9 +48,10 @@ class LaserSimulator {
   /// (max_range exactly when nothing is hit before it). A start inside an occupied pixel or outside
   /// the raster gives 0.
   /// @throws InvalidArgument for non-finite inputs or max_range <= 0.
-  /// The ray is walked with walk_ray over the raster's blocks (WorldRaster::blocks()), entirely free
-  /// blocks skipped, and with walk_ray over the pixels of the others: the same first occupied pixel
-  /// and entry point as a pixel-by-pixel walk, several times faster in open space.
+  /// The ray jumps across free space by the free run of the pixel it is in
+  /// (WorldRaster::free_run()) and is walked with walk_ray pixel by pixel near obstacles: the same
+  /// first occupied pixel and entry point as a pixel-by-pixel walk (to rounding), several times
+  /// faster in open space.
   static double cast(const WorldRaster& world, double x, double y, double angle, double max_range);
 
   /// The same range by a plain pixel-by-pixel walk_ray (reference for tests and benchmarks).
@@ -72,6 +73,7 @@ class LaserSimulator {
  private:
   LaserParams params_;
   std::vector<double> angles_;
+  std::vector<double> beam_cos_, beam_sin_;  // of angles_
   std::mt19937_64 rng_;
 };
 

@@ -85,6 +85,14 @@ class LocalPlanner {
   std::vector<Cell> path(Cell goal) const;
   /// cost() of every cell, shaped like the patch (rows = y).
   DoubleArray costs() const;
+  /// The cheapest cell to reach near `center` (a global cell; it may lie outside the patch):
+  /// among the patch cells within `radius` cells of it (centre distance, so a disc), and inside
+  /// `region` (x0, y0, width, height in patch columns / rows) if given, the one that minimises
+  /// cost() + 2 * distance to `center` in metres; the first in row-major order on ties.
+  /// @param[out] best the cell (global), left alone when nothing within reach is reachable
+  /// @return its score, or +inf when no such cell is reachable.
+  /// @throws InvalidArgument for radius < 0; std::logic_error before search().
+  double best_near(Cell center, int radius, const std::optional<GridRect>& region, Cell* best) const;
 
   /// A* from `start` to `goal` with the octile-distance heuristic (admissible and consistent:
   /// every step costs at least its length). Same optimal cost as search() + cost(); leaves the
@@ -155,6 +163,7 @@ class LocalPlanner {
   Index start_index_ = -1;
   std::vector<double> dist_;
   std::vector<Index> parent_;
+  std::vector<double> cell_cost_;  // cost() of every cell, row-major (rows = y)
 
   struct HeapEntry {
     double key;
@@ -183,6 +192,49 @@ class LocalPlanner {
     std::vector<HeapEntry> v_;
   };
   MinHeap heap_;
+
+  /// Dial's bucket queue for Dijkstra: bucket k holds states whose cost was in [k w, (k+1) w)
+  /// when they were queued, w being no more than the cheapest step (one cell length: every cost
+  /// factor is >= 1). A step from bucket k lands in bucket k+1 or later, so while bucket k is
+  /// settled no cost in it changes: its states may be expanded in any order (here first in,
+  /// first out), each once, with its cost read from the cost array. The costs are those of a
+  /// heap's order; only which of several equally cheap parents a state keeps may differ.
+  class BucketQueue {
+   public:
+    void reset(double width) {
+      for (std::size_t b = cur_; b <= top_ && b < buckets_.size(); ++b) buckets_[b].clear();
+      inv_ = 1.0 / width;
+      cur_ = pos_ = top_ = 0;
+    }
+    void push(double key, Index s) {
+      std::size_t b = static_cast<std::size_t>(key * inv_);
+      if (b < cur_) b = cur_;  // rounding at a bucket boundary: never behind the scan
+      if (b >= buckets_.size()) buckets_.resize(b + 1);
+      if (b > top_) top_ = b;
+      buckets_[b].push_back(s);
+    }
+    /// The next state in bucket order; false when every bucket is empty.
+    bool pop(Index& s) {
+      while (cur_ <= top_ && cur_ < buckets_.size()) {
+        std::vector<Index>& v = buckets_[cur_];
+        if (pos_ < v.size()) {
+          s = v[pos_++];
+          return true;
+        }
+        v.clear();
+        ++cur_;
+        pos_ = 0;
+      }
+      return false;
+    }
+
+   private:
+    std::vector<std::vector<Index>> buckets_;
+    double inv_ = 1.0;
+    std::size_t cur_ = 0, pos_ = 0, top_ = 0;
+  };
+  BucketQueue buckets_;
+  std::vector<std::uint8_t> settled_;  // Dijkstra: 1 once a state has been expanded
 
   // A* scratch (generation-stamped, so a query costs only what it explores).
   std::vector<double> a_dist_;

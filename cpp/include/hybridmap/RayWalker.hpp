@@ -22,10 +22,10 @@ namespace hybridmap {
 /// @return the number of cells visited.
 template <class Visit>
 inline std::int64_t walk_ray(double x0, double y0, double x1, double y1, Visit&& visit) {
-  std::int64_t ix = static_cast<std::int64_t>(std::floor(x0));
-  std::int64_t iy = static_cast<std::int64_t>(std::floor(y0));
-  const std::int64_t ex = static_cast<std::int64_t>(std::floor(x1));
-  const std::int64_t ey = static_cast<std::int64_t>(std::floor(y1));
+  std::int64_t ix = floor_int(x0);
+  std::int64_t iy = floor_int(y0);
+  const std::int64_t ex = floor_int(x1);
+  const std::int64_t ey = floor_int(y1);
   const double dx = x1 - x0;
   const double dy = y1 - y0;
   const int sx = dx > 0 ? 1 : (dx < 0 ? -1 : 0);
@@ -96,10 +96,10 @@ inline std::int64_t line_steps(std::int64_t ia, std::int64_t sa, std::int64_t st
 /// needs. t_enter is the fraction of the major-axis distance.
 template <class Visit>
 inline std::int64_t walk_line(double x0, double y0, double x1, double y1, Visit&& visit) {
-  const std::int64_t ix0 = static_cast<std::int64_t>(std::floor(x0));
-  const std::int64_t iy0 = static_cast<std::int64_t>(std::floor(y0));
-  const std::int64_t ex = static_cast<std::int64_t>(std::floor(x1));
-  const std::int64_t ey = static_cast<std::int64_t>(std::floor(y1));
+  const std::int64_t ix0 = floor_int(x0);
+  const std::int64_t iy0 = floor_int(y0);
+  const std::int64_t ex = floor_int(x1);
+  const std::int64_t ey = floor_int(y1);
   const std::int64_t nx = ex > ix0 ? ex - ix0 : ix0 - ex;
   const std::int64_t ny = ey > iy0 ? ey - iy0 : iy0 - ey;
   if (!visit(ix0, iy0, 0.0)) return 1;

@@ -42,12 +42,14 @@ class WorldRaster {
   /// Number of occupied pixels inside the raster.
   std::int64_t occupied_count() const { return occupied_count_; }
 
-  /// Side, in pixels, of the square blocks of the coarse level used to skip empty space when
-  /// casting rays (a two-level grid traversal: blocks, then the pixels of non-empty blocks).
-  static constexpr std::int64_t kBlockSide = 8;
-  /// ceil(H / kBlockSide) x ceil(W / kBlockSide) array: block (bx, by) is 1 if any of its pixels
-  /// is occupied or lies outside the raster (then rays must walk its pixels), 0 if all are free.
-  const StateArray& blocks() const { return blocks_; }
+  /// Largest value of free_run().
+  static constexpr int kMaxFreeRun = 255;
+  /// H x W array, in pixel units: from any point of pixel (px, py) (its boundary included), a
+  /// straight segment of length free_run()(py, px) in any direction meets no occupied pixel and
+  /// does not leave the raster. It is floor(D - sqrt(2)) clamped to [0, kMaxFreeRun], D being the
+  /// distance between the pixel's centre and the nearest occupied (or outside) pixel centre, in
+  /// pixel units. Rays cast through the world jump by it across free space.
+  const StateArray& free_run() const { return free_run_; }
 
   /// True if pixel (px, py) is occupied or lies outside the raster.
   bool occupied(std::int64_t px, std::int64_t py) const {
@@ -107,7 +109,7 @@ class WorldRaster {
   StateArray occ_;
   double res_x_, res_y_, x0_, y0_;
   std::int64_t occupied_count_ = 0;
-  StateArray blocks_;
+  StateArray free_run_;
   std::shared_ptr<ClearanceCache> clearance_;
 };
 

@@ -15,6 +15,13 @@ using LogOdds = float;
 /// Index of a cell along one axis of the global cell lattice (may be negative).
 using CellIndex = std::int64_t;
 
+/// floor(v) as an integer, without a libm call (x86-64 without SSE4.1 has no floor instruction):
+/// equal to static_cast<std::int64_t>(std::floor(v)) for every finite |v| < 2^63.
+inline std::int64_t floor_int(double v) {
+  const auto i = static_cast<std::int64_t>(v);  // truncates towards zero
+  return i - static_cast<std::int64_t>(static_cast<double>(i) > v);
+}
+
 /// A cell of the global lattice: world (x, y) lies in cell (floor(x / cell), floor(y / cell)).
 struct Cell {
   CellIndex x = 0;
