@@ -198,7 +198,8 @@ void register_exploration(py::module_& m) {
                        double tau_low, double tau_high, int wide_valley_sectors, double mu1, double mu2, double mu3,
                        double v_max, double w_max, double turn_gain, double turn_in_place_angle, double min_turn_radius,
                        double density_max, double slow_distance, double arrival_distance, bool ignore_beyond_target,
-                       bool remember_unseen, bool follow_clear_segment, double narrow_speed, double segment_deviation) {
+                       bool remember_unseen, bool follow_clear_segment, double narrow_speed, double segment_deviation,
+                       double segment_hold) {
              VfhParams p;
              p.robot_radius = robot_radius;
              p.safety_distance = safety_distance;
@@ -224,6 +225,7 @@ void register_exploration(py::module_& m) {
              p.follow_clear_segment = follow_clear_segment;
              p.narrow_speed = narrow_speed;
              p.segment_deviation = segment_deviation;
+             p.segment_hold = segment_hold;
              p.validate();
              return p;
            }),
@@ -237,7 +239,7 @@ void register_exploration(py::module_& m) {
            py::arg("slow_distance") = d.slow_distance, py::arg("arrival_distance") = d.arrival_distance,
            py::arg("ignore_beyond_target") = d.ignore_beyond_target, py::arg("remember_unseen") = d.remember_unseen,
            py::arg("follow_clear_segment") = d.follow_clear_segment, py::arg("narrow_speed") = d.narrow_speed,
-           py::arg("segment_deviation") = d.segment_deviation)
+           py::arg("segment_deviation") = d.segment_deviation, py::arg("segment_hold") = d.segment_hold)
       .def_readwrite("robot_radius", &VfhParams::robot_radius, "robot radius r_r (m)")
       .def_readwrite("safety_distance", &VfhParams::safety_distance, "d_s; obstacles enlarged by r_r + d_s (m)")
       .def_readwrite("window_radius", &VfhParams::window_radius, "active region radius d_max (m)")
@@ -269,6 +271,8 @@ void register_exploration(py::module_& m) {
       .def_readwrite("narrow_speed", &VfhParams::narrow_speed, "speed cap on such a segment (m/s)")
       .def_readwrite("segment_deviation", &VfhParams::segment_deviation,
                      "follow a clear segment only when the best opening is farther than this from the target (rad)")
+      .def_readwrite("segment_hold", &VfhParams::segment_hold,
+                     "hysteresis: a followed segment is kept while it keeps r_r + segment_hold * d_s (in [0, 1])")
       .def("validate", &VfhParams::validate, "Raises ValueError naming the first bad field.");
 
   py::class_<VfhCommand>(m, "VfhCommand", "Output of one VFH+ step.")

@@ -79,6 +79,7 @@ void VfhParams::validate() const {
   require(finite_positive(narrow_speed), "narrow_speed", narrow_speed, "a finite speed > 0 (m/s)");
   require(std::isfinite(segment_deviation) && segment_deviation >= 0.0 && segment_deviation <= kPi, "segment_deviation",
           segment_deviation, "an angle in [0, pi] (rad)");
+  require(segment_hold >= 0.0 && segment_hold <= 1.0, "segment_hold", segment_hold, "a fraction in [0, 1]");
 }
 
 VfhPlus::VfhPlus(const VfhParams& params) : params_(params) {
@@ -98,6 +99,7 @@ void VfhPlus::reset() {
   previous_direction_ = 0.0;
   previous_v_ = 0.0;
   previous_w_ = 0.0;
+  previous_narrow_ = false;
   mem_x_.clear();
   mem_y_.clear();
 }
@@ -301,11 +303,12 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     if (!P.follow_clear_segment || length <= 0.0 || length + rs > reach + 1e-9 || target_rel < fov_lo ||
         target_rel > fov_hi || masked_[static_cast<std::size_t>(sector_of(target_dir))] == 0)
       return false;
+    const double keep = previous_narrow_ ? P.robot_radius + P.segment_hold * P.safety_distance : rs;
     const double ux = std::cos(target_dir), uy = std::sin(target_dir);
     for (std::size_t i = 0; i < px_.size(); ++i) {
       const double along = std::clamp(px_[i] * ux + py_[i] * uy, 0.0, length);
       const double ex = px_[i] - along * ux, ey = py_[i] - along * uy;
-      if (ex * ex + ey * ey < rs * rs) return false;
+      if (ex * ex + ey * ey < keep * keep) return false;
     }
     return true;
   };
@@ -320,6 +323,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     cmd.direction = wrap(target_dir);
     previous_v_ = 0.0;
     previous_w_ = cmd.w;
+    previous_narrow_ = false;
     return cmd;
   }
 
@@ -387,6 +391,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   previous_direction_ = cmd.direction;
   previous_v_ = cmd.v;
   previous_w_ = cmd.w;
+  previous_narrow_ = narrow;
   return cmd;
 }
 

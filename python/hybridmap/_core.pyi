@@ -998,6 +998,7 @@ class VfhParams:
         follow_clear_segment: bool = True,
         narrow_speed: typing.SupportsFloat | typing.SupportsIndex = 0.2,
         segment_deviation: typing.SupportsFloat | typing.SupportsIndex = 0.7853981633974483,
+        segment_hold: typing.SupportsFloat | typing.SupportsIndex = 0.5,
     ) -> None: ...
     def validate(self) -> None:
         """
@@ -1113,6 +1114,13 @@ class VfhParams:
         """
     @segment_deviation.setter
     def segment_deviation(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def segment_hold(self) -> float:
+        """
+        hysteresis: a followed segment is kept while it keeps r_r + segment_hold * d_s (in [0, 1])
+        """
+    @segment_hold.setter
+    def segment_hold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def slow_distance(self) -> float:
         """

@@ -378,6 +378,34 @@ TEST(Vfh, FollowsAClearSegmentThroughADoorTheHistogramCallsBlocked) {
   for (const Pose2D& q : stopped.poses) ASSERT_LT(q.x, 2.0);
 }
 
+TEST(Vfh, AFollowedClearSegmentIsKeptWhileItKeepsRobotRadiusPlusHalfTheSafety) {
+  // Two points at +-36 deg beside the way to a target 1 m ahead block its direction in the
+  // histogram. 0.36 m off the segment (more than r + s = 0.35) the segment is taken; 0.33 m off
+  // (between r + s/2 and r + s) it is kept by a robot already following it, but not taken afresh,
+  // and not kept without hysteresis (segment_hold = 1).
+  auto door = [](double lateral) {
+    const double r = lateral / std::sin(deg(36.0));
+    return sparse_scan({{-36, r}, {36, r}});
+  };
+  const Scan wide = door(0.36), tight = door(0.33);
+  const Pose2D at{0.0, 0.0, 0.0};
+  auto toward_target = [](const VfhCommand& c) { return !c.blocked && std::abs(c.direction) < 1e-9 && c.v > 0.0; };
+  VfhPlus vfh;
+  ASSERT_DOUBLE_EQ(vfh.params().robot_radius + vfh.params().safety_distance, 0.35);
+  ASSERT_DOUBLE_EQ(vfh.params().segment_hold, 0.5);
+  EXPECT_TRUE(toward_target(vfh.compute(at, wide.ranges, wide.angles, kMaxRange, 1.0, 0.0)));
+  EXPECT_TRUE(toward_target(vfh.compute(at, tight.ranges, tight.angles, kMaxRange, 1.0, 0.0)));
+
+  VfhPlus fresh;
+  EXPECT_FALSE(toward_target(fresh.compute(at, tight.ranges, tight.angles, kMaxRange, 1.0, 0.0)));
+
+  VfhParams p;
+  p.segment_hold = 1.0;
+  VfhPlus strict(p);
+  EXPECT_TRUE(toward_target(strict.compute(at, wide.ranges, wide.angles, kMaxRange, 1.0, 0.0)));
+  EXPECT_FALSE(toward_target(strict.compute(at, tight.ranges, tight.angles, kMaxRange, 1.0, 0.0)));
+}
+
 TEST(Vfh, NoClearSegmentThroughADoorNarrowerThanTheEnlargedRobot) {
   // The robot would fit, but not with its safety distance on both sides.
   VfhPlus vfh;
@@ -438,6 +466,8 @@ TEST(Vfh, InvalidArgumentsThrow) {
   bad([](VfhParams& p) { p.narrow_speed = 0.0; });
   bad([](VfhParams& p) { p.segment_deviation = -0.1; });
   bad([](VfhParams& p) { p.segment_deviation = 4.0; });
+  bad([](VfhParams& p) { p.segment_hold = -0.1; });
+  bad([](VfhParams& p) { p.segment_hold = 1.5; });
   try {
     VfhParams p;
     p.sector_deg = 7.0;

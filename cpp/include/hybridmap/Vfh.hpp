@@ -80,6 +80,11 @@ struct VfhParams {
   /// of one or two sectors open and close as the robot turns, and VFH+ alone then turns back
   /// and forth between such a gap and a wide opening off to the side.
   double segment_deviation = 0.78539816339744830962;
+  /// Hysteresis of the clear-segment rule: a segment is taken when it keeps r_{r+s} from every
+  /// point, and while the previous step followed one it is kept as long as it keeps
+  /// r_r + segment_hold * d_s (in [0, 1]; 1 = no hysteresis). Without it a passage that is clear
+  /// by about r_{r+s} opens and closes with every scan, and the robot turns back and forth.
+  double segment_hold = 0.5;
 
   /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
   double b() const { return (a - 1.0) / (window_radius * window_radius); }
@@ -173,6 +178,7 @@ class VfhPlus {
   double previous_direction_ = 0.0;
   double previous_v_ = 0.0;
   double previous_w_ = 0.0;
+  bool previous_narrow_ = false;  // the previous step followed a clear segment
 };
 
 }  // namespace hybridmap
