@@ -19,6 +19,8 @@ different grids, at least 0.4 x the world's diagonal apart.
   costs computed once per map (``index``, reported, not in the per-query time).
 * Settings: the planner cost with its zigzag term (``turn``, w_turn 0.05) and plain Dijkstra
   (``plain``, w_turn 0); robot radius 0.3 m, the other weights at their defaults, for both.
+  Both use the planner's bucket queue (Dial's, one cell length wide); ``heap`` repeats ``turn``
+  with a binary heap in both planners, the Dijkstra of DESIGN §6's anchors.
 
 Every query is timed ``--repeats`` times and the fastest run kept, for both planners.
 Speed-up = median over queries of global (construction + search) / hierarchical; the length
@@ -54,7 +56,7 @@ from hybridmap.world import World
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT_DIR = ROOT / "bench" / "results"
-SETTINGS = {"turn": {}, "plain": {"w_turn": 0.0}}
+SETTINGS = {"turn": {}, "plain": {"w_turn": 0.0}, "heap": {"bucket_queue": False}}
 VARIANTS = ("dijkstra", "astar")
 TARGET_SPEEDUP = 10.0
 TARGET_LENGTH = 1.15
@@ -374,6 +376,7 @@ def markdown(report: dict[str, Any]) -> str:
     for name, title in (
         ("turn", "With the zigzag term (w_turn = 0.05)"),
         ("plain", "Plain Dijkstra (w_turn = 0)"),
+        ("heap", "With the zigzag term, binary heap instead of the bucket queue in both planners"),
     ):
         lines += [f"## {title}", ""] + table(res, name) + [""]
     lines += ["## Targets (DESIGN §6)", ""]

@@ -101,7 +101,8 @@ std::string params_repr(const PlannerParams& p) {
   os << std::setprecision(6) << "PlannerParams(robot_radius=" << p.robot_radius << ", w_turn=" << p.w_turn
      << ", w_obstacle=" << p.w_obstacle << ", obstacle_influence=" << p.obstacle_influence << ", w_edge=" << p.w_edge
      << ", edge_margin=" << p.edge_margin << ", allow_unknown=" << (p.allow_unknown ? "True" : "False")
-     << ", start_escape_radius=" << p.start_escape_radius << ")";
+     << ", start_escape_radius=" << p.start_escape_radius << ", bucket_queue=" << (p.bucket_queue ? "True" : "False")
+     << ")";
   return os.str();
 }
 
@@ -215,7 +216,7 @@ void register_planning(py::module_& m) {
                             "      + w_edge * max(0, (edge_margin - edge_distance) / edge_margin))\n"
                             "+ w_turn * (heading change in 45 degree units). Lengths in metres.")
       .def(py::init([](double robot_radius, double w_turn, double w_obstacle, double obstacle_influence, double w_edge,
-                       double edge_margin, bool allow_unknown, double start_escape_radius) {
+                       double edge_margin, bool allow_unknown, double start_escape_radius, bool bucket_queue) {
              PlannerParams p;
              p.robot_radius = robot_radius;
              p.w_turn = w_turn;
@@ -225,6 +226,7 @@ void register_planning(py::module_& m) {
              p.edge_margin = edge_margin;
              p.allow_unknown = allow_unknown;
              p.start_escape_radius = start_escape_radius;
+             p.bucket_queue = bucket_queue;
              p.validate();
              return p;
            }),
@@ -233,7 +235,8 @@ void register_planning(py::module_& m) {
            py::arg("obstacle_influence") = PlannerParams().obstacle_influence,
            py::arg("w_edge") = PlannerParams().w_edge, py::arg("edge_margin") = PlannerParams().edge_margin,
            py::arg("allow_unknown") = PlannerParams().allow_unknown,
-           py::arg("start_escape_radius") = PlannerParams().start_escape_radius)
+           py::arg("start_escape_radius") = PlannerParams().start_escape_radius,
+           py::arg("bucket_queue") = PlannerParams().bucket_queue)
       .def_readwrite("robot_radius", &PlannerParams::robot_radius, "m; cells with clearance <= this are blocked")
       .def_readwrite("w_turn", &PlannerParams::w_turn,
                      "m-equivalent per 45 degrees of heading change; 0 = plain Dijkstra")
@@ -244,6 +247,8 @@ void register_planning(py::module_& m) {
       .def_readwrite("allow_unknown", &PlannerParams::allow_unknown)
       .def_readwrite("start_escape_radius", &PlannerParams::start_escape_radius,
                      "m; non-occupied cells this close to the start are traversable")
+      .def_readwrite("bucket_queue", &PlannerParams::bucket_queue,
+                     "Dijkstra's queue: True = buckets one cell wide (Dial's), False = a binary heap; same costs")
       .def("validate", &PlannerParams::validate)
       .def("__repr__", &params_repr);
 
@@ -263,8 +268,19 @@ void register_planning(py::module_& m) {
            "grid_rect: (x0, y0, width, height) of the grid in patch columns/rows for the edge penalty, or None.\n"
            "p_free / p_occupied: a cell is free below p_free, occupied above p_occupied (unknown = log-odds 0).")
       .def(
-          "search", [](LocalPlanner& pl, const py::handle& start) { pl.search(to_cell(start)); }, py::arg("start"),
-          "Dijkstra from start (gx, gy) to every cell; then query cost / path / costs.")
+          "search",
+          [](LocalPlanner& pl, const py::handle& start, const py::object& targets) {
+            if (targets.is_none()) {
+              pl.search(to_cell(start));
+            } else {
+              pl.search(to_cell(start), to_cells(targets));
+            }
+          },
+          py::arg("start"), py::arg("targets") = py::none(),
+          "Dijkstra from start (gx, gy) to every cell; then query cost / path / costs.\n"
+          "targets: (k, 2) global cells or None; if given, the search stops once their costs are final\n"
+          "(exact for them and for every cell no dearer than the dearest reachable one; other cells may read\n"
+          "inf or more), with the same costs and paths for them as a whole search.")
       .def(
           "cost", [](const LocalPlanner& pl, const py::handle& goal) { return pl.cost(to_cell(goal)); },
           py::arg("goal"), "least cost from the last search's start (inf if unreachable)")

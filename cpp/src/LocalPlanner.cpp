@@ -177,7 +177,7 @@ bool LocalPlanner::move_allowed(Index u, int d) const {
 
 template <bool Directional, bool AStar>
 void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::vector<Index>& parent,
-                       std::vector<std::uint32_t>* stamp, std::uint32_t gen) {
+                       std::vector<std::uint32_t>* stamp, std::uint32_t gen, const std::vector<Index>* targets) {
   const std::size_t nstates = enter_.size() * (Directional ? 8 : 1);
   if (!AStar) {
     dist.assign(nstates, kInf);
@@ -216,14 +216,15 @@ void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::
   // Dijkstra: a bucket queue one cell length wide (every step costs at least that; the factor
   // below keeps rounding from putting a successor into its parent's bucket). A*: a binary heap,
   // whose reduced step costs can be zero.
-  if constexpr (AStar) {
+  const bool use_heap = AStar || !params_.bucket_queue;
+  if (use_heap) {
     heap_.clear();
   } else {
     buckets_.reset(cell_ * (1.0 - 1e-9));
     settled_.assign(nstates, 0);
   }
   auto push = [&](double key, Index s) {
-    if constexpr (AStar) {
+    if (use_heap) {
       heap_.push(HeapEntry{key, s});
     } else {
       buckets_.push(key, s);
@@ -240,10 +241,27 @@ void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::
     put(static_cast<std::size_t>(start), 0.0, -1);
     push(h0, start);
   }
+  // Early stop (Dijkstra with targets): a cell whose cheapest heading costs no more than the
+  // queue's lower bound is final (every later step starts there and adds at least one cell
+  // length). Checked when the bound reaches the dearest target seen last time.
+  double check_at = (!use_heap && targets && !targets->empty()) ? 0.0 : kInf;
+  auto targets_final = [&]() {
+    double dearest = 0.0;
+    for (const Index t : *targets) {
+      double m = kInf;
+      for (int d = 0; d < (Directional ? 8 : 1); ++d)
+        m = std::min(m, D[static_cast<std::size_t>(t) * (Directional ? 8 : 1) + d]);
+      dearest = std::max(dearest, m);
+    }
+    const double lower = buckets_.lower_bound();
+    if (dearest <= lower) return true;
+    check_at = dearest < kInf ? dearest : lower + 8.0 * cell_;
+    return false;
+  };
   for (;;) {
     Index s;
     double g;
-    if constexpr (AStar) {
+    if (use_heap) {
       if (heap_.empty()) break;
       const HeapEntry e = heap_.pop();
       s = e.state;
@@ -251,6 +269,7 @@ void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::
       if (e.key > g + heuristic(Directional ? (s >> 3) : s)) continue;  // stale entry
     } else {
       if (!buckets_.pop(s)) break;
+      if (buckets_.lower_bound() >= check_at && targets_final()) break;
       if (settled_[static_cast<std::size_t>(s)]) continue;  // queued again since
       settled_[static_cast<std::size_t>(s)] = 1;
       g = D[s];
@@ -296,15 +315,26 @@ void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::
   }
 }
 
-void LocalPlanner::search(Cell start) {
+void LocalPlanner::search(Cell start) { search(start, {}); }
+
+void LocalPlanner::search(Cell start, const std::vector<Cell>& targets) {
   check_inside("start", start);
+  for (const Cell& c : targets) check_inside("target", c);
   set_escape_zone(start);
   start_ = start;
   start_index_ = padded(start);
+  // Targets no step can enter (blocked now) keep +inf whatever the search does: left out.
+  std::vector<Index> stops;
+  stops.reserve(targets.size());
+  for (const Cell& c : targets) {
+    const Index i = padded(c);
+    if (i == start_index_ || enter_[static_cast<std::size_t>(i)] < kInf) stops.push_back(i);
+  }
+  if (stops.empty() && !targets.empty()) stops.push_back(start_index_);
   if (directional_) {
-    run<true, false>(start_index_, -1, dist_, parent_, nullptr, 0);
+    run<true, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops);
   } else {
-    run<false, false>(start_index_, -1, dist_, parent_, nullptr, 0);
+    run<false, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops);
   }
   cell_cost_.resize(static_cast<std::size_t>(width_ * height_));
   for (CellIndex r = 0; r < height_; ++r) {

@@ -760,9 +760,17 @@ class PlannerParams:
         edge_margin: typing.SupportsFloat | typing.SupportsIndex = 0.35,
         allow_unknown: bool = False,
         start_escape_radius: typing.SupportsFloat | typing.SupportsIndex = 0.35,
+        bucket_queue: bool = True,
     ) -> None: ...
     def __repr__(self) -> str: ...
     def validate(self) -> None: ...
+    @property
+    def bucket_queue(self) -> bool:
+        """
+        Dijkstra's queue: True = buckets one cell wide (Dial's), False = a binary heap; same costs
+        """
+    @bucket_queue.setter
+    def bucket_queue(self, arg0: bool) -> None: ...
     @property
     def edge_margin(self) -> float:
         """
@@ -863,9 +871,12 @@ class LocalPlanner:
         A* with the octile heuristic: (cost, path) with the same optimal cost as search + cost;
         leaves the last search's results untouched
         """
-    def search(self, start: typing.Any) -> None:
+    def search(self, start: typing.Any, targets: typing.Any = None) -> None:
         """
         Dijkstra from start (gx, gy) to every cell; then query cost / path / costs.
+        targets: (k, 2) global cells or None; if given, the search stops once their costs are final
+        (exact for them and for every cell no dearer than the dearest of them; other cells may read
+        inf or more), with the same costs and paths for them as a whole search.
         """
     @property
     def cell_size(self) -> float: ...

@@ -89,6 +89,7 @@ def _copy_params(p: Any, **changes: Any) -> Any:
         robot_radius=p.robot_radius, w_turn=p.w_turn, w_obstacle=p.w_obstacle,
         obstacle_influence=p.obstacle_influence, w_edge=p.w_edge, edge_margin=p.edge_margin,
         allow_unknown=p.allow_unknown, start_escape_radius=p.start_escape_radius,
+        bucket_queue=p.bucket_queue,
     )  # fmt: skip
     for k, v in changes.items():
         setattr(q, k, v)
@@ -645,7 +646,11 @@ class HierarchicalPlanner:
                 if math.isfinite(m):
                     goal_edges[i] = m
         pl_s, org_s = planner_for(ks)
-        pl_s.search(start)
+        # the start search serves every gateway of its grid (and the goal if it lies there)
+        stops = [self.outer[i] for i in self.by_grid.get(ks, [])]
+        if ks == kt:
+            stops.append(np.array([goal], dtype=np.int64))
+        pl_s.search(start, np.concatenate(stops) if stops else None)
         cost_s = np.asarray(pl_s.costs())
         searches += 2
         start_edges: list[tuple[int, float]] = []
@@ -688,7 +693,7 @@ class HierarchicalPlanner:
                 score = c + to_target
             elif not astar:
                 pl, org = planner_for(key)
-                pl.search(entry)
+                pl.search(entry, cand)
                 searches += 1
                 c = costs_at(np.asarray(pl.costs()), org, cand)
                 score = c + to_target
@@ -727,7 +732,7 @@ class HierarchicalPlanner:
             piece = np.asarray(piece)
             searches += 1
         else:
-            pl.search(entry)
+            pl.search(entry, [goal])
             searches += 1
             cost, piece = float(pl.cost(goal)), np.asarray(pl.path(goal))
         if len(piece) == 0 or not math.isfinite(cost):

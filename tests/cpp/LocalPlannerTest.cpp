@@ -440,6 +440,69 @@ TEST(LocalPlanner, ClearanceIsDistanceToTheNearestOccupiedCellInMetres) {
   EXPECT_TRUE(LocalPlanner(empty, kModel, 0.07).clearance().isInf().all());
 }
 
+TEST(LocalPlanner, BucketQueueAndBinaryHeapGiveTheSameCosts) {
+  // Dial's buckets settle one cell length of cost at a time in any order; the heap in cost
+  // order. Both are exact: the same cost for every cell, with and without the heading state.
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 30; ++trial) {
+    const int w = 10 + static_cast<int>(rng() % 30), h = 10 + static_cast<int>(rng() % 30);
+    const Cell origin{static_cast<CellIndex>(rng() % 40) - 20, static_cast<CellIndex>(rng() % 40) - 20};
+    const Patch p = random_patch(rng, w, h, origin);
+    PlannerParams bucket, heap;
+    bucket.w_turn = heap.w_turn = trial % 2 ? 0.0 : 0.05;
+    heap.bucket_queue = false;
+    const std::optional<GridRect> rect = GridRect{2, 2, w - 4, h - 4};
+    LocalPlanner a(p, kModel, 0.07, bucket, rect), b(p, kModel, 0.07, heap, rect);
+    const Cell start{origin.x + w / 2, origin.y + h / 2};
+    a.search(start);
+    b.search(start);
+    const DoubleArray ca = a.costs(), cb = b.costs();
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        if (cb(r, c) == kInf) {
+          EXPECT_EQ(ca(r, c), kInf);
+        } else {
+          EXPECT_NEAR(ca(r, c), cb(r, c), 1e-12) << "trial " << trial << ", cell " << c << "," << r;
+        }
+      }
+  }
+}
+
+TEST(LocalPlanner, SearchWithTargetsStopsEarlyWithTheTargetsCostsAndPaths) {
+  // The targets' costs and paths equal a whole search's; so does every cell no dearer than the
+  // dearest reachable target; the search stops before the patch is done (some cell left at inf).
+  std::mt19937 rng(5);
+  int stopped_early = 0;
+  for (int trial = 0; trial < 30; ++trial) {
+    const int w = 30 + static_cast<int>(rng() % 20), h = 30 + static_cast<int>(rng() % 20);
+    const Cell origin{0, 0};
+    const Patch p = trial % 3 == 0 ? make_patch(w, h, origin) : random_patch(rng, w, h, origin);
+    PlannerParams prm;
+    prm.w_turn = trial % 2 ? 0.0 : 0.05;
+    LocalPlanner whole(p, kModel, 0.07, prm), part(p, kModel, 0.07, prm);
+    const Cell start{w / 4, h / 4};
+    std::vector<Cell> targets;
+    for (int k = 0; k < 3; ++k) targets.push_back(Cell{w / 4 + static_cast<CellIndex>(rng() % 8), h / 4 + k});
+    whole.search(start);
+    part.search(start, targets);
+    double dearest = 0.0;
+    for (const Cell& t : targets) {
+      EXPECT_EQ(part.cost(t), whole.cost(t));
+      EXPECT_EQ(part.path(t), whole.path(t));
+      if (whole.cost(t) < kInf) dearest = std::max(dearest, whole.cost(t));
+    }
+    const DoubleArray cw = whole.costs(), cp = part.costs();
+    bool unfinished = false;
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c) {
+        if (cw(r, c) <= dearest) EXPECT_EQ(cp(r, c), cw(r, c)) << "trial " << trial << ", cell " << c << "," << r;
+        if (cw(r, c) < kInf && cp(r, c) == kInf) unfinished = true;
+      }
+    if (dearest < kInf && unfinished) ++stopped_early;
+  }
+  EXPECT_GT(stopped_early, 10);
+}
+
 TEST(LocalPlanner, BestNearIsTheBruteForceMinimumOfCostPlusTwiceTheDistance) {
   // Against a direct scan of costs(): the disc, the region, centres outside the patch, and the
   // first cell in row-major order on ties (a uniform open patch has many equal scores).

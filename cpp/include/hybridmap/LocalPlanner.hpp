@@ -32,6 +32,10 @@ struct PlannerParams {
   double edge_margin = 0.35;          ///< m; distance to the grid edge beyond which it costs nothing (> 0)
   bool allow_unknown = false;         ///< unknown cells (log-odds 0) are traversable like free ones
   double start_escape_radius = 0.35;  ///< m; non-occupied cells this close to the start are traversable (>= 0)
+  /// Dijkstra's queue: true = buckets one cell length wide (Dial's; every step costs at least
+  /// that), false = a binary heap (DESIGN §6's anchor). The same costs; only which of several
+  /// equally cheap parents a cell keeps may differ. A* always uses the heap.
+  bool bucket_queue = true;
 
   /// @throws InvalidArgument naming the first bad field.
   void validate() const;
@@ -74,6 +78,13 @@ class LocalPlanner {
   /// Dijkstra from `start` (global cell) to every cell of the patch.
   /// @throws InvalidArgument if start is outside the patch.
   void search(Cell start);
+  /// Dijkstra from `start` that stops as soon as the costs of all of `targets` (global cells of
+  /// the patch) are final: cost() and path() are exact for them and for every cell no dearer than
+  /// the dearest reachable one; other cells may read +inf or more than their cost. The targets'
+  /// costs and paths are those of search(start). An empty list, or the binary-heap queue
+  /// (PlannerParams::bucket_queue false), searches the whole patch.
+  /// @throws InvalidArgument if start or a target is outside the patch.
+  void search(Cell start, const std::vector<Cell>& targets);
   bool searched() const { return searched_; }
   /// Start of the last search().
   Cell start() const { return start_; }
@@ -136,7 +147,7 @@ class LocalPlanner {
 
   template <bool Directional, bool AStar>
   void run(Index start, Index goal, std::vector<double>& dist, std::vector<Index>& parent,
-           std::vector<std::uint32_t>* stamp, std::uint32_t gen);
+           std::vector<std::uint32_t>* stamp, std::uint32_t gen, const std::vector<Index>* targets = nullptr);
 
   Cell origin_;
   CellIndex width_ = 0, height_ = 0;
@@ -206,6 +217,8 @@ class LocalPlanner {
       inv_ = 1.0 / width;
       cur_ = pos_ = top_ = 0;
     }
+    /// No state still queued costs less than this.
+    double lower_bound() const { return static_cast<double>(cur_) / inv_; }
     void push(double key, Index s) {
       std::size_t b = static_cast<std::size_t>(key * inv_);
       if (b < cur_) b = cur_;  // rounding at a bucket boundary: never behind the scan
