@@ -34,7 +34,10 @@ void register_simulation(py::module_& m) {
       .def_readwrite("lookahead", &FollowParams::lookahead)
       .def_readwrite("replan_period", &FollowParams::replan_period)
       .def_readwrite("stuck_time", &FollowParams::stuck_time)
-      .def_readwrite("goal_timeout", &FollowParams::goal_timeout);
+      .def_readwrite("goal_timeout", &FollowParams::goal_timeout)
+      .def_readwrite("chord_tolerance", &FollowParams::chord_tolerance,
+                     "m: the target is pulled back along the path until the segment to it passes within this of\n"
+                     "the path points before it (no aiming across a bend); inf = always the lookahead point");
 
   py::class_<Simulation>(m, "Simulation", R"doc(
 The per-step loop in C++: scan (LaserSimulator) -> map (Window + SuperGrid, or DenseGrid) ->

@@ -1,5 +1,6 @@
 #include "hybridmap/Simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <sstream>
@@ -45,6 +46,11 @@ void Simulation::set_path(const std::vector<double>& xy, const FollowParams& par
   }
   for (double v : xy) {
     if (!std::isfinite(v)) throw InvalidArgument("path has a non-finite coordinate; accepted: finite metres");
+  }
+  if (!(params.chord_tolerance >= 0.0)) {
+    std::ostringstream os;
+    os << "chord_tolerance = " << params.chord_tolerance << " is invalid; accepted: metres >= 0 (inf: off)";
+    throw InvalidArgument(os.str());
   }
   path_ = xy;
   path_index_ = 0;
@@ -122,6 +128,21 @@ bool Simulation::target(double& tx, double& ty) {
   path_index_ = best;
   std::size_t j = best;
   while (j + 1 < k && std::hypot(path_[2 * j] - p.x, path_[2 * j + 1] - p.y) < follow_.lookahead) ++j;
+  // Not across a bend: the segment robot -> path[j] must pass within chord_tolerance of the
+  // path points before it (the robot's own offset from the path does not count).
+  auto chord_follows_path = [&](std::size_t jj) {
+    const double ax = path_[2 * jj] - p.x, ay = path_[2 * jj + 1] - p.y;
+    const double len2 = ax * ax + ay * ay;
+    for (std::size_t i = best + 1; i < jj; ++i) {
+      const double bx = path_[2 * i] - p.x, by = path_[2 * i + 1] - p.y;
+      const double t = len2 > 0.0 ? std::clamp((bx * ax + by * ay) / len2, 0.0, 1.0) : 0.0;
+      const double ex = bx - t * ax, ey = by - t * ay;
+      if (ex * ex + ey * ey > follow_.chord_tolerance * follow_.chord_tolerance) return false;
+    }
+    return true;
+  };
+  if (std::isfinite(follow_.chord_tolerance))
+    while (j > best + 1 && !chord_follows_path(j)) --j;
   tx = path_[2 * j];
   ty = path_[2 * j + 1];
   return true;

@@ -875,7 +875,7 @@ class LocalPlanner:
         """
         Dijkstra from start (gx, gy) to every cell; then query cost / path / costs.
         targets: (k, 2) global cells or None; if given, the search stops once their costs are final
-        (exact for them and for every cell no dearer than the dearest of them; other cells may read
+        (exact for them and for every cell no dearer than the dearest reachable one; other cells may read
         inf or more), with the same costs and paths for them as a whole search.
         """
     @property
@@ -1475,6 +1475,14 @@ class FollowParams:
         stuck_time: typing.SupportsFloat | typing.SupportsIndex = 8.0,
         goal_timeout: typing.SupportsFloat | typing.SupportsIndex = 60.0,
     ) -> None: ...
+    @property
+    def chord_tolerance(self) -> float:
+        """
+        m: the target is pulled back along the path until the segment to it passes within this of
+        the path points before it (no aiming across a bend); inf = always the lookahead point
+        """
+    @chord_tolerance.setter
+    def chord_tolerance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def goal_timeout(self) -> float: ...
     @goal_timeout.setter

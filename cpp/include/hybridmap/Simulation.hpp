@@ -43,6 +43,11 @@ struct FollowParams {
   double replan_period = 0.0;    ///< s: raise ReplanDue this long after set_path (0: never)
   double stuck_time = 8.0;       ///< s without 0.1 m of progress -> NoProgress
   double goal_timeout = 60.0;    ///< s after set_path -> Timeout
+  /// m: the target is pulled back along the path until every path point between the robot's
+  /// nearest one and the target lies within this of the straight segment from the robot to it,
+  /// so VFH+ never aims across a bend of the path (past the corner the path goes round);
+  /// +infinity = always the lookahead point.
+  double chord_tolerance = 0.07;
 };
 
 class Simulation {

@@ -1,0 +1,122 @@
+"""Path following in the C++ step loop: the VFH+ target never lies across a bend of the path."""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from hybridmap import World, _core
+from hybridmap.config import ExplorationConfig
+
+# building_31, a door in the west wall: the robot in front of it, and the first 45 points of the
+# planner's path through it, which turns south-east just past the lower jamb (recorded from an
+# exploration, seed 5, at 3642.8 s, before the chord rule; the robot then turned back and forth
+# in front of the door until the run ended "stuck").
+POSE = (-23.5171, 20.7384, 2.9591)
+PATH = np.array(
+    [
+        (-23.485, 20.755),
+        (-23.415, 20.755),
+        (-23.345, 20.755),
+        (-23.275, 20.755),
+        (-23.205, 20.685),
+        (-23.135, 20.615),
+        (-23.065, 20.545),
+        (-22.995, 20.475),
+        (-22.925, 20.405),
+        (-22.925, 20.335),
+        (-22.925, 20.265),
+        (-22.925, 20.195),
+        (-22.925, 20.125),
+        (-22.925, 20.055),
+        (-22.925, 19.985),
+        (-22.855, 19.915),
+        (-22.785, 19.845),
+        (-22.715, 19.775),
+        (-22.645, 19.705),
+        (-22.575, 19.635),
+        (-22.505, 19.565),
+        (-22.435, 19.495),
+        (-22.365, 19.425),
+        (-22.295, 19.425),
+        (-22.225, 19.425),
+        (-22.155, 19.425),
+        (-22.085, 19.425),
+        (-22.015, 19.425),
+        (-21.945, 19.425),
+        (-21.875, 19.425),
+        (-21.805, 19.425),
+        (-21.735, 19.425),
+        (-21.665, 19.425),
+        (-21.595, 19.425),
+        (-21.525, 19.425),
+        (-21.455, 19.425),
+        (-21.385, 19.425),
+        (-21.315, 19.425),
+        (-21.245, 19.425),
+        (-21.175, 19.425),
+        (-21.105, 19.425),
+        (-21.035, 19.425),
+        (-20.965, 19.425),
+        (-20.895, 19.425),
+        (-20.825, 19.425),
+    ]
+)
+
+
+def follow(world: World, chord_tolerance: float, steps: int = 600) -> tuple[str, float]:
+    """Follow PATH from POSE with the exploration's VFH+; (event, x at the end)."""
+    cfg = ExplorationConfig()
+    laser = _core.LaserSimulator(181, math.pi, 4.0, 0.01, 0.0, 0)
+    robot = _core.Robot(POSE, cfg.robot.radius, cfg.robot.v_max, math.radians(cfg.robot.w_max_deg))
+    vp = _core.VfhParams()
+    vp.robot_radius = cfg.robot.radius
+    vp.safety_distance = cfg.safety_distance
+    vp.remember_unseen = cfg.vfh_memory
+    vp.follow_clear_segment = cfg.vfh_clear_segment
+    loop = _core.Simulation(world.raster, laser, robot, _core.VfhPlus(vp), cfg.dt)
+    follow = _core.FollowParams(cfg.goal_tolerance, 0.6, 0.0, cfg.stuck_time, 120.0)
+    follow.chord_tolerance = chord_tolerance
+    loop.set_path(PATH, follow, False)
+    event = loop.run(steps)
+    assert loop.collisions == 0
+    return event.name.lower(), float(loop.pose[0])
+
+
+@pytest.fixture(scope="module")
+def building(worlds_dir: Path) -> World:
+    return World.load(worlds_dir / "building_31.yaml")
+
+
+def test_the_path_through_a_door_that_turns_past_the_jamb_is_followed(building: World) -> None:
+    # The target is pulled back along the path until the segment to it follows the path
+    # (FollowParams.chord_tolerance, default 0.07 m): VFH+ is led through the door.
+    assert _core.FollowParams().chord_tolerance == pytest.approx(0.07)
+    event, x = follow(building, _core.FollowParams().chord_tolerance)
+    assert event == "arrived"
+    assert x > PATH[-1, 0] - 0.3
+
+
+def test_aiming_at_the_lookahead_point_round_the_jamb_never_gets_through(building: World) -> None:
+    # The point 0.6 m ahead lies past the bend: the segment to it passes the jamb closer than
+    # radius + safety, VFH+ refuses it and turns back; the robot stays west of the wall.
+    event, x = follow(building, math.inf)
+    assert event != "arrived"
+    assert x < -23.2
+
+
+def test_chord_tolerance_must_be_non_negative(building: World) -> None:
+    loop = _core.Simulation(
+        building.raster,
+        _core.LaserSimulator(181, math.pi, 4.0, 0.0, 0.0, 0),
+        _core.Robot(POSE, 0.25, 0.5, math.radians(90.0)),
+        _core.VfhPlus(_core.VfhParams()),
+        0.1,
+    )
+    bad = _core.FollowParams()
+    bad.chord_tolerance = -0.1
+    with pytest.raises(ValueError, match="chord_tolerance = -0.1 is invalid"):
+        loop.set_path(PATH, bad, False)
