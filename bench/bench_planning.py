@@ -321,6 +321,16 @@ def plot(results: list[dict[str, Any]], path: Path) -> None:
             "c" + ls + "D",
             label=f"local A*, mean ({name})",
         )
+    if all("heap" in w["settings"] for w in results):  # the same with a binary heap in both
+        s = [w["settings"]["heap"] for w in results]
+        for v, style in (("dijkstra", "b:s"), ("astar", "c:D")):
+            axes[1].plot(
+                areas,
+                [x[v]["speedup_total"] for x in s],
+                style,
+                alpha=0.6,
+                label=f"local {'Dijkstra' if v == 'dijkstra' else 'A*'} (turn, binary heap in both)",
+            )
     ax = axes[0]
     ax.set_xscale("log")
     ax.set_yscale("log")
