@@ -20,6 +20,18 @@ constexpr double kSqrt2 = 1.41421356237309504880;
 constexpr int kDx[8] = {1, 1, 0, -1, -1, -1, 0, 1};
 constexpr int kDy[8] = {0, 1, 1, 1, 0, -1, -1, -1};
 
+/// The cheapest cost of a cell over its states (its 8 incoming headings, or its one state).
+template <bool Directional>
+double cheapest(const double* dist, std::size_t cell) {
+  if constexpr (!Directional) {
+    return dist[cell];
+  } else {
+    double m = dist[cell * 8];
+    for (int d = 1; d < 8; ++d) m = std::min(m, dist[cell * 8 + d]);
+    return m;
+  }
+}
+
 int turn_units(int a, int b) {
   const int d = std::abs(a - b);
   return std::min(d, 8 - d);
@@ -247,12 +259,7 @@ void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::
   double check_at = (!use_heap && targets && !targets->empty()) ? 0.0 : kInf;
   auto targets_final = [&]() {
     double dearest = 0.0;
-    for (const Index t : *targets) {
-      double m = kInf;
-      for (int d = 0; d < (Directional ? 8 : 1); ++d)
-        m = std::min(m, D[static_cast<std::size_t>(t) * (Directional ? 8 : 1) + d]);
-      dearest = std::max(dearest, m);
-    }
+    for (const Index t : *targets) dearest = std::max(dearest, cheapest<Directional>(D, static_cast<std::size_t>(t)));
     const double lower = buckets_.lower_bound();
     if (dearest <= lower) return true;
     check_at = dearest < kInf ? dearest : lower + 8.0 * cell_;
@@ -340,10 +347,8 @@ void LocalPlanner::search(Cell start, const std::vector<Cell>& targets) {
   for (CellIndex r = 0; r < height_; ++r) {
     for (CellIndex c = 0; c < width_; ++c) {
       const std::size_t i = static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1);
-      double best = dist_[directional_ ? i * 8 : i];
-      if (directional_)
-        for (int d = 1; d < 8; ++d) best = std::min(best, dist_[i * 8 + d]);
-      cell_cost_[static_cast<std::size_t>(r * width_ + c)] = best;
+      cell_cost_[static_cast<std::size_t>(r * width_ + c)] =
+          directional_ ? cheapest<true>(dist_.data(), i) : cheapest<false>(dist_.data(), i);
     }
   }
   searched_ = true;
@@ -352,11 +357,7 @@ void LocalPlanner::search(Cell start, const std::vector<Cell>& targets) {
 double LocalPlanner::cost(Cell goal) const {
   if (!searched_) throw std::logic_error("LocalPlanner::cost called before search()");
   check_inside("goal", goal);
-  const std::size_t g = static_cast<std::size_t>(padded(goal));
-  if (!directional_) return dist_[g];
-  double best = kInf;
-  for (int d = 0; d < 8; ++d) best = std::min(best, dist_[g * 8 + d]);
-  return best;
+  return cell_cost_[static_cast<std::size_t>((goal.y - origin_.y) * width_ + (goal.x - origin_.x))];
 }
 
 std::vector<Cell> LocalPlanner::path(Cell goal) const {

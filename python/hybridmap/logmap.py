@@ -190,8 +190,8 @@ def _crossed_passages(
     pairs: list[tuple[str, str]] = []
     for old, new, at in crossings:
         edge = _STEP_EDGE[(new[0] - old[0], new[1] - old[1])]
-        ours = [x for x in g.gateways_in(old) if g.graph.nodes[x]["edge"] == edge]
-        theirs = [x for x in g.gateways_in(new) if g.graph.nodes[x]["edge"] == _FACING[edge]]
+        ours = g.gateways_by_edge(old)[edge]
+        theirs = g.gateways_by_edge(new)[_FACING[edge]]
         if _passage_between(g, ours, theirs) or any(
             (a, b) in pairs or (b, a) in pairs for a in ours for b in theirs
         ):

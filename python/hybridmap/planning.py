@@ -161,7 +161,7 @@ class TopologyUpdater:
                 (new[0] - old[0], new[1] - old[1])
             ]
             left = g.nearest(
-                [n for n in g.gateways_in(old) if g.graph.nodes[n]["edge"] == edge],
+                g.gateways_by_edge(old)[edge],
                 (pose[0], pose[1]),
             )
         prev = g.current_area

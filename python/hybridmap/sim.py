@@ -158,6 +158,19 @@ def coverage(
     return float((aligned & ref).sum()) / total
 
 
+def vfh_params(cfg: ExplorationConfig) -> Any:
+    """The VFH+ parameters an exploration drives with: the robot's radius, speed and turn limits,
+    the safety distance, and the two additions the config turns on."""
+    vp = _core.VfhParams()
+    vp.robot_radius = cfg.robot.radius
+    vp.safety_distance = cfg.safety_distance
+    vp.remember_unseen = cfg.vfh_memory
+    vp.follow_clear_segment = cfg.vfh_clear_segment
+    vp.v_max = cfg.robot.v_max
+    vp.w_max = math.radians(cfg.robot.w_max_deg)
+    return vp
+
+
 def explore(
     world: World,
     config: ExplorationConfig | None = None,
@@ -199,14 +212,7 @@ def explore(
         cfg.laser.noise_sigma, cfg.laser.dropout, seed,
     )  # fmt: skip
     robot = _core.Robot(start, cfg.robot.radius, cfg.robot.v_max, math.radians(cfg.robot.w_max_deg))
-    vp = _core.VfhParams()
-    vp.robot_radius = cfg.robot.radius
-    vp.safety_distance = cfg.safety_distance
-    vp.remember_unseen = cfg.vfh_memory
-    vp.follow_clear_segment = cfg.vfh_clear_segment
-    vp.v_max = cfg.robot.v_max
-    vp.w_max = math.radians(cfg.robot.w_max_deg)
-    vfh = _core.VfhPlus(vp)
+    vfh = _core.VfhPlus(vfh_params(cfg))
     loop = _core.Simulation(raster, laser, robot, vfh, cfg.dt)
     if cfg.mapper == "hybrid":
         hmap: Any = HybridMap(cfg.map, cfg.laser)

@@ -296,8 +296,8 @@ class TopologicalMap:
         ranked.sort()
         return [r[-1] for r in ranked]
 
-    def _gateways_by_edge(self, key: tuple[int, int]) -> dict[str, list[str]]:
-        """gateways_in(key) split by edge, each list in the same order."""
+    def gateways_by_edge(self, key: Any) -> dict[str, list[str]]:
+        """gateways_in(key) split by edge ('N', 'E', 'S', 'W'), each list in the same order."""
         out: dict[str, list[str]] = {e: [] for e in EDGES}
         nodes = self.graph.nodes
         for n in self.gateways_in(key):
@@ -365,8 +365,7 @@ class TopologicalMap:
                 f"from_key = {from_key} is invalid for grid {key}; accepted: one of its four edge "
                 f"neighbours {[neighbour_key(key, e) for e in EDGES]}"
             )
-        candidates = [g for g in self.gateways_in(key) if self.graph.nodes[g]["edge"] == edges[0]]
-        return self.nearest(candidates, xy)
+        return self.nearest(self.gateways_by_edge(key)[edges[0]], xy)
 
     def nearest(self, nodes: Iterable[str], xy: Any) -> str | None:
         """The node of ``nodes`` closest to world point ``xy`` (straight line), or None if empty."""
@@ -456,9 +455,7 @@ class TopologicalMap:
         added: list[str] = []
         updated: list[str] = []
         deleted: list[str] = []
-        existing: dict[str, list[str]] = {edge: [] for edge in EDGES}
-        for n in self.gateways_in(key):
-            existing[self.graph.nodes[n]["edge"]].append(n)
+        existing = self.gateways_by_edge(key)
         for edge in EDGES:
             dets = sorted((i for i in infos if i.edge == edge), key=lambda i: (i.first, i.last))
             olds = existing[edge]
@@ -844,12 +841,12 @@ class TopologicalMap:
         """Links each gateway of ``key`` to the matching gateway across its edge (at most one),
         and unlinks passages that no longer match."""
         tol = self.match_tolerance
-        by_edge = self._gateways_by_edge(key)
+        by_edge = self.gateways_by_edge(key)
         for edge in EDGES:
             ours = by_edge[edge]
             nkey = neighbour_key(key, edge)
             facing = _OPPOSITE[edge]
-            theirs = self._gateways_by_edge(nkey)[facing] if ours else []
+            theirs = self.gateways_by_edge(nkey)[facing] if ours else []
             pairs = []
             for a in ours:
                 da = self.graph.nodes[a]

@@ -25,6 +25,16 @@ StateArray random_raster(int h, int w, double p_occ, unsigned seed) {
   return a;
 }
 
+// Brute force: distance from the centre of pixel (c, r) to the nearest centre of an occupied pixel
+// or of the ring just outside the raster, with pixels rx x ry apart.
+double nearest_occupied(const WorldRaster& world, int c, int r, double rx, double ry) {
+  double best = kInf;
+  for (int rr = -1; rr <= world.height(); ++rr)
+    for (int cc = -1; cc <= world.width(); ++cc)
+      if (world.occupied(cc, rr)) best = std::min(best, std::hypot((c - cc) * rx, (r - rr) * ry));
+  return best;
+}
+
 // Distance from (x, y) to the closed rectangle [x0, x1] x [y0, y1].
 double rect_distance(double x, double y, double x0, double x1, double y0, double y1) {
   const double dx = std::max({x0 - x, 0.0, x - x1});
@@ -101,15 +111,7 @@ TEST(WorldRaster, ClearanceEqualsBruteForceIncludingTheBorder) {
   ASSERT_EQ(cl.cols(), w);
   for (int r = 0; r < h; ++r) {
     for (int c = 0; c < w; ++c) {
-      double best = std::numeric_limits<double>::infinity();
-      // Every occupied pixel, and the ring of pixels just outside the raster.
-      for (int rr = -1; rr <= h; ++rr) {
-        for (int cc = -1; cc <= w; ++cc) {
-          if (!world.occupied(cc, rr)) continue;
-          best = std::min(best, std::hypot((c - cc) * rx, (r - rr) * ry));
-        }
-      }
-      EXPECT_NEAR(cl(r, c), best, 1e-12) << "pixel (" << c << ", " << r << ")";
+      EXPECT_NEAR(cl(r, c), nearest_occupied(world, c, r, rx, ry), 1e-12) << "pixel (" << c << ", " << r << ")";
     }
   }
 }
@@ -256,10 +258,7 @@ TEST(WorldRaster, FreeRunIsTheLargestSafeJumpFromAnyPointOfAPixel) {
     ASSERT_EQ(run.cols(), w);
     for (int py = 0; py < h; ++py) {
       for (int px = 0; px < w; ++px) {
-        double nearest = std::numeric_limits<double>::infinity();
-        for (int qy = -1; qy <= h; ++qy)
-          for (int qx = -1; qx <= w; ++qx)
-            if (world.occupied(qx, qy)) nearest = std::min(nearest, std::hypot(qx - px, qy - py));
+        const double nearest = nearest_occupied(world, px, py, 1.0, 1.0);  // in pixel units
         const double r = run(py, px);
         if (r > 0) {
           EXPECT_LT(r + std::sqrt(2.0), nearest) << "pixel (" << px << ", " << py << ")";

@@ -10,6 +10,7 @@ import pytest
 
 from hybridmap import World, _core
 from hybridmap.config import ExplorationConfig
+from hybridmap.sim import vfh_params
 
 # building_31, a door in the west wall: the robot in front of it, and the first 45 points of the
 # planner's path through it, which turns south-east just past the lower jamb (recorded from an
@@ -72,15 +73,10 @@ def follow(world: World, chord_tolerance: float, steps: int = 600) -> tuple[str,
     cfg = ExplorationConfig()
     laser = _core.LaserSimulator(181, math.pi, 4.0, 0.01, 0.0, 0)
     robot = _core.Robot(POSE, cfg.robot.radius, cfg.robot.v_max, math.radians(cfg.robot.w_max_deg))
-    vp = _core.VfhParams()
-    vp.robot_radius = cfg.robot.radius
-    vp.safety_distance = cfg.safety_distance
-    vp.remember_unseen = cfg.vfh_memory
-    vp.follow_clear_segment = cfg.vfh_clear_segment
-    loop = _core.Simulation(world.raster, laser, robot, _core.VfhPlus(vp), cfg.dt)
-    follow = _core.FollowParams(cfg.goal_tolerance, 0.6, 0.0, cfg.stuck_time, 120.0)
-    follow.chord_tolerance = chord_tolerance
-    loop.set_path(PATH, follow, False)
+    loop = _core.Simulation(world.raster, laser, robot, _core.VfhPlus(vfh_params(cfg)), cfg.dt)
+    params = _core.FollowParams(cfg.goal_tolerance, 0.6, 0.0, cfg.stuck_time, 120.0)
+    params.chord_tolerance = chord_tolerance
+    loop.set_path(PATH, params, False)
     event = loop.run(steps)
     assert loop.collisions == 0
     return event.name.lower(), float(loop.pose[0])
