@@ -26,7 +26,7 @@ from typing import Any
 from hybridmap.sweep import machine_info, markdown_table, plot_by_world, run_sweep, summarize
 
 ROOT = Path(__file__).resolve().parents[1]
-WORLDS_DIR = ROOT.parent / "shared" / "worlds"
+WORLDS_DIR = ROOT / "tests" / "data" / "worlds"
 RESULTS = ROOT / "bench" / "results"
 WORLDS = (
     "office",

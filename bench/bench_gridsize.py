@@ -23,7 +23,7 @@ from typing import Any
 from hybridmap.sweep import machine_info, markdown_table, plot_by_grid_cells, run_sweep, summarize
 
 ROOT = Path(__file__).resolve().parents[1]
-WORLDS_DIR = ROOT.parent / "shared" / "worlds"
+WORLDS_DIR = ROOT / "tests" / "data" / "worlds"
 RESULTS = ROOT / "bench" / "results"
 WORLDS = (str(WORLDS_DIR / "autolab.png"), str(WORLDS_DIR / "cave.png"))
 SIDES = (25, 37, 49, 73, 99)

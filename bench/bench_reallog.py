@@ -38,7 +38,7 @@ from hybridmap.logs import NO_RETURN_RANGE, read_carmen
 from hybridmap.reference import compare_maps
 
 ROOT = Path(__file__).resolve().parents[1]
-DEFAULT_LOG = ROOT.parent / "shared" / "data" / "aces-corrected.log.gz"
+DEFAULT_LOG = ROOT / "tests" / "data" / "logs" / "aces-corrected.log.gz"
 DEFAULT_OUT = ROOT / "bench" / "results" / "reallog.json"
 MAPPERS = ("hybrid", "dense", "octomap")
 

@@ -1,4 +1,5 @@
-"""Shared fixtures: where the test data of ../shared lives."""
+"""Shared fixtures: where the test data lives (tests/data, copied into the repository with its
+source and licence in tests/data/README.md; nothing is read from outside the clone)."""
 
 from __future__ import annotations
 
@@ -6,22 +7,16 @@ from pathlib import Path
 
 import pytest
 
-SHARED_DIR = Path(__file__).resolve().parents[3] / "shared"
+DATA_DIR = Path(__file__).resolve().parents[1] / "data"
 
 
 @pytest.fixture(scope="session")
-def shared_dir() -> Path:
-    """The project's shared folder (worlds, data, paper)."""
-    return SHARED_DIR
+def worlds_dir() -> Path:
+    """Test worlds (see tests/data/README.md)."""
+    return DATA_DIR / "worlds"
 
 
 @pytest.fixture(scope="session")
-def worlds_dir(shared_dir: Path) -> Path:
-    """Test worlds (see worlds/README.md)."""
-    return shared_dir / "worlds"
-
-
-@pytest.fixture(scope="session")
-def data_dir(shared_dir: Path) -> Path:
+def data_dir() -> Path:
     """Real sensor data, e.g. aces-corrected.log.gz."""
-    return shared_dir / "data"
+    return DATA_DIR / "logs"
