@@ -174,6 +174,45 @@ class PlannerConfig:
 
 
 @dataclass(frozen=True)
+class ExplorerTuning:
+    """The explorer's own constants: re-planning periods, budgets, thresholds and turn rates of
+    its state machine. Written to stats.json with every other parameter."""
+
+    replan_period: float = 1.0  # s: a frontier goal is re-decided this often
+    fallback_replan_period: float = 10.0  # s: a goal planned over the whole map is re-planned
+    follow_lookahead: float = 0.6  # m: VFH+ aims at the path point this far ahead
+    same_goal_m: float = 0.5  # m: a re-decided goal this close keeps the old one's progress
+    moved_m: float = 0.3  # m of motion that count as the robot having moved
+    look_min_deg: float = 45.0  # at a frontier goal, turn to face it when it is this far off
+    look_turn: float = 0.8  # share of w_max for looking turns and the first full turn
+    recovery_turn: float = 0.6  # share of w_max for the recovery half turn
+    recovery_after: int = 2  # failed goals in a row before the next failure starts a recovery
+    stuck_failures: int = 8  # failed goals in a row and ...
+    stuck_windows: float = 6.0  # ... no motion for this many stuck_time: the run is stuck
+    frontier_visits: int = 2  # arrivals at a frontier that stays: set aside as unresolved
+    visit_block_cells: int = 4  # side of the blocks (cells) arrivals are counted in
+    set_aside_radius: float = 0.5  # m: at least this (else 2 x radius) round a set-aside goal
+    frontier_reach_margin: float = 0.45  # m beyond the radius: reachable cell near a frontier
+    candidate_budget: int = 6  # times a global candidate (an area: its grid) may be chosen
+    fallback_budget: int = 30  # plans over the whole map per run
+    revive_budget: int = 3  # times the frontiers of one grid are revived
+    orphan_recheck: float = 20.0  # s between re-evaluations of a grid's unlinked gateways
+    frontier_cache: float = 2.0  # s a far grid's "still has frontiers" answer is kept
+    crossing_retries: int = 4  # routes re-planned when one leads over a failed crossing
+    gateway_snap_cells: int = 2  # cells round a crossing point searched for a reachable one
+    spin_events: int = 200  # decisions at one instant before the run counts as stuck
+    spin_give_up: int = 20  # ... and every this many, the goal is set aside
+
+    def __post_init__(self) -> None:
+        for f in dataclasses.fields(self):
+            v = getattr(self, f.name)
+            if f.type in ("int", int):
+                _int_at_least(f.name, v, 1)
+            else:
+                _positive(f.name, v)
+
+
+@dataclass(frozen=True)
 class ExplorationConfig:
     """Everything one exploration run uses."""
 
@@ -181,6 +220,7 @@ class ExplorationConfig:
     laser: LaserConfig = field(default_factory=LaserConfig)
     robot: RobotConfig = field(default_factory=RobotConfig)
     planner: PlannerConfig = field(default_factory=PlannerConfig)
+    tuning: ExplorerTuning = field(default_factory=ExplorerTuning)
     mapper: str = "hybrid"
     dt: float = 0.1
     max_sim_time: float = 7200.0
@@ -200,6 +240,9 @@ class ExplorationConfig:
     crossing_overshoot: float = 0.3
     stuck_time: float = 8.0
     candidate_distance: str = "graph"
+    # How the next goal is chosen: "default" is the mapper's own (hybrid: the paper's rule,
+    # global: nearest frontier); see STRATEGIES.
+    strategy: str = "default"
 
     def __post_init__(self) -> None:
         for name, typ in _SECTIONS.items():
@@ -229,6 +272,12 @@ class ExplorationConfig:
             raise ConfigError(
                 f"candidate_distance = {self.candidate_distance!r} is invalid; accepted: 'graph' or 'euclidean'"
             )
+        accepted = STRATEGIES[self.mapper]
+        if self.strategy != "default" and self.strategy not in accepted:
+            raise ConfigError(
+                f"strategy = {self.strategy!r} is invalid for mapper {self.mapper!r}; accepted: "
+                + ", ".join(repr(a) for a in ("default", *accepted))
+            )
         if self.map.cell_size >= self.laser.max_range:
             raise ConfigError(
                 f"cell_size = {self.map.cell_size} is invalid; accepted: smaller than the laser range "
@@ -239,6 +288,11 @@ class ExplorationConfig:
                 f"cell_size = {self.map.cell_size} is invalid; accepted: at most the robot radius "
                 f"({self.robot.radius} m), or the robot cannot be planned for"
             )
+
+    @property
+    def strategy_name(self) -> str:
+        """The strategy in use: `strategy`, or the mapper's default for "default"."""
+        return STRATEGIES[self.mapper][0] if self.strategy == "default" else self.strategy
 
     def to_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self)
@@ -262,11 +316,18 @@ class ExplorationConfig:
         return dataclasses.replace(self, **changes)
 
 
+#: Strategies per mapper, the default first.
+STRATEGIES: dict[str, tuple[str, ...]] = {
+    "hybrid": ("paper",),
+    "global": ("nearest", "explore_lite"),
+}
+
 _SECTIONS: dict[str, type] = {
     "map": MapConfig,
     "laser": LaserConfig,
     "robot": RobotConfig,
     "planner": PlannerConfig,
+    "tuning": ExplorerTuning,
 }
 
 

@@ -18,7 +18,7 @@ import numpy as np
 
 from . import _core
 from .config import ConfigError, ExplorationConfig
-from .explore import GlobalExplorer, HybridExplorer, State
+from .exploration import Event, GlobalExplorer, GoalKind, HybridExplorer, State
 from .mapping import HybridMap, beam_angles, classify, sensor_model
 from .world import World
 
@@ -224,13 +224,16 @@ def explore(
         loop.attach_dense(hmap.grid)
     # Re-planning periods: a frontier goal every replan_period; a fallback goal (planned over
     # the whole map, tens of ms) less often; a gateway leg never (followed lazily, §II-F).
+    tu = cfg.tuning
     replan = {
-        "frontier": explorer.replan_period,
-        "fallback": explorer.fallback_replan_period,
-        "gateway": 0.0,
+        GoalKind.FRONTIER: tu.replan_period,
+        GoalKind.FALLBACK: tu.fallback_replan_period,
+        GoalKind.GATEWAY: 0.0,
     }
     follow = {
-        kind: _core.FollowParams(cfg.goal_tolerance, 0.6, period, cfg.stuck_time, cfg.goal_timeout)
+        kind: _core.FollowParams(
+            cfg.goal_tolerance, tu.follow_lookahead, period, cfg.stuck_time, cfg.goal_timeout
+        )
         for kind, period in replan.items()
     }
     steps_max = int(math.ceil(cfg.max_sim_time / cfg.dt - 1e-9))
@@ -274,15 +277,19 @@ def explore(
             same_time_events += 1
         else:
             last_event_time, same_time_events = loop.time, 0
-        if same_time_events > 200:
+        if same_time_events > tu.spin_events:
             termination = "stuck"
             break
-        if same_time_events and same_time_events % 20 == 0 and explorer.goal is not None:
+        if (
+            same_time_events
+            and same_time_events % tu.spin_give_up == 0
+            and explorer.goal is not None
+        ):
             explorer.give_up("no_progress")
         t0 = time.perf_counter()
         explorer.t = loop.time
         before = explorer.goal
-        explorer.react(event, loop.pose, tuple(loop.key) if cfg.mapper == "hybrid" else None)
+        explorer.react(Event.of(ev), loop.pose, tuple(loop.key) if cfg.mapper == "hybrid" else None)
         if explorer.state == State.DONE:
             termination = "stuck" if explorer.stuck else "complete"
             explorer_time += time.perf_counter() - t0
@@ -339,10 +346,10 @@ def explore(
         "plans": explorer.plans,
         "goals_reached": explorer.goals_reached,
         "recoveries": explorer.recoveries,
-        "fallback_plans": int(getattr(explorer, "fallbacks", 0)),
-        "blacklisted_goals": len(explorer.blacklist.points) + len(explorer.blacklist.nodes),
-        "blacklist": explorer.blacklist.as_list(),
-        "state_transitions": dict(sorted(explorer.transitions.items())),
+        "fallback_plans": int(explorer.extra_stats().get("fallback_plans", 0)),
+        "blacklisted_goals": len(explorer.set_aside),
+        "blacklist": explorer.set_aside.as_list(),
+        "state_transitions": dict(sorted(explorer.machine.counts.items())),
         "timings_s": {k: round(v, 6) for k, v in timings.items()},
         "seed": seed,
         "parameters": cfg.to_dict(),

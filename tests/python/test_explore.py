@@ -12,7 +12,7 @@ import yaml
 from PIL import Image
 
 import hybridmap as hm
-from hybridmap.explore import State
+from hybridmap.exploration import State
 
 
 def two_rooms() -> hm.World:

@@ -9,7 +9,8 @@ import numpy as np
 import pytest
 
 from hybridmap.config import ExplorationConfig
-from hybridmap.explore import HybridExplorer
+from hybridmap.exploration import HybridExplorer, State
+from hybridmap.exploration.machine import Moves
 from hybridmap.mapping import HybridMap
 from hybridmap.topology import GatewayInfo
 
@@ -73,7 +74,7 @@ def ring():
 def test_the_short_way_crosses_the_east_gateway(ring):
     ex, tm, area, on, pose = ring
     target = on[(1, 0), "E"]
-    assert ex.go_towards(target, pose, StubPlanner())
+    assert ex.go_towards(Moves(State.GLOBAL_EXPLORATION), target, pose, StubPlanner())
     assert ex.goal is not None and ex.goal.node == on[(0, 0), "E"]
     assert ex.goal.target == target
 
@@ -83,7 +84,7 @@ def test_a_failed_crossing_leaves_the_paths_and_the_long_way_is_taken(ring):
     east, north = on[(0, 0), "E"], on[(0, 0), "N"]
     ex.crossing_failed(east)
     assert not tm.graph.has_edge(area, east)
-    assert ex.go_towards(on[(1, 0), "E"], pose, StubPlanner())
+    assert ex.go_towards(Moves(State.GLOBAL_EXPLORATION), on[(1, 0), "E"], pose, StubPlanner())
     assert ex.goal is not None and ex.goal.node == north
 
 
@@ -92,7 +93,7 @@ def test_a_failed_crossing_linked_again_by_a_re_evaluation_is_cut_again(ring):
     east, north = on[(0, 0), "E"], on[(0, 0), "N"]
     ex.crossing_failed(east)
     tm.set_reachability(area, {east: True})  # what a later re-evaluation may do
-    assert ex.go_towards(on[(1, 0), "E"], pose, StubPlanner())
+    assert ex.go_towards(Moves(State.GLOBAL_EXPLORATION), on[(1, 0), "E"], pose, StubPlanner())
     assert ex.goal is not None and ex.goal.node == north
     assert not tm.graph.has_edge(area, east)
 
@@ -101,5 +102,5 @@ def test_with_both_crossings_failed_there_is_no_way(ring):
     ex, tm, area, on, pose = ring
     ex.crossing_failed(on[(0, 0), "E"])
     ex.crossing_failed(on[(0, 0), "N"])
-    assert not ex.go_towards(on[(1, 0), "E"], pose, StubPlanner())
+    assert not ex.go_towards(Moves(State.GLOBAL_EXPLORATION), on[(1, 0), "E"], pose, StubPlanner())
     assert ex.goal is None

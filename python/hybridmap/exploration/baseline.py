@@ -1,0 +1,45 @@
+"""The global-grid baseline's explorer: frontiers over one dense grid (Yamauchi), Dijkstra over
+the whole grid, the same robot, laser and VFH+ (DESIGN §4)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..config import ExplorationConfig
+from ..planning import PatchPlanner
+from .explorer import Explorer, Pose
+from .goals import Goal, GoalKind
+from .machine import Moves, State
+
+
+class GlobalExplorer(Explorer):
+    """Each decision searches the whole dense grid from the robot and lets the strategy pick
+    among every reachable frontier (nearest, or explore_lite's cost)."""
+
+    name = "global"
+
+    def __init__(
+        self, dense: Any, model: Any, cfg: ExplorationConfig, clock: Callable[[], float]
+    ) -> None:
+        super().__init__(cfg, clock)
+        self.dense = dense
+        self.model = model
+
+    def decide(self, moves: Moves, pose: Pose) -> None:
+        arr = np.asarray(self.dense.array())
+        o = self.dense.origin
+        origin = (int(o[0]), int(o[1]))
+        start = self.dense.world_to_cell(pose[0], pose[1])
+        planner = PatchPlanner(
+            arr, origin, self.cell, self.cfg, self.model, None, (int(start[0]), int(start[1]))
+        )
+        choice = self.frontier_goal(planner, arr, origin, None, self.model, True, pose)
+        if choice is None:
+            moves.to(State.DONE, "no frontiers")
+            return
+        cell, look = choice
+        self.goal = Goal.along(GoalKind.FRONTIER, planner.path_world(cell), look_at=look)
+        moves.to(State.MOVING_LOCAL, f"frontier ({self.strategy.name})")

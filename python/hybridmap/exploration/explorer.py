@@ -1,0 +1,207 @@
+"""What both explorers share: reacting to the step loop's events through the state machine,
+goal following, progress, setting goals aside and recovery."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any, TypeVar
+
+import numpy as np
+
+from ..config import ExplorationConfig
+from ..geometry import wrap_angle
+from ..planning import PatchPlanner
+from .frontiers import Region, frontier_options
+from .goals import Goal, GoalKind, SetAside, Visits
+from .machine import Event, Flow, Moves, State, StateMachine, Step, handler_for, tail
+from .strategies import Strategy, make_strategy
+
+Pose = tuple[float, float, float]
+#: A fixed (v, w, seconds) drive: turns on the spot.
+Command = tuple[float, float, float]
+T = TypeVar("T")
+
+
+@dataclass
+class Progress:
+    """When the robot last moved `moved_m`, and the goals failed since."""
+
+    moved_m: float
+    last_pose: tuple[float, float] | None = None
+    last_moved: float = 0.0
+    failures: int = 0
+
+    def note(self, pose: Pose, t: float) -> None:
+        p = self.last_pose
+        if p is None or math.hypot(pose[0] - p[0], pose[1] - p[1]) > self.moved_m:
+            self.last_pose = (pose[0], pose[1])
+            self.last_moved = t
+            self.failures = 0
+
+    def stuck(self, t: float, cfg: ExplorationConfig) -> bool:
+        """Goals keep failing and the robot has not moved for many stuck windows, recoveries
+        included."""
+        tu = cfg.tuning
+        return (
+            self.failures >= tu.stuck_failures
+            and t - self.last_moved > tu.stuck_windows * cfg.stuck_time
+        )
+
+
+class Explorer:
+    """Reacts to the events of the C++ step loop (`react`). Afterwards `goal` is the goal to
+    follow (None: none), or `command` a fixed drive, or `state` is DONE."""
+
+    name = "base"
+
+    def __init__(self, cfg: ExplorationConfig, clock: Callable[[], float]) -> None:
+        self.cfg = cfg
+        self.tuning = cfg.tuning
+        self.cell = cfg.map.cell_size
+        self.clock = clock
+        self.machine = StateMachine()
+        self.strategy: Strategy = make_strategy(cfg)
+        self.goal: Goal | None = None
+        self.command: Command | None = None
+        self.keep_progress = False
+        self.set_aside = SetAside(radius=max(self.tuning.set_aside_radius, 2 * cfg.robot.radius))
+        self.visits = Visits(self.cell, self.tuning.visit_block_cells)
+        self.progress = Progress(self.tuning.moved_m)
+        self.t = 0.0
+        self.stuck = False
+        self.planning_time = 0.0
+        self.plans = 0
+        self.goals_reached = 0
+        self.recoveries = 0
+
+    @property
+    def state(self) -> State:
+        return self.machine.state
+
+    @property
+    def log(self) -> list[tuple[float, str, str, str]]:
+        return self.machine.log
+
+    def react(self, event: Event, pose: Pose, key: tuple[int, int] | None = None) -> None:
+        """One decision, on an event of the step loop."""
+        self.progress.note(pose, self.t)
+        self.command = None
+        self.keep_progress = False
+        self.map_changed()
+        moves = Moves(self.machine.state)
+        step = Step(event, pose, key)
+        if handler_for(moves.state, event)(self, moves, step) is Flow.DECIDE:
+            tail(self, moves, pose)
+        self.machine.apply(moves, self.t)
+
+    # -- what the explorers decide (overridden) --------------------------------------------
+
+    def decide(self, moves: Moves, pose: Pose) -> None:
+        """A new goal (or DONE) when there is none."""
+        raise NotImplementedError
+
+    def redecide(self, moves: Moves, pose: Pose) -> None:
+        """The replan period of a frontier goal is up: decide again with what the map learnt."""
+        self.goal = None
+        self.decide(moves, pose)
+
+    def replan_fallback(self, moves: Moves, pose: Pose) -> None:
+        """The replan period of a whole-map goal is up (hybrid map only)."""
+
+    def enter_grid(self, moves: Moves, key: tuple[int, int], pose: Pose) -> None:
+        """The robot entered another grid (hybrid map only)."""
+
+    def crossing_failed(self, gateway: str) -> None:
+        """The crossing point of `gateway` was reached without changing grid."""
+
+    def map_changed(self) -> None:
+        """Time has passed since the last decision, so the map may have changed."""
+
+    # -- shared mechanics -----------------------------------------------------------------
+
+    def give_up(self, reason: str) -> None:
+        """Set the current goal aside (its place, its gateway and its candidate)."""
+        g = self.goal
+        if g is not None:
+            if g.node is not None and g.kind is GoalKind.GATEWAY:
+                self.set_aside.nodes.add(g.node)
+            if g.target is not None:
+                self.set_aside.nodes.add(g.target)
+            self.set_aside.add_point(g.look_at or g.xy, g.kind.value, reason)
+        self.goal = None
+        self.progress.failures += 1
+
+    def note_arrival(self) -> None:
+        """A frontier goal reached `frontier_visits` times without the frontier going away
+        cannot be resolved from where the planner can take the robot: set it aside."""
+        g = self.goal
+        assert g is not None
+        self.goals_reached += 1
+        if g.kind in (GoalKind.FRONTIER, GoalKind.FALLBACK) and g.look_at is not None:
+            if self.visits.arrive(g.look_at) >= self.tuning.frontier_visits:
+                self.set_aside.add_point(g.look_at, "frontier", "unresolved")
+        self.goal = None
+
+    def look_command(self, goal: Goal, pose: Pose) -> Command | None:
+        """Face the frontier a goal served: the laser sees only ahead, so a frontier beside or
+        behind the robot is resolved by turning towards it."""
+        la = goal.look_at
+        if goal.kind not in (GoalKind.FRONTIER, GoalKind.FALLBACK) or la is None:
+            return None
+        err = wrap_angle(math.atan2(la[1] - pose[1], la[0] - pose[0]) - pose[2])
+        if abs(err) <= math.radians(self.tuning.look_min_deg):
+            return None
+        w = math.copysign(self.turn_rate(self.tuning.look_turn), err)
+        return (0.0, w, abs(err) / abs(w))
+
+    def full_turn(self) -> Command:
+        w = self.turn_rate(self.tuning.look_turn)
+        return (0.0, w, 2 * math.pi / w)
+
+    def start_recovery(self, moves: Moves, why: str) -> None:
+        """Turn half a turn on the spot: a disc robot can always turn, and VFH+ then sees what
+        was behind it (backing off blind could hit what the laser never saw)."""
+        self.recoveries += 1
+        moves.to(State.RECOVERY, why)
+        w = self.turn_rate(self.tuning.recovery_turn)
+        self.command = (0.0, w, math.pi / w)
+
+    def turn_rate(self, share: float) -> float:
+        return math.radians(self.cfg.robot.w_max_deg) * share
+
+    def timed_plan(self, fn: Callable[[], T]) -> T:
+        t0 = self.clock()
+        try:
+            return fn()
+        finally:
+            self.planning_time += self.clock() - t0
+            self.plans += 1
+
+    def extra_stats(self) -> dict[str, Any]:
+        """Explorer-specific numbers for stats.json."""
+        return {}
+
+    def frontier_goal(
+        self,
+        planner: PatchPlanner,
+        patch: np.ndarray,
+        origin: tuple[int, int],
+        region: Region | None,
+        model: Any,
+        note: bool,
+        pose: Pose,
+    ) -> tuple[tuple[int, int], tuple[float, float]] | None:
+        """The strategy's frontier among the reachable ones not set aside: (goal cell, point to
+        face). With `note`, when none is reachable, those left are set aside as unreachable."""
+        options, left = frontier_options(
+            planner, patch, origin, region, self.cfg, model, self.set_aside
+        )
+        best = self.strategy.pick_frontier(options, pose)
+        if best is None:
+            if note:
+                for ctr in left:
+                    self.set_aside.add_point(ctr, "frontier", "unreachable")
+            return None
+        return best.cell, best.look

@@ -1,0 +1,412 @@
+"""The paper's explorer on the hybrid map: frontiers of the current grid first (§II-E), then a
+global candidate over the area/gateway graph, followed lazily leg by leg (§II-F)."""
+
+from __future__ import annotations
+
+from collections import Counter
+from collections.abc import Callable
+from typing import Any
+
+import numpy as np
+
+from ..config import ExplorationConfig
+from ..mapping import HybridMap
+from ..planning import PatchPlanner, TopologyUpdater
+from ..topology import neighbour_key
+from .explorer import Explorer, Pose
+from .frontiers import frontier_groups
+from .goals import Goal, GoalKind
+from .machine import LOCAL_FIRST, Moves, State
+from .strategies import Candidate
+
+
+class HybridExplorer(Explorer):
+    """Local frontiers in the current grid, global candidates over the graph."""
+
+    name = "hybrid"
+
+    def __init__(self, hmap: HybridMap, cfg: ExplorationConfig, clock: Callable[[], float]) -> None:
+        super().__init__(cfg, clock)
+        self.hmap = hmap
+        self.topo = TopologyUpdater(hmap, cfg)
+        self.key: tuple[int, int] | None = None
+        self.region = self.topo.region
+        self.global_target: str | None = None
+        # Budgets and memories of the global level.
+        self.chosen: Counter[str] = Counter()
+        self.revived: Counter[tuple[int, int]] = Counter()
+        self.orphan_checked: dict[tuple[int, int], float] = {}
+        self.frontier_cache: dict[tuple[int, int], tuple[float, bool]] = {}
+        self.visited_gateways: set[str] = set()
+        self.failed_crossings: set[str] = set()
+        self.fallbacks = 0
+        self.topology_time = 0.0
+
+    # -- topology ---------------------------------------------------------------------------
+
+    def grid_planner(
+        self, key: tuple[int, int], pose: Pose
+    ) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+        return self.topo.grid_planner(key, pose)
+
+    def map_changed(self) -> None:
+        self.topo.version = int(round(self.t * 1000))
+
+    def enter_grid(self, moves: Moves, key: tuple[int, int], pose: Pose) -> None:
+        """The robot entered grid `key` (or started in it): the topology update of §II-C, then
+        on to the next leg when a gateway was crossed, or local exploration in a new grid."""
+        old, self.key = self.key, key
+        g = self.hmap.graph
+        fresh = not g.areas_in(key)
+        t0 = self.clock()
+        self.update_topology(old, key, pose)
+        self.topology_time += self.clock() - t0
+        goal = self.goal
+        across = None
+        if goal is not None and goal.node is not None and goal.node in g.graph:
+            across = neighbour_key(g.grid_of(goal.node), g.graph.nodes[goal.node]["edge"])
+        if moves.state is State.MOVING_GATEWAY and goal is not None and key == across:
+            # Crossed: on to the next leg, planned in the new grid. A crossed gateway is
+            # explored whether or not its other side matched (no second try). Any other grid
+            # change on the way (a path along a grid edge) keeps the path being followed.
+            if goal.node is not None:
+                self.visited_gateways.add(goal.node)
+            tgt = self.global_target
+            if tgt is not None and (
+                tgt == goal.node or tgt not in g.graph or (g.is_area(tgt) and g.grid_of(tgt) == key)
+            ):
+                self.global_target = None  # the candidate is reached
+            self.goals_reached += 1
+            self.goal = None
+            moves.to(State.GLOBAL_EXPLORATION, "crossed into new grid")
+        if moves.state is State.GLOBAL_EXPLORATION and (fresh or self.global_target is None):
+            # A new grid, or the candidate reached: explore locally first (§II-E/F).
+            self.global_target = None
+            moves.to(State.LOCAL_EXPLORATION, "entered grid")
+
+    def update_topology(
+        self, old: tuple[int, int] | None, new: tuple[int, int], pose: Pose
+    ) -> None:
+        area, entrance, left, planner = self.topo.on_grid_change(old, new, pose)
+        g = self.hmap.graph
+        # Whether the new area has frontiers is known at once: its reachable frontiers.
+        found = self.frontier_goal(
+            planner, planner.patch, planner.origin, self.region, self.hmap.model, False, pose
+        )
+        g.set_frontiers(area, found is not None)
+        for n in (entrance, left):
+            if n is not None:
+                self.visited_gateways.add(n)
+                cp = g.counterpart(n)
+                if cp is not None:
+                    self.visited_gateways.add(cp)
+
+    # -- decisions --------------------------------------------------------------------------
+
+    def decide(self, moves: Moves, pose: Pose) -> None:
+        self.decide_from(moves, pose, moves.state in LOCAL_FIRST)
+
+    def redecide(self, moves: Moves, pose: Pose) -> None:
+        self.goal = None
+        self.decide_from(moves, pose, True)
+
+    def decide_from(self, moves: Moves, pose: Pose, local_first: bool) -> None:
+        """A frontier of the current grid (when `local_first`), else a global candidate."""
+        assert self.key is not None
+        planner, patch, origin = self.grid_planner(self.key, pose)
+        g = self.hmap.graph
+        if local_first:
+            choice = self.frontier_goal(
+                planner, patch, origin, self.region, self.hmap.model, False, pose
+            )
+            if choice is not None:
+                cell, look = choice
+                path = planner.path_world(cell)
+                self.goal = Goal.along(GoalKind.FRONTIER, path, look_at=look)
+                moves.to(State.MOVING_LOCAL, "frontier")
+                return
+            area = g.current_area
+            if area is not None and area in g.graph:
+                g.set_frontiers(area, False)
+            self.topo.reevaluate(self.key, pose, planner)
+            moves.to(State.GLOBAL_EXPLORATION, "area explored")
+        self.explore_globally(moves, pose, planner)
+
+    def explore_globally(self, moves: Moves, pose: Pose, planner: PatchPlanner) -> None:
+        """Keep the candidate chosen until it is reached or fails (the global path is followed
+        lazily, leg by leg); when the graph offers none, revive grids with frontiers, plan over
+        the whole map, or end."""
+        while True:
+            target = self.global_target if self.still_candidate(self.global_target) else None
+            fresh = target is None
+            if fresh:
+                target = self.global_candidate(pose)
+                self.global_target = target
+            if target is None and self.revive_frontier_grids():
+                continue
+            if target is None and self.fallback_frontier(moves, pose):
+                return
+            if target is None:
+                self.note_unreachable_frontiers()
+                moves.to(State.DONE, "no candidates")
+                return
+            if fresh and self.over_budget(target):
+                continue
+            if self.go_towards(moves, target, pose, planner):
+                return
+            self.set_aside.nodes.add(target)
+            self.global_target = None
+
+    def over_budget(self, target: str) -> bool:
+        """Count a choice of `target`; chosen again and again without being resolved, its
+        progress budget is spent and it is set aside. Areas are re-created on every entry, so
+        their budget is kept per grid."""
+        g = self.hmap.graph
+        budget_key = f"grid{g.grid_of(target)}" if g.is_area(target) else target
+        self.chosen[budget_key] += 1
+        if self.chosen[budget_key] <= self.tuning.candidate_budget:
+            return False
+        self.set_aside.nodes.add(target)
+        self.set_aside.add_point(g.position(target), "candidate", "budget")
+        self.global_target = None
+        return True
+
+    def still_candidate(self, node: str | None) -> bool:
+        g = self.hmap.graph
+        if node is None or node not in g.graph or node in self.set_aside.nodes:
+            return False
+        if g.is_gateway(node):
+            return (
+                node not in self.visited_gateways
+                and g.counterpart(node) is None
+                and self.leads_somewhere(node)
+            )
+        return bool(g.graph.nodes[node]["has_frontiers"])
+
+    def link_orphans(self) -> None:
+        """Gateways detected after their grid's areas were last evaluated have no area link, so
+        the graph cannot lead to them. Re-evaluate such grids from their area nodes' positions
+        (at most once per grid every `orphan_recheck` s of simulated time)."""
+        g = self.hmap.graph
+        orphans: dict[tuple[int, int], list[str]] = {}
+        for n in g.unexplored_gateways():
+            if not g.linked_areas(n) and n not in self.visited_gateways:
+                orphans.setdefault(g.grid_of(n), []).append(n)
+        for key, nodes in orphans.items():
+            last = self.orphan_checked.get(key, -1e9)
+            if key == self.key or self.t - last < self.tuning.orphan_recheck:
+                continue
+            self.orphan_checked[key] = self.t
+            for area in g.areas_in(key):
+                ax, ay = g.position(area)
+                planner, _, _ = self.grid_planner(key, (ax, ay, 0.0))
+                reach = {
+                    n: ok
+                    for n, ok in self.topo.reachable_gateways(key, planner).items()
+                    if n in nodes and ok
+                }
+                if reach:
+                    g.set_reachability(area, reach, merge=False)
+                    nodes = [n for n in nodes if n not in reach]
+                if not nodes:
+                    break
+
+    def global_candidate(self, pose: Pose) -> str | None:
+        """The strategy's choice among the candidates the graph connects to the current area:
+        unexplored gateways that may lead somewhere, and areas with frontiers."""
+        g = self.hmap.graph
+        cur = g.current_area
+        if cur is None or cur not in g.graph:
+            return None
+        self.link_orphans()
+        dist = g.distances_from(cur)
+        bad = self.set_aside.nodes | self.visited_gateways
+        gws = [
+            n
+            for n in g.unexplored_gateways()
+            if n in dist and n not in bad and self.leads_somewhere(n)
+        ]
+        cands = [Candidate(n, True, g.position(n), dist[n]) for n in gws]
+        if not gws:
+            cands = [
+                Candidate(a, False, g.position(a), dist[a])
+                for a in g.areas_with_frontiers()
+                if a in dist
+                and a != cur
+                and a not in self.set_aside.nodes
+                and self.chosen[f"grid{g.grid_of(a)}"] <= self.tuning.candidate_budget
+            ]
+        best = self.strategy.pick_candidate(cands, pose)
+        return None if best is None else best.node
+
+    def grid_frontier_reps(self, key: tuple[int, int]) -> np.ndarray:
+        """World centres (k, 2) of a grid's frontier representatives that are not set aside."""
+        n = self.cfg.map.grid_cells
+        patch, origin = self.hmap.supergrid.grid_patch(key, 1)
+        groups = frontier_groups(
+            patch, (int(origin[0]), int(origin[1])), (1, 1, n, n), self.cfg, self.hmap.model, 1
+        )
+        reps = [np.asarray(gr.representatives).reshape(-1, 2) for gr in groups]
+        if not reps:
+            return np.zeros((0, 2))
+        centres = (np.concatenate(reps) + 0.5) * self.cell
+        return centres[~self.set_aside.near(centres)]
+
+    def fallback_frontier(self, moves: Moves, pose: Pose) -> bool:
+        """The graph offers no candidate but frontiers remain (a gap in the topology): plan once
+        over the super grid's dense view to the cheapest remaining frontier, like the global-grid
+        baseline would. Counted in the stats (fallback_plans), at most `fallback_budget`."""
+        if self.fallbacks >= self.tuning.fallback_budget or not any(
+            len(self.grid_frontier_reps((int(k[0]), int(k[1])))) for k in self.hmap.supergrid.keys()
+        ):
+            return False
+        self.fallbacks += 1
+        arr, origin = self.hmap.dense()
+        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
+        # A rare rescue over the whole map: without the zigzag term (half the search).
+        planner = PatchPlanner(
+            arr,
+            origin,
+            self.cell,
+            self.cfg,
+            self.hmap.model,
+            None,
+            (int(start[0]), int(start[1])),
+            turn_penalty=False,
+        )
+        choice = self.frontier_goal(planner, arr, origin, None, self.hmap.model, True, pose)
+        if choice is None:
+            return False
+        cell, look = choice
+        # A fallback goal is followed to its end, not re-decided locally every replan period.
+        self.goal = Goal.along(GoalKind.FALLBACK, planner.path_world(cell), look_at=look)
+        moves.to(State.MOVING_LOCAL, "fallback: frontier over the dense map")
+        return True
+
+    def replan_fallback(self, moves: Moves, pose: Pose) -> None:
+        """Re-plan the whole-map path with what the map learnt (not a new budgeted fallback)."""
+        self.goal = None
+        self.fallbacks -= 1
+        if not self.fallback_frontier(moves, pose):
+            moves.to(State.LOCAL_EXPLORATION, "fallback goal explored")
+            self.decide(moves, pose)
+
+    def note_unreachable_frontiers(self) -> None:
+        """At the end, the frontiers left are the ones no area could reach: set aside as such."""
+        for key in self.hmap.supergrid.keys():
+            for c in self.grid_frontier_reps((int(key[0]), int(key[1]))):
+                self.set_aside.add_point((c[0], c[1]), "frontier", "unreachable")
+
+    def revive_frontier_grids(self) -> bool:
+        """Before declaring the exploration complete, look for frontiers in every grid: the graph
+        can miss some (an area left early, a gateway seen but never crossed). Their areas get
+        their frontier flag back and the gateways into them become candidates again. Returns
+        whether anything was revived (each grid at most `revive_budget` times)."""
+        g = self.hmap.graph
+        revived = False
+        for k in self.hmap.supergrid.keys():
+            key = (int(k[0]), int(k[1]))
+            if self.revived[key] >= self.tuning.revive_budget or not len(
+                self.grid_frontier_reps(key)
+            ):
+                continue
+            self.revived[key] += 1
+            self.chosen[f"grid{key}"] = 0
+            areas = [a for a in g.areas_in(key) if a not in self.set_aside.nodes]
+            for a in areas:
+                g.set_frontiers(a, True)
+            into = [
+                gw
+                for nb_edge, nb in (
+                    ("S", (key[0], key[1] + 1)),
+                    ("N", (key[0], key[1] - 1)),
+                    ("W", (key[0] + 1, key[1])),
+                    ("E", (key[0] - 1, key[1])),
+                )
+                for gw in g.gateways_in(nb)
+                if g.graph.nodes[gw]["edge"] == nb_edge
+            ]
+            for gw in into:
+                self.visited_gateways.discard(gw)
+                self.frontier_cache.pop(key, None)
+            revived = revived or bool(areas) or bool(into)
+        return revived
+
+    def leads_somewhere(self, gateway: str) -> bool:
+        """Whether an unexplored gateway may lead to unexplored space: the grid across it still
+        holds frontier cells. A gateway whose far side the laser has already seen whole leads
+        nowhere new and is marked explored ("seen"), so the robot is not sent through it."""
+        g = self.hmap.graph
+        key = neighbour_key(g.grid_of(gateway), g.graph.nodes[gateway]["edge"])
+        when, has = self.frontier_cache.get(key, (-1e9, True))
+        if self.t - when > self.tuning.frontier_cache:
+            # The far grid plus a band around it: an unobserved far grid has its frontier on
+            # our side of the edge.
+            halo = self.cfg.map.lookahead_cells + 2
+            patch, origin = self.hmap.supergrid.grid_patch(key, halo)
+            n = self.cfg.map.grid_cells + 2 * halo
+            region = (1, 1, n - 2, n - 2)
+            origin = (int(origin[0]), int(origin[1]))
+            has = bool(frontier_groups(patch, origin, region, self.cfg, self.hmap.model, 1))
+            self.frontier_cache[key] = (self.t, has)
+        if not has:
+            self.visited_gateways.add(gateway)
+        return has
+
+    def crossing_failed(self, gateway: str) -> None:
+        """A gateway whose crossing point does not take the robot across is explored (no second
+        try) and leaves the global paths from the current area (else every candidate behind it
+        sends the robot back to the same point, again and again without time passing)."""
+        self.visited_gateways.add(gateway)
+        self.failed_crossings.add(gateway)
+        self.cut_crossing(gateway)
+
+    def cut_crossing(self, gateway: str) -> None:
+        """Remove the current area's link to `gateway`, if it has one."""
+        g = self.hmap.graph
+        cur = g.current_area
+        if (
+            cur is not None
+            and cur in g.graph
+            and gateway in g.graph
+            and g.grid_of(gateway) == g.grid_of(cur)
+            and g.graph.has_edge(cur, gateway)
+        ):
+            g.set_reachability(cur, {gateway: False})
+
+    def go_towards(self, moves: Moves, target: str, pose: Pose, planner: PatchPlanner) -> bool:
+        """Follow the global path lazily: plan only to the next gateway of the current grid."""
+        g = self.hmap.graph
+        cur = g.current_area
+        node: str | None = None
+        for _ in range(self.tuning.crossing_retries):
+            path = g.global_path(cur, target) if cur is not None else None
+            if not path:
+                return False
+            if g.is_area(target) and g.grid_of(target) == self.key and len(path) <= 1:
+                g.set_frontiers(target, False)
+                return False
+            # First gateway of the current grid on the path: cross it.
+            node = next((n for n in path[1:] if g.is_gateway(n) and g.grid_of(n) == self.key), None)
+            if node is None or node not in self.failed_crossings:
+                break
+            # A re-evaluation linked a crossing that failed before: cut it again, plan again.
+            self.cut_crossing(node)
+            node = None
+        if node is None:
+            return False
+        cell = self.topo.gateway_cell(node, self.cfg.crossing_overshoot)
+        _, best = planner.best_near(cell, self.tuning.gateway_snap_cells)
+        if best is None:
+            if cur is not None:
+                g.set_reachability(cur, {node: False})
+            return False
+        self.goal = Goal.along(GoalKind.GATEWAY, planner.path_world(best), node=node, target=target)
+        moves.to(State.MOVING_GATEWAY, f"to {target} via {node}")
+        return True
+
+    def extra_stats(self) -> dict[str, Any]:
+        return {"fallback_plans": self.fallbacks}
+
+
+__all__ = ["HybridExplorer"]
