@@ -100,9 +100,9 @@ std::string params_repr(const PlannerParams& p) {
   std::ostringstream os;
   os << std::setprecision(6) << "PlannerParams(robot_radius=" << p.robot_radius << ", w_turn=" << p.w_turn
      << ", w_obstacle=" << p.w_obstacle << ", obstacle_influence=" << p.obstacle_influence << ", w_edge=" << p.w_edge
-     << ", edge_margin=" << p.edge_margin << ", allow_unknown=" << (p.allow_unknown ? "True" : "False")
-     << ", start_escape_radius=" << p.start_escape_radius << ", bucket_queue=" << (p.bucket_queue ? "True" : "False")
-     << ")";
+     << ", edge_margin=" << p.edge_margin << ", safety_margin=" << p.safety_margin << ", w_safety=" << p.w_safety
+     << ", allow_unknown=" << (p.allow_unknown ? "True" : "False") << ", start_escape_radius=" << p.start_escape_radius
+     << ", bucket_queue=" << (p.bucket_queue ? "True" : "False") << ")";
   return os.str();
 }
 
@@ -213,10 +213,12 @@ void register_planning(py::module_& m) {
   py::class_<PlannerParams>(m, "PlannerParams",
                             "Cost of the local planner. A step of length s into cell v costs\n"
                             "s * (1 + w_obstacle * max(0, (obstacle_influence - clearance) / obstacle_influence)\n"
-                            "      + w_edge * max(0, (edge_margin - edge_distance) / edge_margin))\n"
+                            "      + w_edge * max(0, (edge_margin - edge_distance) / edge_margin)\n"
+                            "      + w_safety * max(0, (robot_radius + safety_margin - clearance) / safety_margin))\n"
                             "+ w_turn * (heading change in 45 degree units). Lengths in metres.")
       .def(py::init([](double robot_radius, double w_turn, double w_obstacle, double obstacle_influence, double w_edge,
-                       double edge_margin, bool allow_unknown, double start_escape_radius, bool bucket_queue) {
+                       double edge_margin, bool allow_unknown, double start_escape_radius, bool bucket_queue,
+                       double safety_margin, double w_safety) {
              PlannerParams p;
              p.robot_radius = robot_radius;
              p.w_turn = w_turn;
@@ -227,6 +229,8 @@ void register_planning(py::module_& m) {
              p.allow_unknown = allow_unknown;
              p.start_escape_radius = start_escape_radius;
              p.bucket_queue = bucket_queue;
+             p.safety_margin = safety_margin;
+             p.w_safety = w_safety;
              p.validate();
              return p;
            }),
@@ -236,7 +240,8 @@ void register_planning(py::module_& m) {
            py::arg("w_edge") = PlannerParams().w_edge, py::arg("edge_margin") = PlannerParams().edge_margin,
            py::arg("allow_unknown") = PlannerParams().allow_unknown,
            py::arg("start_escape_radius") = PlannerParams().start_escape_radius,
-           py::arg("bucket_queue") = PlannerParams().bucket_queue)
+           py::arg("bucket_queue") = PlannerParams().bucket_queue,
+           py::arg("safety_margin") = PlannerParams().safety_margin, py::arg("w_safety") = PlannerParams().w_safety)
       .def_readwrite("robot_radius", &PlannerParams::robot_radius, "m; cells with clearance <= this are blocked")
       .def_readwrite("w_turn", &PlannerParams::w_turn,
                      "m-equivalent per 45 degrees of heading change; 0 = plain Dijkstra")
@@ -244,6 +249,9 @@ void register_planning(py::module_& m) {
       .def_readwrite("obstacle_influence", &PlannerParams::obstacle_influence, "m")
       .def_readwrite("w_edge", &PlannerParams::w_edge)
       .def_readwrite("edge_margin", &PlannerParams::edge_margin, "m")
+      .def_readwrite("safety_margin", &PlannerParams::safety_margin,
+                     "m; band beyond robot_radius whose clearance costs w_safety more (0: none)")
+      .def_readwrite("w_safety", &PlannerParams::w_safety)
       .def_readwrite("allow_unknown", &PlannerParams::allow_unknown)
       .def_readwrite("start_escape_radius", &PlannerParams::start_escape_radius,
                      "m; non-occupied cells this close to the start are traversable")

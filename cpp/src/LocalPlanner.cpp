@@ -60,6 +60,8 @@ void PlannerParams::validate() const {
   check_param("obstacle_influence", obstacle_influence, obstacle_influence > 0.0, "a finite number > 0 (metres)");
   check_param("w_edge", w_edge, w_edge >= 0.0, "a finite number >= 0");
   check_param("edge_margin", edge_margin, edge_margin > 0.0, "a finite number > 0 (metres)");
+  check_param("safety_margin", safety_margin, safety_margin >= 0.0, "a finite number >= 0 (metres)");
+  check_param("w_safety", w_safety, w_safety >= 0.0, "a finite number >= 0");
   check_param("start_escape_radius", start_escape_radius, start_escape_radius >= 0.0, "a finite number >= 0 (metres)");
 }
 
@@ -107,7 +109,7 @@ LocalPlanner::LocalPlanner(const Patch& patch, const SensorModel& model, double 
   factor_.assign(npad, kInf);
   enter_.assign(npad, kInf);
   moves_.assign(npad, 0);
-  const double infl = params_.obstacle_influence, margin = params_.edge_margin;
+  const double infl = params_.obstacle_influence, margin = params_.edge_margin, band = params_.safety_margin;
   for (Index r = 0; r < h; ++r) {
     for (Index c = 0; c < w; ++c) {
       const LogOdds v = patch.data(r, c);
@@ -118,6 +120,8 @@ LocalPlanner::LocalPlanner(const Patch& patch, const SensorModel& model, double 
       const std::size_t i = static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1);
       occupied_[i] = occ(r, c);
       double f = 1.0 + params_.w_obstacle * std::max(0.0, (infl - clr) / infl);
+      if (band > 0.0 && params_.w_safety > 0.0)
+        f += params_.w_safety * std::max(0.0, (params_.robot_radius + band - clr) / band);
       if (grid_rect && params_.w_edge > 0.0) {
         const GridRect& g = *grid_rect;
         const double ex = std::min(c - g.x0 + 0.5, g.x0 + g.width - c - 0.5);

@@ -80,6 +80,8 @@ void VfhParams::validate() const {
   require(std::isfinite(segment_deviation) && segment_deviation >= 0.0 && segment_deviation <= kPi, "segment_deviation",
           segment_deviation, "an angle in [0, pi] (rad)");
   require(segment_hold >= 0.0 && segment_hold <= 1.0, "segment_hold", segment_hold, "a fraction in [0, 1]");
+  require(segment_take >= 0.0 && segment_take <= 1.0, "segment_take", segment_take, "a fraction in [0, 1]");
+  require(finite_positive(crawl_speed), "crawl_speed", crawl_speed, "a finite speed > 0 (m/s)");
 }
 
 VfhPlus::VfhPlus(const VfhParams& params) : params_(params) {
@@ -153,12 +155,17 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   py_.clear();
   pr_.clear();
   double free_travel = kInf;
+  // Free travel with the radius a narrow passage keeps (crawling: see VfhParams::segment_take).
+  const double r_crawl = P.robot_radius + P.segment_take * P.safety_distance;
+  double crawl_travel = kInf;
   const double st = std::sin(theta), ct = std::cos(theta);
   // One obstacle point: offset (dx, dy) from the robot in world axes, distance d, direction rel
   // relative to the heading with its cosine and sine.
   auto add_point = [&](double dx, double dy, double d, double rel, double cr, double sr) {
     const double fx = d * cr, fy = d * sr;  // robot frame
     if (fx > 0.0 && std::abs(fy) < rs) free_travel = std::min(free_travel, fx - std::sqrt(rs * rs - fy * fy));
+    if (fx > 0.0 && std::abs(fy) < r_crawl)
+      crawl_travel = std::min(crawl_travel, fx - std::sqrt(r_crawl * r_crawl - fy * fy));
     if (d > reach) return;
     const double beta = theta + rel;
     px_.push_back(dx);
@@ -240,6 +247,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     mem_y_.erase(mem_y_.begin(), mem_y_.begin() + static_cast<std::ptrdiff_t>(drop));
   }
   free_travel = std::max(0.0, free_travel);
+  crawl_travel = std::max(0.0, crawl_travel);
 
   // 2. Binary histogram with hysteresis (VFH+ eq. 7).
   for (int k = 0; k < n_; ++k) {
@@ -298,18 +306,28 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   //     but the laser sees the straight segment to the target keep r_{r+s} from every scan point.
   //     Only for a target near enough that every point that could come within r_{r+s} of the
   //     segment is among the histogram's points (within the reach).
+  bool crawling = false;  // the followed segment is tighter than r_{r+s}
   auto segment_clear = [&]() {
     const double length = target_distance, target_rel = wrap(target_dir - theta);
     if (!P.follow_clear_segment || length <= 0.0 || length + rs > reach + 1e-9 || target_rel < fov_lo ||
         target_rel > fov_hi || masked_[static_cast<std::size_t>(sector_of(target_dir))] == 0)
       return false;
-    const double keep = previous_narrow_ ? P.robot_radius + P.segment_hold * P.safety_distance : rs;
+    const double take = P.robot_radius + P.segment_take * P.safety_distance;
+    const double keep = previous_narrow_ ? std::min(take, P.robot_radius + P.segment_hold * P.safety_distance) : take;
     const double ux = std::cos(target_dir), uy = std::sin(target_dir);
+    double tightest = kInf;
+    const bool relaxed = P.segment_take < 1.0;
     for (std::size_t i = 0; i < px_.size(); ++i) {
       const double along = std::clamp(px_[i] * ux + py_[i] * uy, 0.0, length);
       const double ex = px_[i] - along * ux, ey = py_[i] - along * uy;
-      if (ex * ex + ey * ey < keep * keep) return false;
+      const double e2 = ex * ex + ey * ey;
+      // Crawling, a point nearer than `keep` blocks only a segment that comes closer to it than
+      // the robot already is: a robot inside a tight gap can always leave it.
+      const double d2 = px_[i] * px_[i] + py_[i] * py_[i];
+      if (e2 < keep * keep && !(relaxed && e2 >= d2 - 1e-12)) return false;
+      tightest = std::min(tightest, e2);
     }
+    crawling = tightest < rs * rs;
     return true;
   };
   // Through a narrow passage the robot heads for the target itself (see step 5).
@@ -381,9 +399,11 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     cmd.v = 0.0;
   } else {
     const double h_c = std::min(primary_[sector_of(theta)], P.density_max);
-    const double v_top = narrow ? std::min(P.v_max, P.narrow_speed) : P.v_max * (1.0 - h_c / P.density_max);
+    const double narrow_top = std::min(P.v_max, crawling ? std::min(P.narrow_speed, P.crawl_speed) : P.narrow_speed);
+    const double v_top = narrow ? narrow_top : P.v_max * (1.0 - h_c / P.density_max);
     double v = v_top * (1.0 - std::abs(cmd.w) / P.w_max);
-    v *= std::min(1.0, free_travel / P.slow_distance);
+    // Crawling, the segment check itself keeps the robot clear: no free-travel slow-down.
+    if (!crawling) v *= std::min(1.0, (narrow ? crawl_travel : free_travel) / P.slow_distance);
     v *= std::min(1.0, target_distance / P.arrival_distance);
     cmd.v = std::clamp(v, 0.0, P.v_max);
   }

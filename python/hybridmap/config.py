@@ -160,10 +160,13 @@ class PlannerConfig:
     obstacle_influence: float = 0.6
     w_edge: float = 0.3
     edge_margin: float = 0.35
+    # Weight of the safety band (clearance between the radius and radius + safety distance)
+    # when narrow passages are passable (ExplorationConfig.narrow_passages).
+    w_safety: float = 2.0
     algorithm: str = "dijkstra"
 
     def __post_init__(self) -> None:
-        for name in ("w_turn", "w_obstacle", "w_edge"):
+        for name in ("w_turn", "w_obstacle", "w_edge", "w_safety"):
             _non_negative(name, getattr(self, name))
         _positive("obstacle_influence", self.obstacle_influence)
         _positive("edge_margin", self.edge_margin)
@@ -231,6 +234,12 @@ class ExplorationConfig:
     # VFH+ follows the segment to the path's carrot where the laser sees it clear by radius +
     # safety although the histogram (obstacles enlarged over whole sectors) blocks it: clutter.
     vfh_clear_segment: bool = True
+    # Passages the robot's disc fits through are passable: the planner's hard limit is the
+    # radius, the safety distance a cost band (like costmap inflation), and VFH+ crawls a
+    # segment that keeps radius + vfh_crawl_take x safety at crawl speed. False: the safety
+    # distance is a wall for the planner and VFH+ (the robot keeps radius + safety).
+    narrow_passages: bool = True
+    vfh_crawl_take: float = 0.2
     # Frontiers shorter than the narrowest passage the robot fits through (2 x (radius + safety)
     # = 0.6 m) are mostly walls seen at grazing angles: 10 cells of 0.07 m.
     frontier_min_size: int = 10
@@ -257,11 +266,16 @@ class ExplorationConfig:
         _positive("dt", self.dt)
         _positive("max_sim_time", self.max_sim_time)
         _non_negative("safety_distance", self.safety_distance)
-        for name in ("vfh_memory", "vfh_clear_segment"):
+        for name in ("vfh_memory", "vfh_clear_segment", "narrow_passages"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(
                     f"{name} = {getattr(self, name)!r} is invalid; accepted: True or False"
                 )
+        take = _num("vfh_crawl_take", self.vfh_crawl_take)
+        if not 0 <= take <= 1:
+            raise ConfigError(
+                f"vfh_crawl_take = {self.vfh_crawl_take!r} is invalid; accepted: a fraction in [0, 1]"
+            )
         _int_at_least("frontier_min_size", self.frontier_min_size, 1)
         _int_at_least("frontier_k", self.frontier_k, 1)
         _positive("goal_tolerance", self.goal_tolerance)

@@ -32,9 +32,14 @@ class PatchPlanner:
         (cell, heading) states, about half the time."""
         p = cfg.planner
         params = _core.PlannerParams()
-        # Plan with the clearance VFH+ keeps (radius + safety), or the robot is sent where its
-        # obstacle avoidance will not take it.
-        params.robot_radius = cfg.robot.radius + cfg.safety_distance
+        # Narrow passages: the disc must fit, the safety distance is a cost band. Else plan with
+        # the clearance VFH+ keeps (radius + safety).
+        if cfg.narrow_passages:
+            params.robot_radius = cfg.robot.radius
+            params.safety_margin = cfg.safety_distance
+            params.w_safety = p.w_safety
+        else:
+            params.robot_radius = cfg.robot.radius + cfg.safety_distance
         params.w_turn = p.w_turn if turn_penalty else 0.0
         params.w_obstacle = p.w_obstacle
         params.obstacle_influence = p.obstacle_influence

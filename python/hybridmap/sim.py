@@ -166,6 +166,8 @@ def vfh_params(cfg: ExplorationConfig) -> Any:
     vp.safety_distance = cfg.safety_distance
     vp.remember_unseen = cfg.vfh_memory
     vp.follow_clear_segment = cfg.vfh_clear_segment
+    if cfg.narrow_passages:
+        vp.segment_take = cfg.vfh_crawl_take
     vp.v_max = cfg.robot.v_max
     vp.w_max = math.radians(cfg.robot.w_max_deg)
     return vp

@@ -19,17 +19,23 @@ namespace hybridmap {
 ///
 /// A step of length s (one cell, or sqrt(2) cells diagonally, in metres) into cell v costs
 ///   s * (1 + w_obstacle * max(0, (obstacle_influence - clearance(v)) / obstacle_influence)
-///          + w_edge * max(0, (edge_margin - edge_distance(v)) / edge_margin))
+///          + w_edge * max(0, (edge_margin - edge_distance(v)) / edge_margin)
+///          + w_safety * max(0, (robot_radius + safety_margin - clearance(v)) / safety_margin))
 ///   + w_turn * (heading change from the previous step, in multiples of 45 degrees).
 /// edge_distance is the distance of v's centre to the boundary of the grid rectangle (0 outside it).
 /// The first step from the start has no heading change (the robot's heading is not modelled).
 struct PlannerParams {
-  double robot_radius = 0.25;         ///< m; cells with clearance <= this are not traversable (>= 0)
-  double w_turn = 0.05;               ///< m-equivalent per 45 degrees of heading change (>= 0; 0 = plain cell Dijkstra)
-  double w_obstacle = 1.0;            ///< weight of the obstacle proximity term (>= 0)
-  double obstacle_influence = 0.6;    ///< m; clearance beyond which obstacles cost nothing (> 0)
-  double w_edge = 0.5;                ///< weight of the grid-edge proximity term (>= 0)
-  double edge_margin = 0.35;          ///< m; distance to the grid edge beyond which it costs nothing (> 0)
+  double robot_radius = 0.25;       ///< m; cells with clearance <= this are not traversable (>= 0)
+  double w_turn = 0.05;             ///< m-equivalent per 45 degrees of heading change (>= 0; 0 = plain cell Dijkstra)
+  double w_obstacle = 1.0;          ///< weight of the obstacle proximity term (>= 0)
+  double obstacle_influence = 0.6;  ///< m; clearance beyond which obstacles cost nothing (> 0)
+  double w_edge = 0.5;              ///< weight of the grid-edge proximity term (>= 0)
+  double edge_margin = 0.35;        ///< m; distance to the grid edge beyond which it costs nothing (> 0)
+  /// m; a band beyond robot_radius where the clearance costs w_safety more (0: none, >= 0). The
+  /// safety distance as a cost, like costmap inflation: a passage the robot fits through stays
+  /// passable, but paths keep out of the band where they can.
+  double safety_margin = 0.0;
+  double w_safety = 0.0;              ///< weight of the safety band term (>= 0)
   bool allow_unknown = false;         ///< unknown cells (log-odds 0) are traversable like free ones
   double start_escape_radius = 0.35;  ///< m; non-occupied cells this close to the start are traversable (>= 0)
   /// Dijkstra's queue: true = buckets one cell length wide (Dial's; every step costs at least

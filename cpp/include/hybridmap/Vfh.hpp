@@ -85,6 +85,13 @@ struct VfhParams {
   /// r_r + segment_hold * d_s (in [0, 1]; 1 = no hysteresis). Without it a passage that is clear
   /// by about r_{r+s} opens and closes with every scan, and the robot turns back and forth.
   double segment_hold = 0.5;
+  /// Crawling through gaps between 2 r_r and 2 r_{r+s}: a segment is taken when it keeps
+  /// r_r + segment_take * d_s from every point (in [0, 1]; 1 = the full r_{r+s}), the robot
+  /// drives it at no more than crawl_speed while it is tighter than r_{r+s}, and its free
+  /// travel ahead is measured with the radius the segment keeps. The disc fits; the safety
+  /// distance becomes a speed limit instead of a wall.
+  double segment_take = 1.0;
+  double crawl_speed = 0.1;  ///< m/s, > 0
 
   /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
   double b() const { return (a - 1.0) / (window_radius * window_radius); }
