@@ -3,176 +3,88 @@
 hybridmap explore [WORLD] [options]      explore a world with a simulated robot
 hybridmap map-log LOG --out DIR          build the hybrid map along a CARMEN laser log
 hybridmap sweep ...                      run an experiment grid on Dask
+
+The options that set a config field are generated from the config dataclasses
+(:mod:`hybridmap.flags`); the others (world, seed, output) are written here. Each subcommand
+registers its parser with ``add_*_parser(sub)`` and its handler with ``set_defaults(handler=...)``.
 """
 
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
-PROG = "hybridmap"
+from ._version import package_version
+from .cli_common import (
+    PROG,
+    Parser,
+    UsageError,
+    add_output_arguments,
+    add_reference_argument,
+    add_world_arguments,
+    check_out_dir,
+    progress_bar,
+)
+from .config import MAPPERS, RECORDED_MAX_RANGE, ExplorationConfig, LaserConfig, check_above
+from .flags import add_config_arguments, config_from_args, finite_float, flag_used, integer
+
+__all__ = ["PROG", "UsageError", "build_parser", "main"]
+
+#: The config fields map-log takes (it maps a recorded log: no robot, planner or exploration).
+MAP_LOG_FIELDS = ("map.cell_size", "map.grid_cells", "laser.max_range")
 
 
-class UsageError(Exception):
-    """A user mistake: reported as one line, exit status 2."""
-
-
-class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # type: ignore[override]
-        raise UsageError(message)
-
-
-def _finite(name: str) -> Any:
-    def parse(text: str) -> float:
-        try:
-            v = float(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{name} = {text!r} is invalid; accepted: a number"
-            ) from None
-        if not math.isfinite(v):
-            raise argparse.ArgumentTypeError(
-                f"{name} = {text!r} is invalid; accepted: a finite number"
-            )
-        return v
-
-    return parse
-
-
-def _int(name: str) -> Any:
-    def parse(text: str) -> int:
-        try:
-            return int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(
-                f"{name} = {text!r} is invalid; accepted: an integer"
-            ) from None
-
-    return parse
+def map_log_base_config() -> ExplorationConfig:
+    """The config whose values are map-log's defaults: a recorded laser, 8 m, no added noise."""
+    return ExplorationConfig(laser=LaserConfig(max_range=RECORDED_MAX_RANGE, noise_sigma=0.0))
 
 
 def build_parser() -> argparse.ArgumentParser:
-    p = _Parser(
+    p = Parser(
         prog=PROG, description="Hybrid metric-topological mapping and exploration for 2D robots."
     )
     p.add_argument("--version", action="store_true", help="print the version and exit")
-    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
+    sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
+    add_explore_parser(sub)
+    add_map_log_parser(sub)
+    add_sweep_parser(sub)
+    return p
 
+
+def add_explore_parser(sub: Any) -> None:
     e = sub.add_parser(
         "explore",
         help="explore a world with a simulated robot and write the maps",
-        description="Explore WORLD (a built-in name, an image or a map_server .yaml; default: office).",
+        description="Explore WORLD (a built-in name, an image or a map_server .yaml; default: "
+        "office). Every config field is an option; see the groups below.",
     )
+    add_world_arguments(e)
     e.add_argument(
-        "world",
-        nargs="?",
-        default="office",
-        metavar="WORLD",
-        help="built-in name (office, caves), image (.png/.pgm) or ROS map_server .yaml",
+        "--seed", type=integer("--seed"), default=0, metavar="S", help="random seed (default 0)"
     )
-    g = e.add_mutually_exclusive_group()
-    g.add_argument(
-        "--size",
-        nargs=2,
-        type=_finite("--size"),
-        metavar=("W", "H"),
-        help="image world size in metres",
-    )
-    g.add_argument(
-        "--resolution",
-        type=_finite("--resolution"),
-        metavar="R",
-        help="image world metres per pixel",
-    )
-    e.add_argument(
-        "--start",
-        nargs=3,
-        type=_finite("--start"),
-        metavar=("X", "Y", "THETA"),
-        help="start pose in the world frame (m, m, rad); default: the point of greatest clearance",
-    )
-    e.add_argument(
-        "--mapper",
-        choices=("hybrid", "global"),
-        default="hybrid",
-        help="hybrid map or the global-grid baseline",
-    )
-    e.add_argument(
-        "--grid-cells",
-        type=_int("--grid-cells"),
-        default=49,
-        metavar="N",
-        help="grid side in cells (default 49)",
-    )
-    e.add_argument(
-        "--cell-size",
-        type=_finite("--cell-size"),
-        default=0.07,
-        metavar="M",
-        help="cell size in metres (default 0.07)",
-    )
-    e.add_argument(
-        "--laser-range",
-        type=_finite("--laser-range"),
-        default=4.0,
-        metavar="M",
-        help="laser range cap (default 4.0)",
-    )
-    e.add_argument(
-        "--noise",
-        type=_finite("--noise"),
-        default=0.01,
-        metavar="SIGMA",
-        help="range noise sigma in metres (default 0.01)",
-    )
-    e.add_argument(
-        "--dropout",
-        type=_finite("--dropout"),
-        default=0.0,
-        metavar="P",
-        help="probability a beam is dropped (default 0)",
-    )
-    e.add_argument(
-        "--seed", type=_int("--seed"), default=0, metavar="S", help="random seed (default 0)"
-    )
-    e.add_argument(
-        "--max-sim-time",
-        type=_finite("--max-sim-time"),
-        default=7200.0,
-        metavar="S",
-        help="simulated seconds before giving up (default 7200)",
-    )
-    e.add_argument(
-        "--reference",
-        choices=("octomap",),
-        default=None,
-        help="also build an OctoMap from the same scans and compare",
-    )
-    e.add_argument("--out", default="out", metavar="DIR", help="output folder (default ./out)")
-    e.add_argument("--no-progress", action="store_true", help="no progress bar")
+    add_reference_argument(e)
+    add_output_arguments(e)
     e.add_argument(
         "--print-log", action="store_true", help="print the state-machine log at the end"
     )
+    add_config_arguments(e)
+    e.set_defaults(handler=cmd_explore)
 
+
+def add_map_log_parser(sub: Any) -> None:
     m = sub.add_parser("map-log", help="build the hybrid map along a recorded CARMEN laser log")
     m.add_argument("log", metavar="LOG", help="CARMEN log (FLASER lines), plain or gzip")
-    m.add_argument("--out", default="out", metavar="DIR", help="output folder (default ./out)")
-    m.add_argument("--cell-size", type=_finite("--cell-size"), default=0.07, metavar="M")
-    m.add_argument("--grid-cells", type=_int("--grid-cells"), default=49, metavar="N")
-    m.add_argument(
-        "--max-range",
-        type=_finite("--max-range"),
-        default=8.0,
-        metavar="M",
-        help="range cap in metres (default 8)",
-    )
-    m.add_argument("--reference", choices=("octomap",), default=None)
-    m.add_argument("--no-progress", action="store_true")
+    add_output_arguments(m)
+    add_reference_argument(m)
+    add_config_arguments(m, map_log_base_config(), only=MAP_LOG_FIELDS)
+    m.set_defaults(handler=cmd_map_log)
 
+
+def add_sweep_parser(sub: Any) -> None:
+    defaults = ExplorationConfig()
     s = sub.add_parser(
         "sweep",
         help="run worlds x mappers x parameters x seeds on Dask, one CSV row per run",
@@ -182,83 +94,49 @@ def build_parser() -> argparse.ArgumentParser:
         "skips the runs already done; failed runs are rows with status 'failed', tried again.",
     )
     s.add_argument(
-        "--worlds",
-        nargs="+",
-        default=["office"],
-        metavar="WORLD",
+        "--worlds", nargs="+", default=["office"], metavar="WORLD",
         help="built-in names, images (.png/.pgm, with --size) or map_server .yaml "
         "files (default: office)",
-    )
+    )  # fmt: skip
+    s.add_argument("--mappers", nargs="+", default=list(MAPPERS), choices=MAPPERS)
+    s.add_argument("--seeds", nargs="+", type=integer("--seeds"), default=[0], metavar="S")
     s.add_argument(
-        "--mappers", nargs="+", default=["hybrid", "global"], choices=("hybrid", "global")
-    )
-    s.add_argument("--seeds", nargs="+", type=_int("--seeds"), default=[0], metavar="S")
-    s.add_argument("--grid-cells", nargs="+", type=_int("--grid-cells"), default=[49], metavar="N")
+        "--grid-cells", nargs="+", type=integer("--grid-cells"),
+        default=[defaults.map.grid_cells], metavar="N",
+    )  # fmt: skip
     s.add_argument(
-        "--size",
-        nargs=2,
-        type=_finite("--size"),
-        metavar=("W", "H"),
+        "--size", nargs=2, type=finite_float("--size"), metavar=("W", "H"),
         help="size in metres of the image worlds (built-in and yaml worlds ignore it)",
-    )
+    )  # fmt: skip
     s.add_argument(
-        "--max-sim-time",
-        type=_finite("--max-sim-time"),
-        default=7200.0,
-        metavar="S",
-        help="simulated seconds per run before giving up (default 7200)",
-    )
+        "--max-sim-time", type=finite_float("--max-sim-time"), default=defaults.max_sim_time,
+        metavar="S", help="simulated seconds per run before giving up (default %(default)s)",
+    )  # fmt: skip
     s.add_argument(
-        "--workers",
-        type=_int("--workers"),
-        default=2,
-        metavar="N",
+        "--workers", type=integer("--workers"), default=2, metavar="N",
         help="worker processes of the local Dask cluster, one thread each (default 2)",
-    )
+    )  # fmt: skip
     s.add_argument(
-        "--scheduler",
-        default=None,
-        metavar="ADDRESS",
+        "--scheduler", default=None, metavar="ADDRESS",
         help="use an existing Dask scheduler (e.g. tcp://host:8786) instead",
-    )
-    s.add_argument("--out", default="sweep", metavar="DIR", help="output folder (default ./sweep)")
+    )  # fmt: skip
+    add_output_arguments(s, default_out="sweep")
     s.add_argument(
         "--skip-failed", action="store_true", help="on a rerun, do not try failed runs again"
     )
-    s.add_argument("--no-progress", action="store_true", help="no progress bar")
-    return p
-
-
-def _progress_bar(enabled: bool, total: float, unit: str) -> Any:
-    if not enabled or not sys.stderr.isatty():
-        return None
-    from tqdm import tqdm
-
-    return tqdm(
-        total=total,
-        unit=unit,
-        dynamic_ncols=True,
-        file=sys.stderr,
-        bar_format="{l_bar}{bar}| {n:.0f}/{total:.0f} {unit} [{elapsed}<{remaining}]{postfix}",
-    )
+    s.set_defaults(handler=cmd_sweep)
 
 
 def cmd_explore(a: argparse.Namespace) -> int:
-    from .config import ExplorationConfig, LaserConfig, MapConfig
     from .sim import explore
     from .world import World
 
     size = tuple(a.size) if a.size else None
     world = World.load(a.world, size=size, resolution=a.resolution)
-    cfg = ExplorationConfig(
-        map=MapConfig(cell_size=a.cell_size, grid_cells=a.grid_cells),
-        laser=LaserConfig(max_range=a.laser_range, noise_sigma=a.noise, dropout=a.dropout),
-        mapper=a.mapper,
-        max_sim_time=a.max_sim_time,
-    )
+    cfg: ExplorationConfig = config_from_args(a)
     out = Path(a.out)
-    _check_out(out)
-    bar = _progress_bar(not a.no_progress, cfg.max_sim_time, "sim s")
+    check_out_dir(out)
+    bar = progress_bar(not a.no_progress, cfg.max_sim_time, "sim s")
 
     def progress(info: dict[str, Any]) -> None:
         if bar is not None:
@@ -305,36 +183,23 @@ def cmd_explore(a: argparse.Namespace) -> int:
     return 0
 
 
-def _check_out(out: Path) -> None:
-    """Fail before the (long) run, not after it: --out must be a folder we can create."""
-    if out.exists() and not out.is_dir():
-        raise UsageError(f"--out = '{out}' is a file; accepted: a folder (created if missing)")
-    try:
-        out.mkdir(parents=True, exist_ok=True)
-    except OSError as e:
-        raise UsageError(
-            f"--out = '{out}' cannot be created ({e.strerror or e}); accepted: a folder path that can "
-            "be created or written"
-        ) from None
-
-
 def cmd_map_log(a: argparse.Namespace) -> int:
-    from .config import ExplorationConfig, LaserConfig, MapConfig
-    from .logmap import _check_range, map_log
+    from .logmap import map_log
 
-    # The parameters are checked before the (possibly long) log is read.
-    _check_range("--max-range", a.max_range, a.cell_size, "the cell size, in metres")
-    ExplorationConfig(
-        map=MapConfig(cell_size=a.cell_size, grid_cells=a.grid_cells),
-        laser=LaserConfig(max_range=a.max_range, noise_sigma=0.0),
-    )
+    # The parameters are checked before the (possibly long) log is read; the range error names
+    # the flag as typed (--laser-range, or its alias --max-range).
+    check_above(
+        flag_used(a, "laser.max_range"), getattr(a, "laser.max_range"),
+        getattr(a, "map.cell_size"), "the cell size, in metres",
+    )  # fmt: skip
+    cfg = config_from_args(a, map_log_base_config())
     out = Path(a.out)
-    _check_out(out)
+    check_out_dir(out)
     result = map_log(
         a.log,
-        cell_size=a.cell_size,
-        grid_cells=a.grid_cells,
-        max_range=a.max_range,
+        cell_size=cfg.map.cell_size,
+        grid_cells=cfg.map.grid_cells,
+        max_range=cfg.laser.max_range,
         progress=not a.no_progress,
         reference=a.reference,
         out=out,
@@ -352,7 +217,7 @@ def cmd_sweep(a: argparse.Namespace) -> int:
     from .sweep import run_sweep, summary_table
 
     out = Path(a.out)
-    _check_out(out)
+    check_out_dir(out)
     sw = run_sweep(
         worlds=a.worlds, mappers=a.mappers, seeds=a.seeds, grid_cells=a.grid_cells,
         size=tuple(a.size) if a.size else None, max_sim_time=a.max_sim_time,
@@ -397,15 +262,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         a = parser.parse_args(argv)
         if a.version:
-            from .sim import _version
-
-            print(f"{PROG} {_version()}")
+            print(f"{PROG} {package_version()}")
             return 0
         if a.command is None:
             parser.print_help()
             return 0
-        handler = {"explore": cmd_explore, "map-log": cmd_map_log, "sweep": cmd_sweep}[a.command]
-        return handler(a)
+        return int(a.handler(a))
     except UsageError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)
         return 2
