@@ -7,13 +7,14 @@ gateway nodes on top (networkx), frontier exploration over both, VFH+ and a 2D l
 from __future__ import annotations
 
 try:
-    from . import _core
+    from . import _core  # noqa: F401  (first, so that a missing build gives this message)
 except ImportError as exc:  # pragma: no cover - only without a build
     raise ImportError(
         "hybridmap's compiled core (hybridmap._core) is missing: install the package with "
         "`pip install .` (or run ./setup.sh) so that scikit-build-core builds it"
     ) from exc
 
+from ._version import __version__
 from .config import (
     ConfigError,
     ExplorationConfig,
@@ -23,23 +24,26 @@ from .config import (
     RobotConfig,
 )
 from .io import MapFileError
+from .mapper import Mapper
 from .mapping import HybridMap
 from .sim import Result, explore
+from .stats import RunStats
 from .topology import TopologicalMap
 from .world import World, WorldError
 
-__version__ = getattr(_core, "__version__", "0.1.0")
-
 __all__ = [
+    "__version__",
     "ConfigError",
     "ExplorationConfig",
     "HybridMap",
     "LaserConfig",
     "MapConfig",
+    "Mapper",
     "MapFileError",
     "PlannerConfig",
     "Result",
     "RobotConfig",
+    "RunStats",
     "TopologicalMap",
     "World",
     "WorldError",

@@ -33,11 +33,19 @@ from typing import Any
 
 import numpy as np
 
-from .config import ConfigError, ExplorationConfig, LaserConfig, MapConfig
+from .config import (
+    RECORDED_MAX_RANGE,
+    ConfigError,
+    ExplorationConfig,
+    LaserConfig,
+    MapConfig,
+    check_above,
+)
 from .logs import NO_RETURN_RANGE, LaserLog, read_carmen
 from .mapping import HybridMap
 from .planning import TopologyUpdater
-from .sim import Result, _version
+from .sim import Result
+from .stats import LogSection, log_run_stats
 from .topology import as_gateway_info
 
 __all__ = ["LogResult", "grid_steps", "map_log"]
@@ -54,14 +62,6 @@ class LogResult(Result):
 
     # (pose, ranges, angles) triples; Any because Result declares explore's (pose, ranges) pairs.
     scans: Any = field(default_factory=list)
-
-
-def _check_range(name: str, value: Any, low: float, what: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-        raise ConfigError(f"{name} = {value!r} is invalid; accepted: a finite number > {what}")
-    if value <= low:
-        raise ConfigError(f"{name} = {value!r} is invalid; accepted: a finite number > {what}")
-    return float(value)
 
 
 def grid_steps(
@@ -271,9 +271,9 @@ def _finish_graph(
 
 def map_log(
     path: str | os.PathLike[str],
-    cell_size: float = 0.07,
-    grid_cells: int = 49,
-    max_range: float = 8.0,
+    cell_size: float = MapConfig.cell_size,
+    grid_cells: int = MapConfig.grid_cells,
+    max_range: float = RECORDED_MAX_RANGE,
     progress: bool = True,
     reference: str | None = None,
     out: str | os.PathLike[str] | None = None,
@@ -307,8 +307,66 @@ def map_log(
     """
     wall0 = time.perf_counter()
     pc = time.perf_counter
+    # Every parameter is checked before the (possibly long) log is read.
+    cfg = _log_config(cell_size, grid_cells, max_range, reference, reevaluate_every)
+    max_range = cfg.laser.max_range
+    a = pc()
+    log: LaserLog = read_carmen(path, no_return_range)
+    t_read = pc() - a
+    beam_counts = log.beam_counts
+    beams = int(Counter(beam_counts.tolist()).most_common(1)[0][0])
+    cfg = cfg.replace(
+        laser=LaserConfig(beams=beams, fov_deg=180.0, max_range=max_range, noise_sigma=0.0)
+    )
+    hmap = HybridMap(cfg.map, cfg.laser)
+    replay = _Replay(hmap, TopologyUpdater(hmap, cfg), max_range, reevaluate_every)
+    replay.timings["read"] = t_read
+    bar = _progress(progress, len(log))
+    try:
+        for rec in log:
+            replay.add(rec)
+            if bar is not None:
+                bar.update(1)
+                nodes = hmap.graph.graph.number_of_nodes()
+                bar.set_postfix(grids=int(hmap.supergrid.grid_count), nodes=nodes, refresh=False)
+        final = replay.finish()
+    finally:
+        if bar is not None:
+            bar.close()
+    section = LogSection(
+        beams=int(beam_counts.sum()),
+        beams_per_scan=beams if np.all(beam_counts == beams) else sorted(set(beam_counts.tolist())),
+        beams_used=replay.beams_used,
+        no_return_beams=replay.no_returns,
+        grid_changes=replay.grid_changes,
+        final_graph=final,
+    )
+    run_stats = log_run_stats(
+        name=Path(path).name, cfg=cfg, poses=log.poses, stamps=log.timestamps, hmap=hmap,
+        section=section, wall=pc() - wall0, timings=replay.timings,
+        log_parameters={
+            "path": str(path), "max_range": max_range, "no_return_range": float(no_return_range),
+            "reevaluate_every": reevaluate_every, "drop_invalid": True,
+        },
+    )  # fmt: skip
+    result = LogResult(
+        stats=run_stats.to_dict(), map=hmap, trajectory=log.poses, world=None,
+        config=cfg, scans=replay.scans,
+    )  # fmt: skip
+    if reference == "octomap":
+        from .reference import attach_octomap_reference
+
+        attach_octomap_reference(result, out)
+    return result
+
+
+def _log_config(
+    cell_size: Any, grid_cells: Any, max_range: Any, reference: Any, reevaluate_every: Any
+) -> ExplorationConfig:
+    """The config a log is mapped with (the beam count is set once the log is read); raises
+    ConfigError naming the first bad parameter."""
     low = float(cell_size) if isinstance(cell_size, (int, float)) else 0.0
-    max_range = _check_range("max_range", max_range, low, "the cell size, in metres")
+    max_range = check_above("max_range", max_range, low, "the cell size, in metres")
     if reference not in (None, "octomap"):
         raise ConfigError(f"reference = {reference!r} is invalid; accepted: None or 'octomap'")
     if (
@@ -319,125 +377,87 @@ def map_log(
         raise ConfigError(
             f"reevaluate_every = {reevaluate_every!r} is invalid; accepted: an integer >= 1"
         )
-    # Every parameter is checked before the (possibly long) log is read.
-    cfg = ExplorationConfig(
+    return ExplorationConfig(
         map=MapConfig(cell_size=cell_size, grid_cells=grid_cells),
         laser=LaserConfig(fov_deg=180.0, max_range=max_range, noise_sigma=0.0),
     )
-    a = pc()
-    log: LaserLog = read_carmen(path, no_return_range)
-    t_read = pc() - a
-    beam_counts = log.beam_counts
-    beams = int(Counter(beam_counts.tolist()).most_common(1)[0][0])
-    cfg = cfg.replace(
-        laser=LaserConfig(beams=beams, fov_deg=180.0, max_range=max_range, noise_sigma=0.0)
-    )
-    hmap = HybridMap(cfg.map, cfg.laser)
-    topo = TopologyUpdater(hmap, cfg)
-    grid_size = cfg.map.grid_size_m
-    timings = {"read": t_read, "mapping": 0.0, "topology": 0.0}
-    scans: list[tuple[tuple[float, float, float], np.ndarray, np.ndarray]] = []
-    key: tuple[int, int] | None = None
-    crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]] = []
-    last_pose: tuple[float, float, float] | None = None
-    since_eval = 0
-    beams_used = no_returns = 0
-    grid_changes = 0
-    bar = _progress(progress, len(log))
-    try:
-        for rec in log:
-            pose = (float(rec.pose[0]), float(rec.pose[1]), float(rec.pose[2]))
-            # The log's own no-return flag becomes a range at the cap, which the window reads as
-            # "free up to max_range"; ranges <= 0 are dropped by the window (drop_invalid).
-            ranges = np.where(rec.no_return, max_range, rec.ranges)
-            no_returns += int(np.count_nonzero(ranges >= max_range))
-            a = pc()
-            beams_used += hmap.integrate(
-                ranges, pose, angles=rec.angles, max_range=max_range, drop_invalid=True
-            )
-            b = pc()
-            timings["mapping"] += b - a
-            scans.append((pose, ranges, rec.angles))
-            new = hmap.key_at(pose[0], pose[1])
-            if key is None:
-                topo.on_grid_change(None, new, pose)
-                key, since_eval = new, 0
-            elif new != key:
-                assert last_pose is not None
-                topo.reevaluate(key, last_pose)  # the grid as last seen from inside it
-                for step_key, xy, at in grid_steps(last_pose[:2], pose[:2], grid_size, key, new):
-                    topo.on_grid_change(key, step_key, (xy[0], xy[1], pose[2]))
-                    crossings.append((key, step_key, at))
-                    key = step_key
-                    grid_changes += 1
-                since_eval = 0
-            else:
-                since_eval += 1
-                if since_eval >= reevaluate_every:
-                    topo.reevaluate(key, pose)
-                    since_eval = 0
-            last_pose = pose
-            timings["topology"] += pc() - b
-            if bar is not None:
-                bar.update(1)
-                nodes = hmap.graph.graph.number_of_nodes()
-                bar.set_postfix(grids=int(hmap.supergrid.grid_count), nodes=nodes, refresh=False)
-        a = pc()
-        if key is not None and last_pose is not None:
-            topo.reevaluate(key, last_pose)
-        final = _consolidate(topo)
-        final.update(_finish_graph(topo, crossings))
-        timings["topology"] += pc() - a
-    finally:
-        if bar is not None:
-            bar.close()
-    poses = log.poses
-    stamps = log.timestamps
-    counts = hmap.graph.counts()
-    wall = pc() - wall0
-    name = Path(path).name
-    stats: dict[str, Any] = {
-        "world": name,
-        "mapper": "hybrid",
-        "start": [round(v, 6) for v in poses[0].tolist()],
-        "scans": len(log),
-        "beams": int(beam_counts.sum()),
-        "beams_per_scan": beams
-        if np.all(beam_counts == beams)
-        else sorted(set(beam_counts.tolist())),
-        "beams_used": beams_used,
-        "no_return_beams": no_returns,
-        "sim_time_s": round(float(stamps[-1] - stamps[0]), 6),
-        "wall_time_s": round(wall, 4),
-        "path_length_m": round(float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()), 4),
-        "grids": int(hmap.supergrid.grid_count),
-        "area_nodes": counts["area_nodes"],
-        "gateway_nodes": counts["gateway_nodes"],
-        "area_gateway_edges": counts["area_gateway_edges"],
-        "passage_edges": counts["passage_edges"],
-        "grid_changes": grid_changes,
-        "final_graph": final,
-        "map_memory_bytes": hmap.memory_bytes(),
-        "timings_s": {k: round(v, 6) for k, v in timings.items()},
-        "topology_events": dict(sorted(hmap.graph.event_counts().items())),
-        "parameters": {
-            **cfg.to_dict(),
-            "log": {
-                "path": str(path),
-                "max_range": max_range,
-                "no_return_range": float(no_return_range),
-                "reevaluate_every": reevaluate_every,
-                "drop_invalid": True,
-            },
-        },
-        "version": _version(),
-    }
-    result = LogResult(
-        stats=stats, map=hmap, trajectory=poses, world=None,  # type: ignore[arg-type]
-        config=cfg, scans=scans,
-    )  # fmt: skip
-    if reference == "octomap":
-        from .reference import attach_octomap_reference
 
-        attach_octomap_reference(result, out)
-    return result
+
+Crossing = tuple[tuple[int, int], tuple[int, int], tuple[float, float]]
+
+
+@dataclass
+class _Replay:
+    """One pass along the recorded trajectory: each scan into the map, grid changes (replayed
+    grid by grid between sparse poses) and periodic re-evaluations into the topology."""
+
+    hmap: HybridMap
+    topo: TopologyUpdater
+    max_range: float
+    reevaluate_every: int
+    timings: dict[str, float] = field(
+        default_factory=lambda: {"read": 0.0, "mapping": 0.0, "topology": 0.0}
+    )
+    scans: list[tuple[tuple[float, float, float], np.ndarray, np.ndarray]] = field(
+        default_factory=list
+    )
+    key: tuple[int, int] | None = None
+    crossings: list[Crossing] = field(default_factory=list)
+    last_pose: tuple[float, float, float] | None = None
+    since_eval: int = 0
+    beams_used: int = 0
+    no_returns: int = 0
+    grid_changes: int = 0
+
+    def add(self, rec: Any) -> None:
+        """Integrate one log record at its pose, then follow the pose in the topology."""
+        pc = time.perf_counter
+        pose = (float(rec.pose[0]), float(rec.pose[1]), float(rec.pose[2]))
+        # The log's own no-return flag becomes a range at the cap, which the window reads as
+        # "free up to max_range"; ranges <= 0 are dropped by the window (drop_invalid).
+        ranges = np.where(rec.no_return, self.max_range, rec.ranges)
+        self.no_returns += int(np.count_nonzero(ranges >= self.max_range))
+        a = pc()
+        self.beams_used += self.hmap.integrate(
+            ranges, pose, angles=rec.angles, max_range=self.max_range, drop_invalid=True
+        )
+        b = pc()
+        self.timings["mapping"] += b - a
+        self.scans.append((pose, ranges, rec.angles))
+        self._follow(pose)
+        self.last_pose = pose
+        self.timings["topology"] += pc() - b
+
+    def _follow(self, pose: tuple[float, float, float]) -> None:
+        topo = self.topo
+        new = self.hmap.key_at(pose[0], pose[1])
+        if self.key is None:
+            topo.on_grid_change(None, new, pose)
+            self.key, self.since_eval = new, 0
+        elif new != self.key:
+            assert self.last_pose is not None
+            topo.reevaluate(self.key, self.last_pose)  # the grid as last seen from inside it
+            grid_size = self.hmap.config.grid_size_m
+            for step_key, xy, at in grid_steps(
+                self.last_pose[:2], pose[:2], grid_size, self.key, new
+            ):
+                topo.on_grid_change(self.key, step_key, (xy[0], xy[1], pose[2]))
+                self.crossings.append((self.key, step_key, at))
+                self.key = step_key
+                self.grid_changes += 1
+            self.since_eval = 0
+        else:
+            self.since_eval += 1
+            if self.since_eval >= self.reevaluate_every:
+                topo.reevaluate(self.key, pose)
+                self.since_eval = 0
+
+    def finish(self) -> dict[str, int]:
+        """The last re-evaluation, then the graph brought in line with the final map."""
+        a = time.perf_counter()
+        if self.key is not None and self.last_pose is not None:
+            self.topo.reevaluate(self.key, self.last_pose)
+        final = _consolidate(self.topo)
+        final.update(_finish_graph(self.topo, self.crossings))
+        self.timings["topology"] += time.perf_counter() - a
+        return final

@@ -1,4 +1,6 @@
 """The hybrid map facade: super grid (C++) + robot-centred window (C++) + topological graph.
+It implements :class:`~hybridmap.mapper.Mapper`, as the baseline's
+:class:`~hybridmap.globalmap.GlobalGridMap` does.
 
 >>> m = HybridMap()
 >>> m.integrate(ranges, (x, y, theta))          # one laser scan at a sensor pose
@@ -109,6 +111,10 @@ class HybridMap:
 
     def memory_bytes(self) -> int:
         return int(self.supergrid.memory_bytes())
+
+    def grid_count(self) -> int:
+        """Grids allocated in the super grid."""
+        return int(self.supergrid.grid_count)
 
     # ------------------------------------------------------------------ files
 

@@ -5,29 +5,26 @@ outlines are drawn."""
 
 from __future__ import annotations
 
-import json
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING
 
-from .io import atomic_write
+from .stats import write_stats
 
-
-def write_json(path: Path, data: dict[str, Any]) -> None:
-    with atomic_write(path, "w") as f:
-        json.dump(data, f, indent=2)
-        f.write("\n")
+if TYPE_CHECKING:
+    from .sim import Result
 
 
-def write_outputs(result: Any, out: Path) -> Path:
+def write_outputs(result: Result, out: Path) -> Path:
     """Write every output of a run (explore or map-log) into `out` and return it."""
     from . import viz
+    from .mapping import HybridMap
 
     out.mkdir(parents=True, exist_ok=True)
     m = result.map
     arr, origin = m.dense()
     cell = m.config.cell_size
-    graph = getattr(m, "graph", None)
-    world = getattr(result, "world", None)
+    graph = m.graph
+    world = result.world
     occ = None
     if world is not None:
         x0, y0 = world.origin
@@ -54,7 +51,7 @@ def write_outputs(result: Any, out: Path) -> Path:
         graph.to_graphml(out / "topology.graphml")
         files += ["topology.png", "topology.graphml"]
     m.write_map_server(out / "map")
-    if hasattr(m, "save"):
+    if isinstance(m, HybridMap):  # the baseline's dense grid has no saved-map format
         m.save(out / "map.hmap")
         files.append("map.hmap")
     stats = dict(result.stats)
@@ -62,5 +59,5 @@ def write_outputs(result: Any, out: Path) -> Path:
     if isinstance(ref, dict):  # written by reference.attach_octomap_reference
         files += [f for f in ref.get("files", []) if (out / f).is_file()]
     stats["files"] = sorted(files)
-    write_json(out / "stats.json", stats)
+    write_stats(out / "stats.json", stats)
     return out

@@ -6,7 +6,6 @@ Per step (0.1 s): laser scan -> map (window + transfer, or the dense baseline) -
 
 from __future__ import annotations
 
-import json
 import math
 import os
 import time
@@ -19,17 +18,13 @@ import numpy as np
 from . import _core
 from .config import ConfigError, ExplorationConfig
 from .explore import GlobalExplorer, HybridExplorer, State
-from .mapping import HybridMap, beam_angles, classify, sensor_model
+from .globalmap import GlobalGridMap
+from .mapper import Mapper
+from .mapping import HybridMap
+from .stats import exploration_run_stats
 from .world import World
 
-
-def _version() -> str:
-    try:
-        from importlib.metadata import version
-
-        return version("hybridmap")
-    except Exception:
-        return str(getattr(_core, "__version__", "0.0.0"))
+__all__ = ["GlobalGridMap", "Result", "coverage", "explore", "reference_free", "vfh_params"]
 
 
 @dataclass
@@ -37,7 +32,7 @@ class Result:
     """What one exploration run produced."""
 
     stats: dict[str, Any]
-    map: Any  # HybridMap, or GlobalGridMap for the baseline
+    map: Mapper  # HybridMap, or GlobalGridMap for the baseline
     trajectory: np.ndarray  # (k, 3) poses
     world: World | None
     config: ExplorationConfig
@@ -53,50 +48,6 @@ class Result:
     def print_log(self) -> str:
         lines = [f"{t:8.1f}s  {a} -> {b}  ({why})" for t, a, b, why in self.log]
         return "\n".join(lines)
-
-
-class GlobalGridMap:
-    """The baseline's map: one dense grid (C++ DenseGrid) with the hybrid map's read API."""
-
-    def __init__(self, cfg: ExplorationConfig) -> None:
-        self.config = cfg.map
-        self.laser = cfg.laser
-        self.model = sensor_model(cfg.map)
-        self.grid = _core.DenseGrid(cfg.map.cell_size, self.model)
-        self.angles = beam_angles(cfg.laser)
-        self.graph = None
-        self.scans = 0
-
-    def integrate(self, ranges: np.ndarray, pose: Any, drop_invalid: bool = False) -> int:
-        self.scans += 1
-        return int(
-            self.grid.integrate(pose, ranges, self.angles, self.laser.max_range, drop_invalid)
-        )
-
-    def dense(self) -> tuple[np.ndarray, tuple[int, int]]:
-        o = self.grid.origin
-        return np.array(self.grid.array()), (int(o[0]), int(o[1]))
-
-    def states(self) -> tuple[np.ndarray, tuple[int, int]]:
-        arr, o = self.dense()
-        return classify(arr, self.model), o
-
-    def memory_bytes(self) -> int:
-        return int(self.grid.memory_bytes())
-
-    def write_map_server(self, stem: str | os.PathLike[str]) -> Any:
-        from .io import write_map_server
-
-        arr, o = self.dense()
-        c = self.config.cell_size
-        return write_map_server(
-            stem,
-            arr,
-            (o[0] * c, o[1] * c),
-            c,
-            self.model.free_threshold,
-            self.model.occupied_threshold,
-        )
 
 
 def reference_free(
@@ -299,8 +250,6 @@ def explore(
                 explorer.keep_progress,
             )
         explorer_time += time.perf_counter() - t0
-    t = loop.time
-    sim_time = round(t, 6)
     wall = time.perf_counter() - wall0
     trajectory = np.asarray(loop.trajectory(), dtype=np.float64)
     scans = None
@@ -314,42 +263,12 @@ def explore(
     states, sorigin = hmap.states()
     if ref_free is None:
         ref_free = reference_free(world, cfg.map.cell_size, cfg.robot.radius, (start[0], start[1]))
-    cov = coverage(states, sorigin, *ref_free)
-    counts = hmap.graph.counts() if getattr(hmap, "graph", None) is not None else {}
-    stats: dict[str, Any] = {
-        "world": world.name,
-        "mapper": cfg.mapper,
-        "start": [round(v, 6) for v in start],
-        "termination": termination,
-        "sim_time_s": sim_time,
-        "wall_time_s": round(wall, 4),
-        "real_time_factor": round(sim_time / wall, 1) if wall > 0 else None,
-        "path_length_m": round(loop.path_length, 4),
-        "coverage": round(cov, 5),
-        "collisions": int(loop.collisions),
-        "grids": _grids(hmap),
-        "area_nodes": counts.get("area_nodes", 0),
-        "gateway_nodes": counts.get("gateway_nodes", 0),
-        "area_gateway_edges": counts.get("area_gateway_edges", 0),
-        "passage_edges": counts.get("passage_edges", 0),
-        "map_memory_bytes": hmap.memory_bytes(),
-        "steps": int(loop.steps),
-        "scans": int(loop.scans),
-        "planning_cpu_s": round(explorer.planning_time, 6),
-        "plans": explorer.plans,
-        "goals_reached": explorer.goals_reached,
-        "recoveries": explorer.recoveries,
-        "fallback_plans": int(getattr(explorer, "fallbacks", 0)),
-        "blacklisted_goals": len(explorer.blacklist.points) + len(explorer.blacklist.nodes),
-        "blacklist": explorer.blacklist.as_list(),
-        "state_transitions": dict(sorted(explorer.transitions.items())),
-        "timings_s": {k: round(v, 6) for k, v in timings.items()},
-        "seed": seed,
-        "parameters": cfg.to_dict(),
-        "version": _version(),
-    }
-    if getattr(hmap, "graph", None) is not None:
-        stats["topology_events"] = dict(sorted(hmap.graph.event_counts().items()))
+    run_stats = exploration_run_stats(
+        world_name=world.name, cfg=cfg, start=start, seed=seed, termination=termination,
+        loop=loop, explorer=explorer, hmap=hmap, wall=wall,
+        coverage=coverage(states, sorigin, *ref_free), timings=timings,
+    )  # fmt: skip
+    stats = run_stats.to_dict()
     return Result(
         stats=stats,
         map=hmap,
@@ -369,11 +288,3 @@ def _grids(hmap: Any) -> int:
 def _nodes(hmap: Any) -> int:
     g = getattr(hmap, "graph", None)
     return int(g.graph.number_of_nodes()) if g is not None else 0
-
-
-def write_json(path: Path, data: dict[str, Any]) -> None:
-    from .io import atomic_write
-
-    with atomic_write(path, "w") as f:
-        json.dump(data, f, indent=2, sort_keys=False)
-        f.write("\n")
