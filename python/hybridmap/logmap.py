@@ -321,18 +321,7 @@ def map_log(
     hmap = HybridMap(cfg.map, cfg.laser)
     replay = _Replay(hmap, TopologyUpdater(hmap, cfg), max_range, reevaluate_every)
     replay.timings["read"] = t_read
-    bar = _progress(progress, len(log))
-    try:
-        for rec in log:
-            replay.add(rec)
-            if bar is not None:
-                bar.update(1)
-                nodes = hmap.graph.graph.number_of_nodes()
-                bar.set_postfix(grids=int(hmap.supergrid.grid_count), nodes=nodes, refresh=False)
-        final = replay.finish()
-    finally:
-        if bar is not None:
-            bar.close()
+    final = replay.run(log, progress)
     section = LogSection(
         beams=int(beam_counts.sum()),
         beams_per_scan=beams if np.all(beam_counts == beams) else sorted(set(beam_counts.tolist())),
@@ -408,6 +397,22 @@ class _Replay:
     beams_used: int = 0
     no_returns: int = 0
     grid_changes: int = 0
+
+    def run(self, log: LaserLog, progress: bool) -> dict[str, int]:
+        """Every record in order (a progress bar when asked), then :meth:`finish`."""
+        bar = _progress(progress, len(log))
+        try:
+            for rec in log:
+                self.add(rec)
+                if bar is not None:
+                    bar.update(1)
+                    nodes = self.hmap.graph.graph.number_of_nodes()
+                    grids = self.hmap.grid_count()
+                    bar.set_postfix(grids=grids, nodes=nodes, refresh=False)
+            return self.finish()
+        finally:
+            if bar is not None:
+                bar.close()
 
     def add(self, rec: Any) -> None:
         """Integrate one log record at its pose, then follow the pose in the topology."""

@@ -259,18 +259,7 @@ def plot_difference(
         raise ValueError(f"origin = {origin!r} is invalid; accepted: a global cell (gx, gy)")
     result = compare_maps(hybrid, octomap, p_free, p_occupied, model=model)
     free, occ = thresholds(result["thresholds"]["p_free"], result["thresholds"]["p_occupied"])
-    h = np.asarray(hybrid, dtype=np.float32)
-    o = np.asarray(octomap, dtype=np.float32)
-    h3 = np.minimum(_four_states(h, free, occ), UNKNOWN)
-    o3 = np.minimum(_four_states(o, free, occ), UNKNOWN)
-    compared = (h != 0.0) | (o != 0.0)
-
-    categories = list(_AGREE_COLOURS.items()) + list(_DIFFER_COLOURS.items())
-    # Category index per cell: 0 = observed by neither, k + 1 = categories[k].
-    lookup = np.zeros(9, dtype=np.uint8)
-    for k, ((hs, os_), _) in enumerate(categories):
-        lookup[hs * 3 + os_] = k + 1
-    image = np.where(compared, lookup[h3.astype(np.int64) * 3 + o3], 0).astype(np.uint8)
+    image, categories = _difference_image(hybrid, octomap, free, occ)
     colours = ["#ffffff"] + [c for _, (c, _) in categories]
 
     height, width = image.shape
@@ -309,6 +298,24 @@ def plot_difference(
     return out
 
 
+def _difference_image(
+    hybrid: Any, octomap: Any, free: np.float32, occ: np.float32
+) -> tuple[np.ndarray, list[Any]]:
+    """(category index per cell: 0 = observed by neither, k + 1 = categories[k]; the
+    categories, agreements first, as ((hybrid state, octomap state), (colour, label)))."""
+    h = np.asarray(hybrid, dtype=np.float32)
+    o = np.asarray(octomap, dtype=np.float32)
+    h3 = np.minimum(_four_states(h, free, occ), UNKNOWN)
+    o3 = np.minimum(_four_states(o, free, occ), UNKNOWN)
+    compared = (h != 0.0) | (o != 0.0)
+    categories = list(_AGREE_COLOURS.items()) + list(_DIFFER_COLOURS.items())
+    lookup = np.zeros(9, dtype=np.uint8)
+    for k, ((hs, os_), _) in enumerate(categories):
+        lookup[hs * 3 + os_] = k + 1
+    image = np.where(compared, lookup[h3.astype(np.int64) * 3 + o3], 0).astype(np.uint8)
+    return image, categories
+
+
 def _union_rectangle(
     a: tuple[np.ndarray, tuple[int, int]], bounds: Any
 ) -> tuple[tuple[int, int], int, int]:
@@ -340,6 +347,28 @@ def _embed(
     return out
 
 
+def _octomap_from_scans(scans: Any, laser: Any, cell: float, model: Any) -> tuple[Any, float]:
+    """The OctoMap of the scans ((pose, ranges) pairs with the laser's beam angles, or (pose,
+    ranges, angles) triples) and the seconds its insert calls took."""
+    import time
+
+    from . import _core
+    from .mapping import beam_angles
+
+    max_range = float(laser.max_range)
+    default_angles = beam_angles(laser)
+    ref = _core.OctomapReference(cell, model=model)
+    pc = time.perf_counter
+    spent = 0.0
+    for item in scans:
+        pose, ranges = item[0], item[1]
+        angles = item[2] if len(item) > 2 else default_angles
+        a = pc()
+        ref.insert_scan(pose, ranges, angles, max_range)
+        spent += pc() - a
+    return ref, spent
+
+
 def attach_octomap_reference(result: Any, out: str | PathLike[str] | None = None) -> dict[str, Any]:
     """Build the OctoMap reference from the scans a run integrated and compare it with its map.
 
@@ -357,11 +386,6 @@ def attach_octomap_reference(result: Any, out: str | PathLike[str] | None = None
     Raises:
         ValueError: the result holds no recorded scans.
     """
-    import time
-
-    from . import _core
-    from .mapping import beam_angles
-
     scans = getattr(result, "scans", None)
     if not scans:
         raise ValueError(
@@ -369,20 +393,10 @@ def attach_octomap_reference(result: Any, out: str | PathLike[str] | None = None
             "map_log, which record the scans they integrate"
         )
     m = result.map
-    cfg = result.config
     model = m.model
     cell = float(m.config.cell_size)
-    max_range = float(cfg.laser.max_range)
-    default_angles = beam_angles(cfg.laser)
-    ref = _core.OctomapReference(cell, model=model)
-    pc = time.perf_counter
-    spent = 0.0
-    for item in scans:
-        pose, ranges = item[0], item[1]
-        angles = item[2] if len(item) > 2 else default_angles
-        a = pc()
-        ref.insert_scan(pose, ranges, angles, max_range)
-        spent += pc() - a
+    max_range = float(result.config.laser.max_range)
+    ref, spent = _octomap_from_scans(scans, result.config.laser, cell, model)
     dense = m.dense()
     rect = _union_rectangle(dense, ref.bounds())
     origin, width, height = rect

@@ -30,11 +30,13 @@ import os
 import platform
 import statistics
 import sys
-from collections.abc import Iterable, Sequence
+from collections.abc import Iterable, Iterator, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime, timezone
 from pathlib import Path
 from typing import Any
+
+from .config import MAPPERS, ExplorationConfig, MapConfig
 
 __all__ = [
     "COLUMNS",
@@ -586,13 +588,59 @@ def _client(scheduler: str | None, workers: int) -> tuple[Any, Any]:
         ) from None
 
 
+def _rows_by_key(csv_path: Path) -> dict[tuple[str, ...], dict[str, Any]]:
+    """The raw rows of an earlier results.csv by run key (a later row for a key wins)."""
+    raw = _read_raw(csv_path) if csv_path.exists() else []
+    return {_key(r): r for r in raw}
+
+
+def _execute(
+    pending: list[dict[str, Any]], scheduler: str | None, workers: int, progress: bool
+) -> Iterator[tuple[dict[str, Any], dict[str, Any]]]:
+    """Run the pending tasks on Dask; yield (task, row) as each finishes (a failed row for a
+    worker that died or a cancelled task). Nothing starts when nothing is pending."""
+    if not pending:
+        return
+    cluster, client = _client(scheduler, workers)
+    bar = None
+    try:
+        from distributed import as_completed
+
+        if progress and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            bar = tqdm(total=len(pending), unit="run", dynamic_ncols=True, file=sys.stderr)
+        futures = {client.submit(run_one, t, pure=False): t for t in pending}
+        failed_now = 0
+        for fut in as_completed(list(futures)):
+            task = futures[fut]
+            try:
+                row = fut.result()
+            except Exception as e:  # noqa: BLE001 - a worker that died, a cancelled task
+                row = {k: task.get(k) for k in KEY_COLUMNS}
+                row.update(
+                    world_name=_world_label(task["world"]), status="failed", error=_one_line(e)
+                )
+            failed_now += row.get("status") != "ok"
+            yield task, row
+            if bar is not None:
+                bar.set_postfix(failed=failed_now, refresh=False)
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+        client.close()
+        if cluster is not None:
+            cluster.close()
+
+
 def run_sweep(
     worlds: Sequence[str] = ("office",),
-    mappers: Sequence[str] = ("hybrid", "global"),
+    mappers: Sequence[str] = MAPPERS,
     seeds: Sequence[int] = (0,),
-    grid_cells: Sequence[int] = (49,),
+    grid_cells: Sequence[int] = (MapConfig.grid_cells,),
     size: tuple[float, float] | None = None,
-    max_sim_time: float = 7200.0,
+    max_sim_time: float = ExplorationConfig.max_sim_time,
     workers: int = 2,
     scheduler: str | None = None,
     out: str | os.PathLike[str] = "sweep",
@@ -629,18 +677,9 @@ def run_sweep(
         raise ValueError(f"out = '{out}' is a file; accepted: a folder (created if missing)")
     out.mkdir(parents=True, exist_ok=True)
     csv_path = out / RESULTS_CSV
-    raw = _read_raw(csv_path) if csv_path.exists() else []
-    by_key: dict[tuple[str, ...], dict[str, Any]] = {}
-    for r in raw:
-        by_key[_key(r)] = r  # a later row for the same key wins
-    tasks = list(
-        {
-            _key(t): t
-            for t in _tasks(
-                list(worlds), list(mappers), list(grid_cells), list(seeds), size, max_sim_time
-            )
-        }.values()
-    )
+    by_key = _rows_by_key(csv_path)
+    grid = _tasks(list(worlds), list(mappers), list(grid_cells), list(seeds), size, max_sim_time)
+    tasks = list({_key(t): t for t in grid}.values())  # one task per key, in grid order
     task_keys = [_key(t) for t in tasks]
     in_grid = set(task_keys)
 
@@ -660,40 +699,10 @@ def run_sweep(
         return rows + extra
 
     executed = 0
-    if pending:
-        cluster, client = _client(scheduler, workers)
-        bar = None
-        try:
-            from distributed import as_completed
-
-            if progress and sys.stderr.isatty():
-                from tqdm import tqdm
-
-                bar = tqdm(total=len(pending), unit="run", dynamic_ncols=True, file=sys.stderr)
-            futures = {client.submit(run_one, t, pure=False): t for t in pending}
-            failed_now = 0
-            for fut in as_completed(list(futures)):
-                task = futures[fut]
-                try:
-                    row = fut.result()
-                except Exception as e:  # noqa: BLE001 - a worker that died, a cancelled task
-                    row = {k: task.get(k) for k in KEY_COLUMNS}
-                    row.update(
-                        world_name=_world_label(task["world"]), status="failed", error=_one_line(e)
-                    )
-                executed += 1
-                failed_now += row.get("status") != "ok"
-                by_key[_key(task)] = {c: _text(row.get(c)) for c in COLUMNS}
-                _write_raw(csv_path, ordered())
-                if bar is not None:
-                    bar.set_postfix(failed=failed_now, refresh=False)
-                    bar.update(1)
-        finally:
-            if bar is not None:
-                bar.close()
-            client.close()
-            if cluster is not None:
-                cluster.close()
+    for task, row in _execute(pending, scheduler, workers, progress):
+        executed += 1
+        by_key[_key(task)] = {c: _text(row.get(c)) for c in COLUMNS}
+        _write_raw(csv_path, ordered())
     rows = [_typed(r) for r in ordered()]
     failed = sum(1 for k in task_keys if by_key.get(k, {}).get("status") == "failed")
     made = _plots(rows, out) if plots else []

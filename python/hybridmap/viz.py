@@ -95,23 +95,9 @@ def plot_map(
         grid_keys: grids to outline; by default those holding an observed cell or a node.
         label_grids: write "[ix, iy]" into a corner of each outlined grid.
     """
-    lo = np.asarray(logodds, dtype=np.float32)
-    if lo.ndim != 2:
-        raise ValueError(f"logodds shape = {lo.shape} is invalid; accepted: a 2D array")
-    gx0, gy0 = _int_pair(origin_cell, "origin_cell")
-    cell_size = _positive(cell_size, "cell_size")
-    if (
-        isinstance(grid_cells, bool)
-        or not isinstance(grid_cells, (int, np.integer))
-        or grid_cells < 3
-    ):
-        raise ValueError(f"grid_cells = {grid_cells!r} is invalid; accepted: an integer >= 3")
-    grid_cells = int(grid_cells)
-    if not (0.0 < p_free <= 0.5 <= p_occupied < 1.0):
-        raise ValueError(
-            f"p_free = {p_free!r}, p_occupied = {p_occupied!r} is invalid; accepted: "
-            "0 < p_free <= 0.5 <= p_occupied < 1"
-        )
+    lo, (gx0, gy0), cell_size, grid_cells = _map_arguments(
+        logodds, origin_cell, cell_size, grid_cells, p_free, p_occupied
+    )
     traj = _trajectory(trajectory)
     g = _as_graph(graph)
     grid_m = grid_cells * cell_size
@@ -125,6 +111,65 @@ def plot_map(
         (gy0 + height) * cell_size,
     )
     bounds = _Bounds()
+    handles = _draw_cells(ax, lo, map_extent, p_free, p_occupied, bounds)
+
+    keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
+    if grid_keys is None:
+        keys |= _observed_grids(lo, gx0, gy0, grid_cells)
+        keys |= {(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)}
+    if keys:
+        handles += _draw_grid_outlines(ax, keys, grid_cells, grid_m, label_grids, bounds)
+
+    if world_occupancy is not None:
+        handles += _draw_world(ax, world_occupancy, (height, width), map_extent, bounds)
+
+    if len(traj):
+        handles += _draw_trajectory(ax, traj, bounds)
+
+    if g.number_of_nodes():
+        _draw_gateway_spans(ax, g)
+        pos = _draw_graph(ax, g, offset=0.06 * grid_m, area_size=70, gateway_size=26)
+        bounds.add_points(np.array(list(pos.values())))
+        handles += _graph_handles(g)
+
+    bounds.apply(ax, margin=0.03)
+    _finish_map_axes(ax, title, handles, observed=bool(lo.size), grids=len(keys), g=g)
+    _save(fig, path, dpi)
+
+
+def _map_arguments(
+    logodds: Any,
+    origin_cell: Sequence[int],
+    cell_size: float,
+    grid_cells: int,
+    p_free: float,
+    p_occupied: float,
+) -> tuple[np.ndarray, tuple[int, int], float, int]:
+    """plot_map's map arguments checked (ValueError naming a bad one): (float32 log-odds,
+    origin cell, cell size, grid cells)."""
+    lo = np.asarray(logodds, dtype=np.float32)
+    if lo.ndim != 2:
+        raise ValueError(f"logodds shape = {lo.shape} is invalid; accepted: a 2D array")
+    origin = _int_pair(origin_cell, "origin_cell")
+    cell = _positive(cell_size, "cell_size")
+    if (
+        isinstance(grid_cells, bool)
+        or not isinstance(grid_cells, (int, np.integer))
+        or grid_cells < 3
+    ):
+        raise ValueError(f"grid_cells = {grid_cells!r} is invalid; accepted: an integer >= 3")
+    if not (0.0 < p_free <= 0.5 <= p_occupied < 1.0):
+        raise ValueError(
+            f"p_free = {p_free!r}, p_occupied = {p_occupied!r} is invalid; accepted: "
+            "0 < p_free <= 0.5 <= p_occupied < 1"
+        )
+    return lo, origin, cell, int(grid_cells)
+
+
+def _draw_cells(
+    ax: Any, lo: np.ndarray, map_extent: Any, p_free: float, p_occupied: float, bounds: _Bounds
+) -> list[Any]:
+    """The map's cells as an image (nothing for an empty map); returns the legend handles."""
     if lo.size:
         ax.imshow(
             _map_rgb(lo, p_free, p_occupied),
@@ -134,67 +179,74 @@ def plot_map(
             zorder=1,
         )
         bounds.add_box(*map_extent)
-
-    handles: list[Any] = [
+    return [
         Patch(facecolor=_FREE, edgecolor="0.4", linewidth=0.5, label="free"),
         Patch(facecolor=_OCCUPIED, label="occupied"),
         Patch(facecolor=_UNKNOWN, label="unknown"),
     ]
 
-    keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
-    if grid_keys is None:
-        keys |= _observed_grids(lo, gx0, gy0, grid_cells)
-        keys |= {(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)}
-    if keys:
-        _draw_grids(ax, sorted(keys), grid_m, label_grids)
-        for ix, iy in keys:
-            bounds.add_box(ix * grid_m, (ix + 1) * grid_m, iy * grid_m, (iy + 1) * grid_m)
-        handles.append(
-            Line2D([], [], color=_GRID, lw=0.8, ls=(0, (4, 2)), label=f"grid ({grid_cells}²)")
+
+def _draw_grid_outlines(
+    ax: Any,
+    keys: set[tuple[int, int]],
+    grid_cells: int,
+    grid_m: float,
+    label_grids: bool,
+    bounds: _Bounds,
+) -> list[Any]:
+    """The outlines (and labels) of the grids ``keys``; returns the legend handles."""
+    _draw_grids(ax, sorted(keys), grid_m, label_grids)
+    for ix, iy in keys:
+        bounds.add_box(ix * grid_m, (ix + 1) * grid_m, iy * grid_m, (iy + 1) * grid_m)
+    return [Line2D([], [], color=_GRID, lw=0.8, ls=(0, (4, 2)), label=f"grid ({grid_cells}²)")]
+
+
+def _draw_world(
+    ax: Any, world_occupancy: Any, shape: tuple[int, int], map_extent: Any, bounds: _Bounds
+) -> list[Any]:
+    """The ground truth's wall outlines; returns the legend handles."""
+    world, extent = _world(world_occupancy, shape, map_extent)
+    if world.any() and not world.all():
+        ax.contour(
+            world.astype(np.float32),
+            levels=[0.5],
+            extent=extent,
+            origin="lower",
+            colors=_WORLD,
+            linewidths=0.7,
+            alpha=0.9,
+            zorder=3,
         )
+    bounds.add_box(*extent)
+    return [Line2D([], [], color=_WORLD, lw=1.0, label="world walls")]
 
-    if world_occupancy is not None:
-        world, extent = _world(world_occupancy, lo.shape, map_extent)
-        if world.any() and not world.all():
-            ax.contour(
-                world.astype(np.float32),
-                levels=[0.5],
-                extent=extent,
-                origin="lower",
-                colors=_WORLD,
-                linewidths=0.7,
-                alpha=0.9,
-                zorder=3,
-            )
-        bounds.add_box(*extent)
-        handles.append(Line2D([], [], color=_WORLD, lw=1.0, label="world walls"))
 
-    if len(traj):
-        ax.plot(traj[:, 0], traj[:, 1], color=_TRAJECTORY, lw=1.1, alpha=0.9, zorder=4)
-        ax.plot(*traj[0], marker="^", ms=9, mfc=_START, mec="black", mew=0.8, ls="", zorder=8)
-        ax.plot(*traj[-1], marker="*", ms=13, mfc=_END, mec="black", mew=0.8, ls="", zorder=8)
-        bounds.add_points(traj)
-        handles += [
-            Line2D([], [], color=_TRAJECTORY, lw=1.5, label="trajectory"),
-            Line2D([], [], marker="^", ms=8, mfc=_START, mec="black", ls="", label="start"),
-            Line2D([], [], marker="*", ms=11, mfc=_END, mec="black", ls="", label="end"),
-        ]
+def _draw_trajectory(ax: Any, traj: np.ndarray, bounds: _Bounds) -> list[Any]:
+    """The trajectory with its start and end marks; returns the legend handles."""
+    ax.plot(traj[:, 0], traj[:, 1], color=_TRAJECTORY, lw=1.1, alpha=0.9, zorder=4)
+    ax.plot(*traj[0], marker="^", ms=9, mfc=_START, mec="black", mew=0.8, ls="", zorder=8)
+    ax.plot(*traj[-1], marker="*", ms=13, mfc=_END, mec="black", mew=0.8, ls="", zorder=8)
+    bounds.add_points(traj)
+    return [
+        Line2D([], [], color=_TRAJECTORY, lw=1.5, label="trajectory"),
+        Line2D([], [], marker="^", ms=8, mfc=_START, mec="black", ls="", label="start"),
+        Line2D([], [], marker="*", ms=11, mfc=_END, mec="black", ls="", label="end"),
+    ]
 
-    if g.number_of_nodes():
-        _draw_gateway_spans(ax, g)
-        pos = _draw_graph(ax, g, offset=0.06 * grid_m, area_size=70, gateway_size=26)
-        bounds.add_points(np.array(list(pos.values())))
-        handles += _graph_handles(g)
 
-    bounds.apply(ax, margin=0.03)
+def _finish_map_axes(
+    ax: Any, title: str | None, handles: list[Any], observed: bool, grids: int, g: nx.Graph
+) -> None:
+    """Axis labels, equal aspect, the background, the title (by default a summary of the
+    ``grids`` outlined and the graph's nodes) and the legend beside the map."""
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal")
-    ax.set_facecolor(_UNKNOWN if lo.size else "white")  # beyond the map nothing was observed
+    ax.set_facecolor(_UNKNOWN if observed else "white")  # beyond the map nothing was observed
     if title is None:
         counts = _counts(g)
         title = (
-            f"Hybrid map — {len(keys)} grids, {counts['area']} area nodes, "
+            f"Hybrid map — {grids} grids, {counts['area']} area nodes, "
             f"{counts['gateway']} gateway nodes"
         )
     ax.set_title(title)
@@ -206,7 +258,6 @@ def plot_map(
         frameon=False,
         borderaxespad=0.0,
     )
-    _save(fig, path, dpi)
 
 
 def plot_topology(

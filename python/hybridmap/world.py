@@ -165,28 +165,8 @@ class World:
         image path is relative to the yaml; origin [x, y, yaw] places the bottom-left pixel (yaw
         must be 0).
         """
-        import yaml  # local: only map files need PyYAML
-
         p = _existing_file(path, "map yaml")
-        try:
-            meta = yaml.safe_load(p.read_text())
-        except (yaml.YAMLError, UnicodeDecodeError) as exc:
-            raise WorldError(
-                f"map yaml '{p}' is not valid YAML ({exc}); accepted: a map_server yaml"
-            ) from exc
-        if not isinstance(meta, dict):
-            raise WorldError(
-                f"map yaml '{p}' holds {type(meta).__name__}, not a mapping; accepted: a "
-                "map_server yaml with keys image, resolution, origin, negate, occupied_thresh, "
-                "free_thresh"
-            )
-        required = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
-        missing = [k for k in required if k not in meta]
-        if missing:
-            raise WorldError(
-                f"map yaml '{p}' lacks key(s) {', '.join(missing)}; accepted: a map_server yaml "
-                f"with keys {', '.join(required)}"
-            )
+        meta = _read_map_yaml(p)
         res = _positive_number(f"resolution in '{p}'", meta["resolution"])
         origin = meta["origin"]
         if not isinstance(origin, (list, tuple)) or len(origin) != 3:
@@ -514,6 +494,32 @@ def _size_pair(size: Any) -> tuple[float, float]:
             f"size = {size!r} is invalid; accepted: (W, H), two finite numbers > 0 in metres"
         )
     return w, h
+
+
+def _read_map_yaml(p: Path) -> dict[str, Any]:
+    """The mapping of a map_server yaml, with every required key present (WorldError else)."""
+    import yaml  # local: only map files need PyYAML
+
+    try:
+        meta = yaml.safe_load(p.read_text())
+    except (yaml.YAMLError, UnicodeDecodeError) as exc:
+        raise WorldError(
+            f"map yaml '{p}' is not valid YAML ({exc}); accepted: a map_server yaml"
+        ) from exc
+    if not isinstance(meta, dict):
+        raise WorldError(
+            f"map yaml '{p}' holds {type(meta).__name__}, not a mapping; accepted: a "
+            "map_server yaml with keys image, resolution, origin, negate, occupied_thresh, "
+            "free_thresh"
+        )
+    required = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh")
+    missing = [k for k in required if k not in meta]
+    if missing:
+        raise WorldError(
+            f"map yaml '{p}' lacks key(s) {', '.join(missing)}; accepted: a map_server yaml "
+            f"with keys {', '.join(required)}"
+        )
+    return meta
 
 
 def _existing_file(path: Any, what: str) -> Path:
