@@ -19,6 +19,8 @@ from typing import Any
 
 import numpy as np
 
+from .config import MapConfig
+
 MAGIC = b"HYBRIDMAP\x00"
 FORMAT_VERSION = 1
 
@@ -69,8 +71,8 @@ def write_map_server(
     resolution: float,
     free_threshold: float,
     occupied_threshold: float,
-    p_free: float = 0.45,
-    p_occupied: float = 0.55,
+    p_free: float = MapConfig.p_free,
+    p_occupied: float = MapConfig.p_occupied,
 ) -> tuple[Path, Path]:
     """Write ``stem.pgm`` and ``stem.yaml`` in ROS map_server format.
 

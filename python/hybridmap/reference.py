@@ -22,9 +22,14 @@ from __future__ import annotations
 import math
 from os import PathLike
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+
+from .config import MapConfig
+
+if TYPE_CHECKING:
+    from .sim import Result
 
 __all__ = [
     "FREE",
@@ -42,8 +47,8 @@ FREE, OCCUPIED, UNKNOWN = 0, 1, 2
 #: State labels in the order of the confusion matrix's rows and columns.
 LABELS = ("free", "occupied", "unknown")
 
-_DEFAULT_P_FREE = 0.45
-_DEFAULT_P_OCCUPIED = 0.55
+_DEFAULT_P_FREE = MapConfig.p_free
+_DEFAULT_P_OCCUPIED = MapConfig.p_occupied
 
 
 def thresholds(
@@ -369,7 +374,9 @@ def _octomap_from_scans(scans: Any, laser: Any, cell: float, model: Any) -> tupl
     return ref, spent
 
 
-def attach_octomap_reference(result: Any, out: str | PathLike[str] | None = None) -> dict[str, Any]:
+def attach_octomap_reference(
+    result: Result, out: str | PathLike[str] | None = None
+) -> dict[str, Any]:
     """Build the OctoMap reference from the scans a run integrated and compare it with its map.
 
     The scans come from ``result.scans``: ``(pose, ranges)`` pairs (``explore(...,

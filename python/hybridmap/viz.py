@@ -26,6 +26,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from .config import MapConfig
+
 __all__ = ["plot_map", "plot_topology", "FIGSIZE", "DPI"]
 
 #: Figure size in inches and resolution: 1500 x 1200 pixels.
@@ -64,8 +66,8 @@ def plot_map(
     grid_cells: int,
     graph: Any = None,
     trajectory: Any = None,
-    p_free: float = 0.45,
-    p_occupied: float = 0.55,
+    p_free: float = MapConfig.p_free,
+    p_occupied: float = MapConfig.p_occupied,
     title: str | None = None,
     world_occupancy: Any = None,
     *,
@@ -293,7 +295,7 @@ def plot_topology(
         for ix, iy in keys:
             bounds.add_box(ix * grid_m, (ix + 1) * grid_m, iy * grid_m, (iy + 1) * grid_m)
     if g.number_of_nodes():
-        offset = 0.07 * (grid_m if grid_m is not None else 3.43)
+        offset = 0.07 * (grid_m if grid_m is not None else MapConfig().grid_size_m)
         pos = _draw_graph(ax, g, offset=offset, area_size=150, gateway_size=40, lw_scale=1.4)
         bounds.add_points(np.array(list(pos.values())))
         for n, d in g.nodes(data=True):
