@@ -153,8 +153,14 @@ def _walk(obj: Any, prefix: str, mode: str, out: list[ConfigFlag]) -> None:
 
 
 class _StoreTyped(argparse.Action):
-    """Store the value and remember the spelling used (``--max-range`` or ``--laser-range``),
-    so a later error can name the flag as the user typed it."""
+    """Convert and store the value, remembering the spelling used (``--max-range`` or
+    ``--laser-range``), so errors name the flag as the user typed it."""
+
+    def __init__(
+        self, *args: Any, parse: Callable[[str], Callable[[str], Any]] | None = None, **kw: Any
+    ) -> None:
+        super().__init__(*args, **kw)
+        self.parse = parse  # flag name -> converter whose error names that flag
 
     def __call__(
         self,
@@ -163,9 +169,14 @@ class _StoreTyped(argparse.Action):
         values: Any,
         option_string: str | None = None,
     ) -> None:
+        typed = option_string or self.option_strings[0]
+        if self.parse is not None:
+            try:
+                values = self.parse(typed)(values)
+            except argparse.ArgumentTypeError as e:
+                raise argparse.ArgumentError(self, str(e)) from None
         setattr(namespace, self.dest, values)
-        if option_string is not None:
-            vars(namespace).setdefault(_TYPED, {})[self.dest] = option_string
+        vars(namespace).setdefault(_TYPED, {})[self.dest] = typed
 
 
 def add_config_arguments(
@@ -195,17 +206,17 @@ def _add_one(group: Any, f: ConfigFlag) -> None:
             help=f.help,
         )  # fmt: skip
     else:
-        typ: Callable[[str], Any]
+        parse: Callable[[str], Callable[[str], Any]] | None
         if isinstance(f.default, int):
-            typ, metavar = integer(f.flag), f.metavar or "N"
+            parse, metavar = integer, f.metavar or "N"
         elif isinstance(f.default, float):
-            typ, metavar = finite_float(f.flag), f.metavar or "X"
+            parse, metavar = finite_float, f.metavar or "X"
         else:
-            typ, metavar = str, f.metavar or ("|".join(f.choices) if f.choices else "TEXT")
+            parse, metavar = None, f.metavar or ("|".join(f.choices) if f.choices else "TEXT")
         action = group.add_argument(
-            *names, dest=f.path, type=typ, default=f.default, choices=f.choices,
+            *names, dest=f.path, default=f.default, choices=f.choices,
             metavar=None if f.choices and not f.metavar else metavar, help=f.help,
-            action=_StoreTyped,
+            action=_StoreTyped, parse=parse,
         )  # fmt: skip
     if action.help is not None and "%(default)" not in action.help:
         action.help += " (default: %(default)s)"

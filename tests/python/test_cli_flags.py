@@ -258,3 +258,14 @@ def test_the_version_is_the_one_in_cmakelists(capsys: pytest.CaptureFixture[str]
     assert package_version() == __version__ == _core.__version__ == m.group(1)
     assert main(["--version"]) == 0
     assert capsys.readouterr().out == f"hybridmap {m.group(1)}\n"
+
+
+@pytest.mark.parametrize("name", ["--laser-range", "--max-range"])
+def test_a_bad_range_names_the_spelling_typed(
+    name: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """map-log: a bad range (text, or not above the cell size) names the flag as typed."""
+    for value, fragment in (("abc", f"{name} = 'abc'"), ("0.05", f"{name} = 0.05")):
+        assert main(["map-log", "x.log", name, value, "--out", str(tmp_path)]) == 2
+        err = capsys.readouterr().err
+        assert err.startswith("hybridmap: error: ") and fragment in err and err.count("\n") == 1
