@@ -20,6 +20,7 @@ from typing import Any
 from ._version import package_version
 from .cli_common import (
     PROG,
+    RECORDED_FIELDS,
     Parser,
     UsageError,
     add_output_arguments,
@@ -27,19 +28,12 @@ from .cli_common import (
     add_world_arguments,
     check_out_dir,
     progress_bar,
+    recorded_base_config,
 )
-from .config import MAPPERS, RECORDED_MAX_RANGE, ExplorationConfig, LaserConfig, check_above
+from .config import MAPPERS, ExplorationConfig, check_above
 from .flags import add_config_arguments, config_from_args, finite_float, flag_used, integer
 
 __all__ = ["PROG", "UsageError", "build_parser", "main"]
-
-#: The config fields map-log takes (it maps a recorded log: no robot, planner or exploration).
-MAP_LOG_FIELDS = ("map.cell_size", "map.grid_cells", "laser.max_range")
-
-
-def map_log_base_config() -> ExplorationConfig:
-    """The config whose values are map-log's defaults: a recorded laser, 8 m, no added noise."""
-    return ExplorationConfig(laser=LaserConfig(max_range=RECORDED_MAX_RANGE, noise_sigma=0.0))
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -79,7 +73,7 @@ def add_map_log_parser(sub: Any) -> None:
     m.add_argument("log", metavar="LOG", help="CARMEN log (FLASER lines), plain or gzip")
     add_output_arguments(m)
     add_reference_argument(m)
-    add_config_arguments(m, map_log_base_config(), only=MAP_LOG_FIELDS)
+    add_config_arguments(m, recorded_base_config(), only=RECORDED_FIELDS)
     m.set_defaults(handler=cmd_map_log)
 
 
@@ -192,7 +186,7 @@ def cmd_map_log(a: argparse.Namespace) -> int:
         flag_used(a, "laser.max_range"), getattr(a, "laser.max_range"),
         getattr(a, "map.cell_size"), "the cell size, in metres",
     )  # fmt: skip
-    cfg = config_from_args(a, map_log_base_config())
+    cfg = config_from_args(a, recorded_base_config())
     out = Path(a.out)
     check_out_dir(out)
     result = map_log(

@@ -13,12 +13,18 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from .config import RECORDED_MAX_RANGE, ExplorationConfig, LaserConfig
 from .flags import finite_float
 
 PROG = "hybridmap"
 
+#: The config fields a subcommand that maps a recording (map-log, map-bag) takes: no robot,
+#: planner or exploration; pass to :func:`hybridmap.flags.add_config_arguments` as ``only``.
+RECORDED_FIELDS = ("map.cell_size", "map.grid_cells", "laser.max_range")
+
 __all__ = [
     "PROG",
+    "RECORDED_FIELDS",
     "Parser",
     "UsageError",
     "add_output_arguments",
@@ -26,6 +32,7 @@ __all__ = [
     "add_world_arguments",
     "check_out_dir",
     "progress_bar",
+    "recorded_base_config",
 ]
 
 
@@ -89,6 +96,12 @@ def check_out_dir(out: Path) -> None:
             f"--out = '{out}' cannot be created ({e.strerror or e}); accepted: a folder path that can "
             "be created or written"
         ) from None
+
+
+def recorded_base_config() -> ExplorationConfig:
+    """The config whose values are the defaults when mapping a recording: the recorded laser's
+    8 m range (:data:`~hybridmap.config.RECORDED_MAX_RANGE`), no added noise."""
+    return ExplorationConfig(laser=LaserConfig(max_range=RECORDED_MAX_RANGE, noise_sigma=0.0))
 
 
 def progress_bar(enabled: bool, total: float, unit: str) -> Any:

@@ -12,7 +12,8 @@ import pytest
 
 from hybridmap import __version__
 from hybridmap._version import package_version
-from hybridmap.cli import build_parser, main, map_log_base_config
+from hybridmap.cli import build_parser, main
+from hybridmap.cli_common import recorded_base_config
 from hybridmap.config import (
     RECORDED_MAX_RANGE,
     ConfigError,
@@ -119,7 +120,7 @@ def test_map_log_takes_the_range_by_both_names_with_its_own_default() -> None:
     assert getattr(_parse("explore"), "laser.max_range") == ExplorationConfig().laser.max_range
     for name in ("--laser-range", "--max-range"):
         a = _parse("map-log", "x.log", name, "3")
-        cfg = config_from_args(a, map_log_base_config())
+        cfg = config_from_args(a, recorded_base_config())
         assert cfg.laser.max_range == 3.0 and flag_used(a, "laser.max_range") == name
     assert flag_used(_parse("map-log", "x.log"), "laser.max_range") == "--laser-range"
 
