@@ -253,4 +253,7 @@ def flag_used(ns: argparse.Namespace, flag: ConfigFlag | str) -> str:
         return str(typed[path])
     if isinstance(flag, ConfigFlag):
         return flag.flag
-    return next(f.flag for f in config_flags() if f.path == path)
+    for f in config_flags():
+        if f.path == path:
+            return f.flag
+    raise ValueError(f"{path!r} is not a config field with a flag")

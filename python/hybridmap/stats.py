@@ -16,6 +16,9 @@ from dataclasses import dataclass, field, fields
 from pathlib import Path
 from typing import Any
 
+import numpy as np
+
+from . import _core
 from ._version import package_version
 from .config import ExplorationConfig
 from .io import atomic_write
@@ -206,7 +209,7 @@ def exploration_run_stats(
     start: tuple[float, float, float],
     seed: int,
     termination: str,
-    loop: Any,
+    loop: _core.Simulation,
     explorer: Any,
     hmap: Mapper,
     wall: float,
@@ -266,8 +269,6 @@ def log_run_stats(
 ) -> RunStats:
     """The stats of a map built along a recorded trajectory (``poses`` (N, 3), ``stamps`` (N,)
     numpy arrays); ``log_parameters`` is stats.json's ``parameters.log``."""
-    import numpy as np
-
     graph, events = _map_counts(hmap)
     return RunStats(
         world=name,
