@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "convert.hpp"
+#include "hybridmap/CostMatrix.hpp"
 #include "hybridmap/DistanceTransform.hpp"
 #include "hybridmap/GatewayDetector.hpp"
 #include "hybridmap/LocalPlanner.hpp"
@@ -364,6 +365,28 @@ void register_planning(py::module_& m) {
       "One Dijkstra on grid `key` plus `halo` cells of its neighbours (edge penalty relative to the grid)\n"
       "from start (gx, gy); returns [(cost, path), ...] for each goal cell (inf and an empty path if\n"
       "unreachable). Start and goals must lie in the patch.");
+
+  m.def(
+      "snap_to_traversable",
+      [](const LocalPlanner& pl, const py::handle& cells, int radius) {
+        std::vector<std::uint8_t> found;
+        const auto snapped = snap_to_traversable(pl, to_cells(cells), radius, &found);
+        py::array_t<bool> ok(static_cast<py::ssize_t>(found.size()));
+        for (std::size_t k = 0; k < found.size(); ++k) ok.mutable_data()[k] = found[k] != 0;
+        return py::make_tuple(path_array(snapped), ok);
+      },
+      py::arg("planner"), py::arg("cells"), py::arg("radius"),
+      "(cells int64 (k, 2), found bool (k,)): each cell moved to the nearest traversable cell of the\n"
+      "planner's patch within `radius` cells (a disc; row-major first on ties); left as given where none is");
+  m.def(
+      "cost_matrix",
+      [](LocalPlanner& pl, const py::handle& sources, const py::handle& targets) {
+        return owned_array(cost_matrix(pl, to_cells(sources), to_cells(targets)));
+      },
+      py::arg("planner"), py::arg("sources"), py::arg("targets"),
+      "float64 (len(sources), len(targets)): least planner cost from each source to each target (inf if\n"
+      "unreachable or outside the patch); one search per source, stopped once every target is final.\n"
+      "Overwrites the planner's last search.");
 }
 
 }  // namespace hybridmap::bindings
