@@ -33,6 +33,7 @@ __all__: list[str] = [
     "VfhPlus",
     "Window",
     "WorldRaster",
+    "cost_matrix",
     "detect_gateways",
     "detect_gateways_patch",
     "distance_transform",
@@ -40,6 +41,7 @@ __all__: list[str] = [
     "extract_grid_frontiers",
     "frontier_mask",
     "plan_in_supergrid",
+    "snap_to_traversable",
 ]
 
 class SensorModel:
@@ -1578,6 +1580,15 @@ class Simulation:
     @property
     def time(self) -> float: ...
 
+def cost_matrix(
+    planner: LocalPlanner, sources: typing.Any, targets: typing.Any
+) -> numpy.typing.NDArray[numpy.float64]:
+    """
+    float64 (len(sources), len(targets)): least planner cost from each source to each target (inf if
+    unreachable or outside the patch); one search per source, stopped once every target is final.
+    Overwrites the planner's last search.
+    """
+
 def detect_gateways(
     supergrid: SuperGrid,
     key: typing.Any,
@@ -1732,6 +1743,14 @@ def plan_in_supergrid(
     One Dijkstra on grid `key` plus `halo` cells of its neighbours (edge penalty relative to the grid)
     from start (gx, gy); returns [(cost, path), ...] for each goal cell (inf and an empty path if
     unreachable). Start and goals must lie in the patch.
+    """
+
+def snap_to_traversable(
+    planner: LocalPlanner, cells: typing.Any, radius: typing.SupportsInt | typing.SupportsIndex
+) -> tuple[numpy.typing.NDArray[numpy.int64], numpy.typing.NDArray[numpy.bool]]:
+    """
+    (cells int64 (k, 2), found bool (k,)): each cell moved to the nearest traversable cell of the
+    planner's patch within `radius` cells (a disc; row-major first on ties); left as given where none is
     """
 
 __version__: str = "0.1.0"

@@ -77,7 +77,11 @@ class CostCache:
         for i, v in enumerate(ids):
             row = self.rows.get(v)
             cell = (int(raw[i, 0]), int(raw[i, 1]))
-            old = self.max_age is not None and row is not None and self.tick - row.tick >= self.max_age
+            old = (
+                self.max_age is not None
+                and row is not None
+                and self.tick - row.tick >= self.max_age
+            )
             if row is None or row.cell != cell or v in changed or old:
                 out.append(i)
             elif found[i] and not row.costs:

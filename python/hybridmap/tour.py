@@ -9,7 +9,8 @@ candidate (no return). Costs come as a start -> candidate vector and a candidate
 * **Solvers.** OR-Tools routing (default): one vehicle from the start node to a dummy end node
   that every candidate reaches at zero cost, PATH_CHEAPEST_ARC then a greedy descent of local
   search, with the TSP-opt operator (dynamic programming over sub-chains) on small sets. Or LKH-3
-  through elkai: the same open path as an asymmetric tour over start, candidates and the dummy.
+  through elkai (the ``lkh`` extra; LKH is licensed for non-commercial use only): the same open
+  path as an asymmetric tour over start, candidates and the dummy.
   Neither uses a clock: the same input always gives the same order.
 * **Unreachable.** A candidate whose start cost is +inf is dropped (listed in ``Tour.dropped``).
   An +inf between two kept candidates becomes start[i] + start[j]: the trip back by the robot's
@@ -26,6 +27,7 @@ candidate (no return). Costs come as a start -> candidate vector and a candidate
 
 from __future__ import annotations
 
+import importlib.util
 import itertools
 from collections.abc import Hashable, Sequence
 from dataclasses import dataclass
@@ -96,6 +98,11 @@ class TourParams:
                 raise ConfigError(f"{name} = {getattr(self, name)!r} is invalid; accepted: >= 0")
         if self.lkh_runs < 1:
             raise ConfigError(f"lkh_runs = {self.lkh_runs!r} is invalid; accepted: >= 1")
+        if self.backend == "lkh" and importlib.util.find_spec("elkai") is None:
+            raise ConfigError(
+                "backend = 'lkh' needs the elkai package (pip install 'hybridmap[lkh]'); "
+                "accepted without it: ortools"
+            )
 
 
 @dataclass(frozen=True)
@@ -179,7 +186,7 @@ def prepare(
     c = mat[np.ix_(idx, idx)]
     c = np.where(np.isfinite(c), c, s[:, None] + s[None, :])
     np.fill_diagonal(c, 0.0)
-    return [ids[i] for i in idx], s, c, [ids[i] for i in np.flatnonzero(~keep)]
+    return [ids[i] for i in idx.tolist()], s, c, [ids[i] for i in np.flatnonzero(~keep).tolist()]
 
 
 def _integer_costs(start: np.ndarray, costs: np.ndarray, scale: float) -> np.ndarray:
@@ -216,7 +223,9 @@ def solve_ortools(start: np.ndarray, costs: np.ndarray, params: TourParams) -> l
     ops.use_tsp_opt = _BOOL_TRUE if n <= params.tsp_opt_max else _BOOL_FALSE
     solution = routing.SolveWithParameters(search)
     if solution is None:
-        raise RuntimeError(f"OR-Tools found no path over {n} candidates (status {routing.status()})")
+        raise RuntimeError(
+            f"OR-Tools found no path over {n} candidates (status {routing.status()})"
+        )
     order: list[int] = []
     node = solution.Value(routing.NextVar(routing.Start(0)))
     while not routing.IsEnd(node):
@@ -225,14 +234,24 @@ def solve_ortools(start: np.ndarray, costs: np.ndarray, params: TourParams) -> l
     return order
 
 
+# LKH keeps costs in C ints after multiplying them by its PRECISION (100): the forbidding cost
+# must stay below this, or its gains overflow (an assertion aborts the process).
+_LKH_MAX_COST = 10**7
+
+
 def solve_lkh(start: np.ndarray, costs: np.ndarray, params: TourParams) -> list[int]:
     """Open path by LKH-3 (elkai): an asymmetric tour robot -> candidates -> end -> robot where
-    every other arc out of the end and into the robot is forbidden by a cost no tour can pay."""
+    every other arc out of the end and into the robot is forbidden by a cost no tour pays.
+
+    Costs are scaled down from ``params.scale`` where needed to keep that cost below
+    _LKH_MAX_COST (coarser rounding on large maps: 1 km arcs with 80 candidates, 8 mm)."""
     import elkai
 
     n = len(start)
-    a = _integer_costs(start, costs, params.scale)
-    forbid = int(a.sum()) + 1
+    longest = max(float(start.max()), float(costs.max()), 1e-9)
+    scale = min(params.scale, (_LKH_MAX_COST - 1) / ((n + 1) * longest))
+    a = _integer_costs(start, costs, scale)
+    forbid = (n + 1) * int(a.max()) + 1  # more than any path of n + 1 allowed arcs
     a[n + 1, :] = forbid
     a[:, 0] = forbid
     a[n + 1, 0] = 0

@@ -130,7 +130,10 @@ def test_a_clearly_shorter_fresh_tour_replaces_the_kept_one():
         p = np.array([x[v] for v in names])
         return np.abs(p - robot), np.abs(p[:, None] - p[None, :])
 
-    for factor, expect_kept, expect in ((0.9, False, ("a", "b", "c")), (0.5, True, ("c", "b", "a"))):
+    for factor, expect_kept, expect in (
+        (0.9, False, ("a", "b", "c")),
+        (0.5, True, ("c", "b", "a")),
+    ):
         solver = TourSolver(TourParams(improve_factor=factor))
         assert solver.update(["a", "b"], *costs(["a", "b"], 20.0)).order == ("b", "a")
         tour = solver.update(["a", "b", "c"], *costs(["a", "b", "c"], 0.0))
