@@ -94,9 +94,13 @@ class CostCache:
         robot_cell: tuple[int, int],
         candidates: Mapping[Hashable, tuple[int, int]],
         changed: Iterable[Hashable] = (),
+        robot_costs: np.ndarray | None = None,
     ) -> CandidateCosts:
         """Costs for `candidates` (id -> global cell) on the planner's current map, searching
-        only from stale rows. Overwrites the planner's last search."""
+        only from stale rows. Overwrites the planner's last search.
+
+        robot_costs: the costs of a search from the robot over the same patch (e.g.
+        ``PatchPlanner.costs``), read at the candidates instead of searching once more."""
         self.tick += 1
         ids = list(candidates)
         raw = np.asarray([candidates[v] for v in ids], dtype=np.int64).reshape(-1, 2)
@@ -112,9 +116,26 @@ class CostCache:
             self.rows[ids[i]] = _Row((int(raw[i, 0]), int(raw[i, 1])), self.tick)
         for r, i in enumerate(searched):
             self.rows[ids[i]].costs = dict(zip(ids, block[r].tolist()))
-        start = pairwise_costs(planner, np.asarray([robot_cell]), cells)[0]
+        start = self._start(planner, robot_cell, cells, robot_costs)
         start[~found] = np.inf
         return CandidateCosts(ids, cells, found, start, self._matrix(ids))
+
+    @staticmethod
+    def _start(
+        planner: _core.LocalPlanner,
+        robot_cell: tuple[int, int],
+        cells: np.ndarray,
+        robot_costs: np.ndarray | None,
+    ) -> np.ndarray:
+        if robot_costs is None:
+            return pairwise_costs(planner, np.asarray([robot_cell]), cells)[0]
+        ox, oy = planner.origin
+        cx, cy = cells[:, 0] - ox, cells[:, 1] - oy
+        h, w = robot_costs.shape
+        ok = (cx >= 0) & (cy >= 0) & (cx < w) & (cy < h)
+        out = np.full(len(cells), np.inf)
+        out[ok] = robot_costs[cy[ok], cx[ok]]
+        return out
 
     def _matrix(self, ids: list[Hashable]) -> np.ndarray:
         """Each pair from the fresher of its two rows (a tie: each direction from its own row);

@@ -63,6 +63,16 @@ def test_an_unchanged_candidate_set_runs_no_new_searches():
     np.testing.assert_allclose(again.start, exact_row(patch, (22, 21), again.cells))
 
 
+def test_the_robots_own_search_gives_the_same_start_costs():
+    patch = rooms()
+    pl = planner(patch)
+    pl.search(ROBOT)
+    given = CostCache().update(planner(patch), ROBOT, CANDS, robot_costs=np.asarray(pl.costs()))
+    searched = CostCache().update(planner(patch), ROBOT, CANDS)
+    np.testing.assert_array_equal(given.start, searched.start)
+    assert np.isfinite(given.start).sum() >= 4
+
+
 def test_a_new_candidate_is_one_search_and_reads_both_ways_from_its_row():
     patch = rooms()
     cache = CostCache()
