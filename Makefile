@@ -16,6 +16,7 @@ format:          ## rewrite sources in the project's style
 
 stubs:           ## regenerate python/hybridmap/_core.pyi from the installed module
 	$(PY) -m pybind11_stubgen hybridmap._core -o build/stubs && cp build/stubs/hybridmap/_core.pyi python/hybridmap/_core.pyi
+	ruff check --fix -q python/hybridmap/_core.pyi; ruff format -q python/hybridmap/_core.pyi
 
 test:
 	bash tools/test.sh

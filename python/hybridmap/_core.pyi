@@ -747,7 +747,8 @@ class PlannerParams:
     """
     Cost of the local planner. A step of length s into cell v costs
     s * (1 + w_obstacle * max(0, (obstacle_influence - clearance) / obstacle_influence)
-          + w_edge * max(0, (edge_margin - edge_distance) / edge_margin))
+          + w_edge * max(0, (edge_margin - edge_distance) / edge_margin)
+          + w_safety * max(0, (robot_radius + safety_margin - clearance) / safety_margin))
     + w_turn * (heading change in 45 degree units). Lengths in metres.
     """
 
@@ -763,6 +764,8 @@ class PlannerParams:
         allow_unknown: bool = False,
         start_escape_radius: typing.SupportsFloat | typing.SupportsIndex = 0.35,
         bucket_queue: bool = True,
+        safety_margin: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        w_safety: typing.SupportsFloat | typing.SupportsIndex = 0.0,
     ) -> None: ...
     def __repr__(self) -> str: ...
     def validate(self) -> None: ...
@@ -795,6 +798,13 @@ class PlannerParams:
     @robot_radius.setter
     def robot_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
+    def safety_margin(self) -> float:
+        """
+        m; band beyond robot_radius whose clearance costs w_safety more (0: none)
+        """
+    @safety_margin.setter
+    def safety_margin(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
     def start_escape_radius(self) -> float:
         """
         m; non-occupied cells this close to the start are traversable
@@ -809,6 +819,10 @@ class PlannerParams:
     def w_obstacle(self) -> float: ...
     @w_obstacle.setter
     def w_obstacle(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def w_safety(self) -> float: ...
+    @w_safety.setter
+    def w_safety(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def w_turn(self) -> float:
         """
@@ -1012,6 +1026,8 @@ class VfhParams:
         narrow_speed: typing.SupportsFloat | typing.SupportsIndex = 0.2,
         segment_deviation: typing.SupportsFloat | typing.SupportsIndex = 0.7853981633974483,
         segment_hold: typing.SupportsFloat | typing.SupportsIndex = 0.5,
+        segment_take: typing.SupportsFloat | typing.SupportsIndex = 1.0,
+        crawl_speed: typing.SupportsFloat | typing.SupportsIndex = 0.1,
     ) -> None: ...
     def validate(self) -> None:
         """
@@ -1036,6 +1052,13 @@ class VfhParams:
         """
         b = (a - 1) / window_radius^2
         """
+    @property
+    def crawl_speed(self) -> float:
+        """
+        speed cap (m/s) on a segment tighter than r_r + d_s
+        """
+    @crawl_speed.setter
+    def crawl_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def density_max(self) -> float:
         """
@@ -1134,6 +1157,13 @@ class VfhParams:
         """
     @segment_hold.setter
     def segment_hold(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def segment_take(self) -> float:
+        """
+        crawling: a segment is taken when it keeps r_r + segment_take * d_s (in [0, 1])
+        """
+    @segment_take.setter
+    def segment_take(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def slow_distance(self) -> float:
         """
