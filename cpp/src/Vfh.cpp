@@ -327,7 +327,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       if (e2 < keep * keep && !(relaxed && e2 >= d2 - 1e-12)) return false;
       tightest = std::min(tightest, e2);
     }
-    crawling = tightest < rs * rs;
+    crawling = relaxed && tightest < rs * rs;
     return true;
   };
   // Through a narrow passage the robot heads for the target itself (see step 5).
