@@ -167,7 +167,7 @@ def cmd_explore(a: argparse.Namespace) -> int:
     result.save(out)
     s = result.stats
     print(
-        f"{s['world']}: {s['termination']} after {s['sim_time_s']:.0f} s simulated "
+        f"{s['world']}: {s['termination']}{_abandoned_note(s)} after {s['sim_time_s']:.0f} s simulated "
         f"({s['wall_time_s']:.1f} s wall), coverage {s['coverage']:.3f}, path {s['path_length_m']:.1f} m, "
         f"{s['collisions']} collisions, {s['grids']} grids, {s['area_nodes']} area / "
         f"{s['gateway_nodes']} gateway nodes -> {out}/"
@@ -175,6 +175,12 @@ def cmd_explore(a: argparse.Namespace) -> int:
     if a.print_log:
         print(result.print_log())
     return 0
+
+
+def _abandoned_note(s: dict[str, Any]) -> str:
+    """ " (3 frontiers abandoned)" for a run that left reachable frontiers, else ""."""
+    n = len(s.get("abandoned_frontiers", []))
+    return f" ({n} reachable frontier{'s' if n != 1 else ''} abandoned)" if n else ""
 
 
 def cmd_map_log(a: argparse.Namespace) -> int:

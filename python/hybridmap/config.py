@@ -299,6 +299,8 @@ class ExplorerTuning:
     frontier_cache: float = 2.0  # s a far grid's "still has frontiers" answer is kept
     crossing_retries: int = 4  # routes re-planned when one leads over a failed crossing
     gateway_snap_cells: int = 2  # cells round a crossing point searched for a reachable one
+    set_aside_tries: int = 3  # times a place is set aside before it is abandoned for good
+    retry_probe_cells: int = 7  # half side (cells) of the square whose change retries a place
     spin_events: int = 200  # decisions at one instant before the run counts as stuck
     spin_give_up: int = 20  # ... and every this many, the goal is set aside
 

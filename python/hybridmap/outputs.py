@@ -39,6 +39,8 @@ def write_outputs(result: Result, out: Path) -> Path:
         out / "map.png", arr, origin, cell, m.config.grid_cells,
         graph=graph, trajectory=traj, p_free=m.config.p_free, p_occupied=m.config.p_occupied,
         title=f"{name}: {result.stats.get('mapper', 'hybrid')} map", world_occupancy=occ,
+        frontiers_left=(result.stats.get("abandoned_frontiers", []),
+                        result.stats.get("unreachable_frontiers", [])),
     )  # fmt: skip
     files = ["stats.json", "map.png", "map.pgm", "map.yaml"]
     if graph is not None:

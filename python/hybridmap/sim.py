@@ -244,7 +244,7 @@ def explore(
         before = explorer.goal
         explorer.react(Event.of(ev), loop.pose, tuple(loop.key) if cfg.mapper == "hybrid" else None)
         if explorer.state == State.DONE:
-            termination = "stuck" if explorer.stuck else "complete"
+            termination = "stuck" if explorer.stuck else explorer.outcome
             explorer_time += time.perf_counter() - t0
             break
         if explorer.command is not None:

@@ -64,6 +64,11 @@ class ExplorationSection:
     state_transitions: dict[str, int]
     seed: int
     coverage_reachable: float | None = None  # written right after coverage when set
+    strategy: str = ""
+    # Frontiers left at the end: reachable ones given up (the run is then "incomplete"), and
+    # those no search from the robot reached; each {x, y, size_cells, reason}.
+    abandoned_frontiers: list[dict[str, Any]] = field(default_factory=list)
+    unreachable_frontiers: list[dict[str, Any]] = field(default_factory=list)
 
 
 @dataclass
@@ -171,6 +176,9 @@ _EXPLORATION_DECISIONS = (
     "fallback_plans",
     "blacklisted_goals",
     "blacklist",
+    "strategy",
+    "abandoned_frontiers",
+    "unreachable_frontiers",
     "state_transitions",
 )
 
@@ -234,6 +242,9 @@ def exploration_run_stats(
         blacklisted_goals=len(explorer.set_aside),
         blacklist=explorer.set_aside.as_list(),
         state_transitions=dict(sorted(explorer.machine.counts.items())),
+        strategy=cfg.strategy_name,
+        abandoned_frontiers=list(explorer.abandoned),
+        unreachable_frontiers=list(explorer.unreachable),
         seed=seed,
     )
     return RunStats(

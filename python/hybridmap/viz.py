@@ -73,6 +73,7 @@ def plot_map(
     *,
     grid_keys: Iterable[Sequence[int]] | None = None,
     label_grids: bool = True,
+    frontiers_left: tuple[Sequence[Any], Sequence[Any]] = ((), ()),
     figsize: tuple[float, float] = FIGSIZE,
     dpi: int = DPI,
 ) -> None:
@@ -96,6 +97,8 @@ def plot_map(
             for a raster at its own resolution (row 0 = lowest y).
         grid_keys: grids to outline; by default those holding an observed cell or a node.
         label_grids: write "[ix, iy]" into a corner of each outlined grid.
+        frontiers_left: (abandoned, unreachable) frontiers at the end of the run, each a
+            mapping with "x" and "y" (stats.json's abandoned_frontiers, unreachable_frontiers).
     """
     lo, (gx0, gy0), cell_size, grid_cells = _map_arguments(
         logodds, origin_cell, cell_size, grid_cells, p_free, p_occupied
@@ -127,6 +130,7 @@ def plot_map(
 
     if len(traj):
         handles += _draw_trajectory(ax, traj, bounds)
+    handles += _draw_frontiers_left(ax, *frontiers_left)
 
     if g.number_of_nodes():
         _draw_gateway_spans(ax, g)
@@ -234,6 +238,24 @@ def _draw_trajectory(ax: Any, traj: np.ndarray, bounds: _Bounds) -> list[Any]:
         Line2D([], [], marker="^", ms=8, mfc=_START, mec="black", ls="", label="start"),
         Line2D([], [], marker="*", ms=11, mfc=_END, mec="black", ls="", label="end"),
     ]
+
+
+def _draw_frontiers_left(
+    ax: Any, abandoned: Sequence[Any], unreachable: Sequence[Any]
+) -> list[Any]:
+    """Frontiers the run left: reachable ones abandoned (red crosses; the run is incomplete)
+    and those no search from the robot reached (grey crosses); returns the legend handles."""
+    handles: list[Any] = []
+    for items, colour, label, size in (
+        (abandoned, "#d7191c", "abandoned frontier", 11),
+        (unreachable, "#555555", "unreachable frontier", 8),
+    ):
+        if not items:
+            continue
+        xy = np.array([(float(f["x"]), float(f["y"])) for f in items])
+        ax.plot(xy[:, 0], xy[:, 1], "X", color=colour, ms=size, mec="white", mew=0.6, zorder=7)
+        handles.append(Line2D([], [], ls="none", marker="X", color=colour, ms=size, label=label))
+    return handles
 
 
 def _finish_map_axes(

@@ -36,10 +36,16 @@ class GlobalExplorer(Explorer):
         planner = PatchPlanner(
             arr, origin, self.cell, self.cfg, self.model, None, (int(start[0]), int(start[1]))
         )
-        choice = self.frontier_goal(planner, arr, origin, None, self.model, True, pose)
+        choice = self.frontier_goal(planner, arr, origin, None, self.model, pose)
         if choice is None:
-            moves.to(State.DONE, "no frontiers")
+            self.sweep(moves, pose, planner, arr, origin)
             return
         cell, look = choice
         self.goal = Goal.along(GoalKind.FRONTIER, planner.path_world(cell), look_at=look)
         moves.to(State.MOVING_LOCAL, f"frontier ({self.strategy.name})")
+
+    def map_patch(self, origin: tuple[int, int], side: int) -> np.ndarray:
+        return np.asarray(self.dense.patch(origin, side, side))
+
+    def model_of(self) -> Any:
+        return self.model

@@ -66,7 +66,14 @@ class Explorer:
         self.goal: Goal | None = None
         self.command: Command | None = None
         self.keep_progress = False
-        self.set_aside = SetAside(radius=max(self.tuning.set_aside_radius, 2 * cfg.robot.radius))
+        self.set_aside = SetAside(
+            radius=max(self.tuning.set_aside_radius, 2 * cfg.robot.radius),
+            max_tries=self.tuning.set_aside_tries,
+            probe=self.known_near,
+        )
+        # What the run left: reachable frontiers abandoned, frontiers no search reaches.
+        self.abandoned: list[dict[str, Any]] = []
+        self.unreachable: list[dict[str, Any]] = []
         self.visits = Visits(self.cell, self.tuning.visit_block_cells)
         self.progress = Progress(self.tuning.moved_m)
         self.t = 0.0
@@ -129,7 +136,8 @@ class Explorer:
                 self.set_aside.nodes.add(g.node)
             if g.target is not None:
                 self.set_aside.nodes.add(g.target)
-            self.set_aside.add_point(g.look_at or g.xy, g.kind.value, reason)
+            kind = "gateway" if g.kind is GoalKind.GATEWAY else "frontier"
+            self.set_aside.add_point(g.look_at or g.xy, kind, reason)
         self.goal = None
         self.progress.failures += 1
 
@@ -190,18 +198,80 @@ class Explorer:
         origin: tuple[int, int],
         region: Region | None,
         model: Any,
-        note: bool,
         pose: Pose,
+        retry: bool = False,
     ) -> tuple[tuple[int, int], tuple[float, float]] | None:
-        """The strategy's frontier among the reachable ones not set aside: (goal cell, point to
-        face). With `note`, when none is reachable, those left are set aside as unreachable."""
-        options, left = frontier_options(
-            planner, patch, origin, region, self.cfg, model, self.set_aside
+        """The strategy's frontier among the reachable ones not set aside (with `retry`: not
+        abandoned for good): (goal cell, point to face)."""
+        options, _ = frontier_options(
+            planner, patch, origin, region, self.cfg, model, self.set_aside, retry
         )
         best = self.strategy.pick_frontier(options, pose)
-        if best is None:
-            if note:
-                for ctr in left:
-                    self.set_aside.add_point(ctr, "frontier", "unreachable")
-            return None
-        return best.cell, best.look
+        return None if best is None else (best.cell, best.look)
+
+    # -- the end of a run -------------------------------------------------------------------
+
+    def known_near(self, x: float, y: float) -> int:
+        """Known cells of the map within a few cells of (x, y): a set-aside place is tried again
+        when this changes."""
+        k = self.tuning.retry_probe_cells
+        c = (int(np.floor(x / self.cell)), int(np.floor(y / self.cell)))
+        return int(np.count_nonzero(self.map_patch((c[0] - k, c[1] - k), 2 * k + 1)))
+
+    def map_patch(self, origin: tuple[int, int], side: int) -> np.ndarray:
+        """A square of the map's log-odds (unknown: 0) with its first cell at `origin`."""
+        raise NotImplementedError
+
+    def sweep(
+        self,
+        moves: Moves,
+        pose: Pose,
+        planner: PatchPlanner,
+        arr: np.ndarray,
+        origin: tuple[int, int],
+    ) -> bool:
+        """The run would end: every frontier of the whole map once more, searched from the robot
+        (`planner`, over `arr`), goals set aside before included. A reachable one not abandoned
+        for good becomes the goal; else the run is DONE, complete only when no reachable
+        frontier is left."""
+        choice = self.frontier_goal(planner, arr, origin, None, self.model_of(), pose, True)
+        if choice is not None:
+            cell, look = choice
+            self.goal = Goal.along(GoalKind.FALLBACK, planner.path_world(cell), look_at=look)
+            moves.to(State.MOVING_LOCAL, "final sweep: a frontier tried again")
+            return True
+        self.account_for_frontiers(planner, arr, origin)
+        why = (
+            f"{len(self.abandoned)} reachable frontier(s) abandoned"
+            if self.abandoned
+            else "no reachable frontier left"
+        )
+        moves.to(State.DONE, why)
+        return False
+
+    def account_for_frontiers(
+        self, planner: PatchPlanner, arr: np.ndarray, origin: tuple[int, int]
+    ) -> None:
+        """What the map's frontiers are at the end: each reachable one abandoned (with why),
+        and those no search from the robot reaches."""
+        options, left = frontier_options(
+            planner, arr, origin, None, self.cfg, self.model_of(), None, True
+        )
+        self.abandoned = []
+        for o in options:
+            place = self.set_aside.abandoned_near(o.look)
+            reason = place.reason if place is not None else f"ignored by {self.strategy.name}"
+            self.abandoned.append(_frontier_record(o.look, o.size, reason))
+        self.unreachable = [_frontier_record(xy, size, "unreachable") for xy, size in left]
+
+    def model_of(self) -> Any:
+        raise NotImplementedError
+
+    @property
+    def outcome(self) -> str:
+        """How a run that reached DONE ended: complete, or incomplete with frontiers abandoned."""
+        return "incomplete" if self.abandoned else "complete"
+
+
+def _frontier_record(xy: tuple[float, float], size: int, reason: str) -> dict[str, Any]:
+    return {"x": round(xy[0], 3), "y": round(xy[1], 3), "size_cells": int(size), "reason": reason}

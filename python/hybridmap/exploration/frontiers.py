@@ -55,10 +55,11 @@ def frontier_options(
     region: Region | None,
     cfg: ExplorationConfig,
     model: _core.SensorModel,
-    set_aside: SetAside,
-) -> tuple[list[FrontierOption], list[tuple[float, float]]]:
-    """Every reachable frontier representative not set aside, in group order, and the centres
-    of those no reachable cell serves.
+    set_aside: SetAside | None,
+    retry: bool = False,
+) -> tuple[list[FrontierOption], list[tuple[tuple[float, float], int]]]:
+    """Every reachable frontier representative not set aside (`SetAside.near`; None: none is),
+    in group order, and the centres and group sizes of those no reachable cell serves.
 
     A representative (the K-means centre snapped to its group) can sit where the robot cannot
     stand, e.g. at a door jamb; the goal is then the cheapest reachable cell near it, or else
@@ -67,11 +68,13 @@ def frontier_options(
     cell = cfg.map.cell_size
     radius_cells = int(math.ceil((cfg.robot.radius + cfg.tuning.frontier_reach_margin) / cell))
     options: list[FrontierOption] = []
-    left: list[tuple[float, float]] = []
+    left: list[tuple[tuple[float, float], int]] = []
     for grp in frontier_groups(patch, origin, region, cfg, model):
         reps = np.asarray(grp.representatives, dtype=np.int64).reshape(-1, 2)
         centres = (reps + 0.5) * cell
-        keep = ~set_aside.near(centres)
+        keep = np.ones(len(reps), dtype=bool)
+        if set_aside is not None:
+            keep = ~set_aside.near(centres, retry)
         cells = np.asarray(grp.cells, dtype=np.int64).reshape(-1, 2)
         for rep, ctr in zip(reps[keep], centres[keep]):
             cost, best = planner.best_near((int(rep[0]), int(rep[1])), radius_cells, region)
@@ -79,7 +82,7 @@ def frontier_options(
             if best is None:
                 found = _cheapest_cell(planner, cells, origin, region)
                 if found is None:
-                    left.append(look)
+                    left.append((look, len(cells)))
                     continue
                 cost, best = found
                 look = ((best[0] + 0.5) * cell, (best[1] + 0.5) * cell)

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import math
 from collections import Counter
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from enum import Enum
 from typing import Any
@@ -48,32 +49,89 @@ class Goal:
 
 
 @dataclass
+class SetAsidePlace:
+    """A place goals were given up at: how often (`count`), the last reason, and how much of the
+    map around it was known then (`known`): when that changes, the place is tried again."""
+
+    x: float
+    y: float
+    kind: str
+    reason: str
+    count: int = 1
+    known: int = -1
+    active: bool = True
+
+
+#: Counts the known cells of the map around a world point (x, y).
+KnownProbe = Callable[[float, float], int]
+
+
+@dataclass
 class SetAside:
-    """Goals given up: places (never chosen again within `radius`) and graph nodes."""
+    """Goals given up: places and graph nodes (Yamauchi's inaccessible list, explore_lite's
+    blacklist) — but nothing is given up for good on a local reason. A place is tried again when
+    the map around it changes (`probe`), or when the run would otherwise end; only a place given
+    up `max_tries` times is abandoned."""
 
     radius: float
-    points: list[tuple[float, float, str, str]] = field(default_factory=list)
+    max_tries: int = 3
+    probe: KnownProbe | None = None
+    places: list[SetAsidePlace] = field(default_factory=list)
     nodes: set[str] = field(default_factory=set)
 
     def add_point(self, xy: tuple[float, float], kind: str, reason: str) -> None:
-        self.points.append((float(xy[0]), float(xy[1]), kind, reason))
+        """Give up the goal at `xy`; a place already set aside nearby counts once more."""
+        x, y = float(xy[0]), float(xy[1])
+        known = self.probe(x, y) if self.probe is not None else -1
+        for p in self.places:
+            if p.kind == kind and (p.x - x) ** 2 + (p.y - y) ** 2 < self.radius**2:
+                p.count, p.reason, p.known, p.active = p.count + 1, reason, known, True
+                return
+        self.places.append(SetAsidePlace(x, y, kind, reason, known=known))
 
-    def near(self, xy: np.ndarray) -> np.ndarray:
-        """Mask of the rows of xy (k, 2) within `radius` of a set-aside point."""
-        if not self.points or len(xy) == 0:
+    def exhausted(self, p: SetAsidePlace) -> bool:
+        return p.count >= self.max_tries
+
+    def near(self, xy: np.ndarray, retry: bool = False) -> np.ndarray:
+        """Mask of the rows of xy (k, 2) within `radius` of a place still set aside: active, or
+        (with `retry`) abandoned for good. A place whose surroundings the map has learnt more
+        of since it was set aside is active no more."""
+        if not self.places or len(xy) == 0:
             return np.zeros(len(xy), dtype=bool)
-        p = np.array([(a, b) for a, b, _, _ in self.points])
-        d2 = ((xy[:, None, :] - p[None, :, :]) ** 2).sum(axis=2)
-        return (d2 < self.radius**2).any(axis=1)
+        mask = np.zeros(len(xy), dtype=bool)
+        for p in self.places:
+            close = ((xy[:, 0] - p.x) ** 2 + (xy[:, 1] - p.y) ** 2) < self.radius**2
+            if not close.any() or not self.holds(p, retry):
+                continue
+            mask |= close
+        return mask
+
+    def holds(self, p: SetAsidePlace, retry: bool) -> bool:
+        """Whether `p` still excludes goals near it."""
+        if self.exhausted(p):
+            return True
+        if retry or not p.active:
+            return False
+        if self.probe is not None and self.probe(p.x, p.y) != p.known:
+            p.active = False  # the map around it changed: try it again
+        return p.active
+
+    def abandoned_near(self, xy: tuple[float, float]) -> SetAsidePlace | None:
+        """The place abandoned for good within `radius` of `xy`, if any."""
+        for p in self.places:
+            if self.exhausted(p) and (p.x - xy[0]) ** 2 + (p.y - xy[1]) ** 2 < self.radius**2:
+                return p
+        return None
 
     def __len__(self) -> int:
-        return len(self.points) + len(self.nodes)
+        return len(self.places) + len(self.nodes)
 
     def as_list(self) -> list[dict[str, Any]]:
         return [
-            {"x": round(a, 3), "y": round(b, 3), "kind": k, "reason": r}
-            for a, b, k, r in self.points
-        ]
+            {"x": round(p.x, 3), "y": round(p.y, 3), "kind": p.kind, "reason": p.reason,
+             "times": p.count}
+            for p in self.places
+        ]  # fmt: skip
 
 
 @dataclass

@@ -91,7 +91,7 @@ class HybridExplorer(Explorer):
         g = self.hmap.graph
         # Whether the new area has frontiers is known at once: its reachable frontiers.
         found = self.frontier_goal(
-            planner, planner.patch, planner.origin, self.region, self.hmap.model, False, pose
+            planner, planner.patch, planner.origin, self.region, self.hmap.model, pose
         )
         g.set_frontiers(area, found is not None)
         for n in (entrance, left):
@@ -116,9 +116,7 @@ class HybridExplorer(Explorer):
         planner, patch, origin = self.grid_planner(self.key, pose)
         g = self.hmap.graph
         if local_first:
-            choice = self.frontier_goal(
-                planner, patch, origin, self.region, self.hmap.model, False, pose
-            )
+            choice = self.frontier_goal(planner, patch, origin, self.region, self.hmap.model, pose)
             if choice is not None:
                 cell, look = choice
                 path = planner.path_world(cell)
@@ -147,8 +145,7 @@ class HybridExplorer(Explorer):
             if target is None and self.fallback_frontier(moves, pose):
                 return
             if target is None:
-                self.note_unreachable_frontiers()
-                moves.to(State.DONE, "no candidates")
+                self.sweep(moves, pose, *self.whole_map_planner(pose))
                 return
             if fresh and self.over_budget(target):
                 continue
@@ -261,20 +258,8 @@ class HybridExplorer(Explorer):
         ):
             return False
         self.fallbacks += 1
-        arr, origin = self.hmap.dense()
-        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
-        # A rare rescue over the whole map: without the zigzag term (half the search).
-        planner = PatchPlanner(
-            arr,
-            origin,
-            self.cell,
-            self.cfg,
-            self.hmap.model,
-            None,
-            (int(start[0]), int(start[1])),
-            turn_penalty=False,
-        )
-        choice = self.frontier_goal(planner, arr, origin, None, self.hmap.model, True, pose)
+        planner, arr, origin = self.whole_map_planner(pose)
+        choice = self.frontier_goal(planner, arr, origin, None, self.hmap.model, pose)
         if choice is None:
             return False
         cell, look = choice
@@ -291,11 +276,28 @@ class HybridExplorer(Explorer):
             moves.to(State.LOCAL_EXPLORATION, "fallback goal explored")
             self.decide(moves, pose)
 
-    def note_unreachable_frontiers(self) -> None:
-        """At the end, the frontiers left are the ones no area could reach: set aside as such."""
-        for key in self.hmap.supergrid.keys():
-            for c in self.grid_frontier_reps((int(key[0]), int(key[1]))):
-                self.set_aside.add_point((c[0], c[1]), "frontier", "unreachable")
+    def whole_map_planner(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+        """One search from the robot over the super grid's dense view (a rare rescue, without
+        the zigzag term: half the search)."""
+        arr, origin = self.hmap.dense()
+        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
+        planner = PatchPlanner(
+            arr,
+            origin,
+            self.cell,
+            self.cfg,
+            self.hmap.model,
+            None,
+            (int(start[0]), int(start[1])),
+            turn_penalty=False,
+        )
+        return planner, arr, origin
+
+    def map_patch(self, origin: tuple[int, int], side: int) -> np.ndarray:
+        return np.asarray(self.hmap.supergrid.patch(origin, side, side))
+
+    def model_of(self) -> Any:
+        return self.hmap.model
 
     def revive_frontier_grids(self) -> bool:
         """Before declaring the exploration complete, look for frontiers in every grid: the graph

@@ -148,7 +148,10 @@ def _looked(ex: Explorer, moves: Moves, step: Step) -> Flow:
 
 
 def _recovered(ex: Explorer, moves: Moves, step: Step) -> Flow:
-    ex.goal = None
+    """The recovery turn is done. A goal VFH+ found no opening towards is set aside (DESIGN §3:
+    a stuck robot recovers, then sets the goal aside)."""
+    if ex.goal is not None:
+        ex.give_up("blocked")
     moves.to(State.LOCAL_EXPLORATION, "recovered")
     return Flow.DECIDE
 
