@@ -17,4 +17,5 @@ PYBIND11_MODULE(_core, m) {
   hybridmap::bindings::register_exploration(m);
   hybridmap::bindings::register_reference(m);
   hybridmap::bindings::register_simulation(m);
+  hybridmap::bindings::register_scoring(m);
 }

@@ -9,4 +9,5 @@ void register_planning(pybind11::module_& m);     // planning.cpp: gateways, dis
 void register_exploration(pybind11::module_& m);  // exploration.cpp: frontiers, VFH+
 void register_reference(pybind11::module_& m);    // reference.cpp: OctoMap reference
 void register_simulation(pybind11::module_& m);   // simulation.cpp: the C++ step loop
+void register_scoring(pybind11::module_& m);      // scoring.cpp: reachable free space (coverage ground truth)
 }  // namespace hybridmap::bindings

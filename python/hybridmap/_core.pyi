@@ -40,6 +40,7 @@ __all__: list[str] = [
     "extract_grid_frontiers",
     "frontier_mask",
     "plan_in_supergrid",
+    "reachable_reference",
 ]
 
 class SensorModel:
@@ -1732,6 +1733,23 @@ def plan_in_supergrid(
     One Dijkstra on grid `key` plus `halo` cells of its neighbours (edge penalty relative to the grid)
     from start (gx, gy); returns [(cost, path), ...] for each goal cell (inf and an empty path if
     unreachable). Start and goals must lie in the patch.
+    """
+
+def reachable_reference(
+    world: WorldRaster,
+    cell: typing.SupportsFloat | typing.SupportsIndex,
+    radius: typing.SupportsFloat | typing.SupportsIndex,
+    x: typing.SupportsFloat | typing.SupportsIndex,
+    y: typing.SupportsFloat | typing.SupportsIndex,
+) -> tuple:
+    """
+    Reference cells of coverage for a disc robot of ``radius`` starting at (x, y), at map resolution.
+
+    Returns (mask, (gx0, gy0), count): a uint8 array (rows = y) over the global cells covering the
+    raster, 1 where the cell's 3 x 3 sample points (fractions 0.1, 0.5, 0.9) lie in free pixels and
+    its centre sample's pixel is within ``radius`` of a pixel centre that the disc's centre reaches
+    (WorldRaster.reachable_mask); the global cell of mask[0, 0]; the number of 1s.
+    Raises ValueError for a bad cell or radius, or a start outside the raster.
     """
 
 __version__: str = "0.1.0"

@@ -21,6 +21,7 @@ def write_json(path: Path, data: dict[str, Any]) -> None:
 def write_outputs(result: Any, out: Path) -> Path:
     """Write every output of a run (explore or map-log) into `out` and return it."""
     from . import viz
+    from .score import score_result
 
     out.mkdir(parents=True, exist_ok=True)
     m = result.map
@@ -28,10 +29,12 @@ def write_outputs(result: Any, out: Path) -> Path:
     cell = m.config.cell_size
     graph = getattr(m, "graph", None)
     world = getattr(result, "world", None)
-    occ = None
+    occ = unseen = None
     if world is not None:
         x0, y0 = world.origin
         occ = (world.occupancy, (x0, x0 + world.width_m, y0, y0 + world.height_m))
+        score = score_result(result)
+        unseen = (score.unseen, score.origin)
     traj = (
         result.trajectory[:, :2]
         if result.trajectory is not None and len(result.trajectory)
@@ -42,6 +45,7 @@ def write_outputs(result: Any, out: Path) -> Path:
         out / "map.png", arr, origin, cell, m.config.grid_cells,
         graph=graph, trajectory=traj, p_free=m.config.p_free, p_occupied=m.config.p_occupied,
         title=f"{name}: {result.stats.get('mapper', 'hybrid')} map", world_occupancy=occ,
+        unseen=unseen,
     )  # fmt: skip
     files = ["stats.json", "map.png", "map.pgm", "map.yaml"]
     if graph is not None:

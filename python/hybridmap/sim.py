@@ -20,6 +20,7 @@ from . import _core
 from .config import ConfigError, ExplorationConfig
 from .explore import GlobalExplorer, HybridExplorer, State
 from .mapping import HybridMap, beam_angles, classify, sensor_model
+from .score import coverage_of
 from .world import World
 
 
@@ -326,6 +327,7 @@ def explore(
         "real_time_factor": round(sim_time / wall, 1) if wall > 0 else None,
         "path_length_m": round(loop.path_length, 4),
         "coverage": round(cov, 5),
+        "coverage_reachable": round(coverage_of(world, cfg, start, states, sorigin), 5),
         "collisions": int(loop.collisions),
         "grids": _grids(hmap),
         "area_nodes": counts.get("area_nodes", 0),

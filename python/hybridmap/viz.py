@@ -22,6 +22,7 @@ import networkx as nx
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
+from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -49,6 +50,7 @@ _PASSAGE = "#d81b60"
 _TRAJECTORY = "#1e88e5"
 _START = "#43a047"
 _END = "#e53935"
+_UNSEEN = "#e040fb"  # reachable by the robot's disc but never marked free (coverage_reachable)
 
 _NORMAL = {"N": (0.0, 1.0), "S": (0.0, -1.0), "E": (1.0, 0.0), "W": (-1.0, 0.0)}
 
@@ -71,6 +73,7 @@ def plot_map(
     *,
     grid_keys: Iterable[Sequence[int]] | None = None,
     label_grids: bool = True,
+    unseen: tuple[Any, Sequence[int]] | None = None,
     figsize: tuple[float, float] = FIGSIZE,
     dpi: int = DPI,
 ) -> None:
@@ -94,6 +97,9 @@ def plot_map(
             for a raster at its own resolution (row 0 = lowest y).
         grid_keys: grids to outline; by default those holding an observed cell or a node.
         label_grids: write "[ix, iy]" into a corner of each outlined grid.
+        unseen: (mask, (gx0, gy0)): cells of the same size that the robot could reach but the
+            map does not mark free (:func:`hybridmap.score.unseen_reachable`), drawn in their
+            own colour.
     """
     lo = np.asarray(logodds, dtype=np.float32)
     if lo.ndim != 2:
@@ -140,6 +146,9 @@ def plot_map(
         Patch(facecolor=_OCCUPIED, label="occupied"),
         Patch(facecolor=_UNKNOWN, label="unknown"),
     ]
+
+    if unseen is not None:
+        handles += _draw_unseen(ax, unseen, cell_size, bounds)
 
     keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
     if grid_keys is None:
@@ -563,6 +572,28 @@ def _graph_handles(g: nx.Graph, sizes: tuple[float, float] = (8, 6)) -> list[Any
     if "passage" in edge_kinds:
         handles.append(Line2D([], [], color=_PASSAGE, lw=2.2, label="passage"))
     return handles
+
+
+def _draw_unseen(
+    ax: Any, unseen: tuple[Any, Sequence[int]], cell_size: float, bounds: _Bounds
+) -> list[Any]:
+    """The reachable cells the map left unseen, over the map, cropped to where they are."""
+    mask = np.asarray(unseen[0], dtype=bool)
+    if mask.ndim != 2:
+        raise ValueError(f"unseen mask shape = {mask.shape} is invalid; accepted: a 2D array")
+    ux, uy = _int_pair(unseen[1], "unseen origin")
+    rows, cols = np.nonzero(mask)
+    if not len(rows):
+        return []
+    r0, r1, c0, c1 = rows.min(), rows.max() + 1, cols.min(), cols.max() + 1
+    rgba = np.zeros((r1 - r0, c1 - c0, 4), dtype=np.float32)
+    rgba[mask[r0:r1, c0:c1]] = to_rgba(_UNSEEN, 0.85)
+    extent = ((ux + c0) * cell_size, (ux + c1) * cell_size, (uy + r0) * cell_size,
+              (uy + r1) * cell_size)  # fmt: skip
+    ax.imshow(rgba, origin="lower", extent=extent, interpolation="nearest", zorder=2)
+    bounds.add_box(*extent)
+    area = len(rows) * cell_size * cell_size
+    return [Patch(facecolor=_UNSEEN, label=f"reachable, unseen ({area:.1f} m²)")]
 
 
 def _world(

@@ -33,6 +33,8 @@ PathLike = Union[str, "os.PathLike[str]"]
 
 #: Names accepted by :meth:`World.builtin`.
 BUILTIN_WORLDS: tuple[str, ...] = ("office", "caves")
+#: ``corpus:NAME`` names a world of :mod:`hybridmap.corpus` in :meth:`World.load`.
+CORPUS_PREFIX = "corpus:"
 IMAGE_SUFFIXES: tuple[str, ...] = (".png", ".pgm")
 YAML_SUFFIXES: tuple[str, ...] = (".yaml", ".yml")
 #: Smallest image accepted on either side, pixels.
@@ -43,7 +45,8 @@ DARK_THRESHOLD = 128
 DEFAULT_RADIUS = 0.25
 
 _ACCEPTED_WORLDS = (
-    f"a built-in name ({', '.join(BUILTIN_WORLDS)}), a .png/.pgm image or a map_server .yaml"
+    f"a built-in name ({', '.join(BUILTIN_WORLDS)}), a .png/.pgm image, a map_server .yaml or "
+    "corpus:NAME"
 )
 _BUILTIN_RES = 0.05
 _BUILTIN_SIZE = (25.0, 20.0)
@@ -257,7 +260,8 @@ class World:
         size: Sequence[float] | None = None,
         resolution: float | None = None,
     ) -> World:
-        """A world from what a user typed: a built-in name, a ``.yaml`` map or an image path.
+        """A world from what a user typed: a built-in name, a ``.yaml`` map, an image path or
+        ``corpus:NAME`` (a world of :mod:`hybridmap.corpus`).
 
         ``None`` gives the built-in office (the CLI default). ``size``/``resolution`` apply to
         images only.
@@ -269,6 +273,10 @@ class World:
         if not isinstance(spec, (str, os.PathLike)):
             raise WorldError(f"world {spec!r} is invalid; accepted: {_ACCEPTED_WORLDS}")
         text = os.fspath(spec)
+        if isinstance(spec, str) and text.startswith(CORPUS_PREFIX):
+            from . import corpus  # local: the corpus imports this module
+
+            return corpus.load_spec(text[len(CORPUS_PREFIX) :], size, resolution)
         if text in BUILTIN_WORLDS and (isinstance(spec, str) or not Path(text).exists()):
             if size is not None or resolution is not None:
                 raise WorldError(

@@ -1,0 +1,191 @@
+"""Ground-truth scoring of an exploration: ``coverage_reachable`` (DESIGN §7).
+
+The share of the free space that the robot's disc (its radius, not radius + safety) can reach
+from the start which the map marks free. The reachable space is computed once per world, start
+and cell size by the C++ core (:func:`hybridmap._core.reachable_reference`) at the map's
+resolution; the comparison with a map is a numpy slice over the overlap of the two.
+
+* :func:`reachable_reference` — the reference cells (mask, global cell origin, count);
+* :func:`coverage_reachable` — the score of a map (state array + origin) against them;
+* :func:`unseen_reachable` — the reference cells the map does not mark free (for map.png);
+* :func:`score_result` — both at once for an exploration :class:`~hybridmap.sim.Result`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+
+from . import _core
+from .world import World
+
+__all__ = [
+    "ReachableReference",
+    "Score",
+    "coverage_of",
+    "coverage_reachable",
+    "reachable_reference",
+    "score_map",
+    "score_result",
+    "unseen_reachable",
+]
+
+#: The map's free state (SensorModel.classify: 0 unknown, 1 free, 2 occupied, 3 uncertain).
+FREE = 1
+_CACHE_SIZE = 4
+
+
+@dataclass(frozen=True)
+class ReachableReference:
+    """Reference cells of coverage: ``mask[r, c]`` is global cell (origin[0] + c, origin[1] + r)
+    of edge ``cell``; True where the disc can reach and the cell lies wholly in free space."""
+
+    mask: np.ndarray
+    origin: tuple[int, int]
+    cell: float
+    count: int
+
+
+@dataclass(frozen=True)
+class Score:
+    """A map's score: ``coverage_reachable`` and the reachable cells it left unseen."""
+
+    coverage_reachable: float
+    unseen: np.ndarray  # bool, in the reference's frame
+    origin: tuple[int, int]
+    cell: float
+
+    @property
+    def unseen_cells(self) -> int:
+        return int(self.unseen.sum())
+
+
+_cache: list[tuple[tuple[Any, ...], World, ReachableReference]] = []
+
+
+def reachable_reference(
+    world: World, cell: float, radius: float, start_xy: Sequence[float]
+) -> ReachableReference:
+    """The reachable free space of a disc of ``radius`` starting at ``start_xy`` in ``world``, at
+    map cells of edge ``cell``: cells whose 3 x 3 samples are free pixels and whose centre the
+    disc's footprint sweeps. Equal to :func:`hybridmap.sim.reference_free`, in C++.
+
+    The last few results are kept (a world is immutable), so scoring a run and drawing its map
+    compute it once."""
+    # Rounded as stats.json keeps the start, so a run and its saved outputs share one result.
+    x, y = round(float(start_xy[0]), 6), round(float(start_xy[1]), 6)
+    key = (id(world), float(cell), float(radius), x, y)
+    for k, w, ref in _cache:
+        if k == key and w is world:
+            return ref
+    mask, origin, count = _core.reachable_reference(world.raster, cell, radius, x, y)
+    ref = ReachableReference(
+        mask=np.asarray(mask).view(np.bool_),
+        origin=(int(origin[0]), int(origin[1])),
+        cell=float(cell),
+        count=int(count),
+    )
+    _cache.insert(0, (key, world, ref))
+    del _cache[_CACHE_SIZE:]
+    return ref
+
+
+def _overlap(
+    map_states: np.ndarray, map_origin: Sequence[int], ref: ReachableReference
+) -> tuple[tuple[slice, slice], tuple[slice, slice]] | None:
+    """(ref slices, map slices) of the cells both arrays hold, or None if they do not meet."""
+    h, w = ref.mask.shape
+    mh, mw = map_states.shape
+    dx, dy = int(map_origin[0]) - ref.origin[0], int(map_origin[1]) - ref.origin[1]
+    x0, y0 = max(0, dx), max(0, dy)
+    x1, y1 = min(w, dx + mw), min(h, dy + mh)
+    if x1 <= x0 or y1 <= y0:
+        return None
+    return (
+        (slice(y0, y1), slice(x0, x1)),
+        (slice(y0 - dy, y1 - dy), slice(x0 - dx, x1 - dx)),
+    )
+
+
+def coverage_reachable(
+    map_states: np.ndarray, map_origin: Sequence[int], ref: ReachableReference
+) -> float:
+    """Share of the reference cells that the map (a state array, rows = y, whose [0, 0] is global
+    cell ``map_origin``) marks free; 0.0 when there is no reference cell."""
+    if ref.count == 0:
+        return 0.0
+    states = np.asarray(map_states)
+    ov = _overlap(states, map_origin, ref)
+    if ov is None:
+        return 0.0
+    (rs, ms) = ov
+    seen = int(np.count_nonzero(ref.mask[rs] & (states[ms] == FREE)))
+    return seen / ref.count
+
+
+def unseen_reachable(
+    map_states: np.ndarray, map_origin: Sequence[int], ref: ReachableReference
+) -> np.ndarray:
+    """Boolean mask in the reference's frame (``ref.origin``): reference cells the map does not
+    mark free (unknown, occupied, uncertain or outside the map)."""
+    unseen = ref.mask.copy()
+    states = np.asarray(map_states)
+    ov = _overlap(states, map_origin, ref)
+    if ov is not None:
+        rs, ms = ov
+        unseen[rs] &= states[ms] != FREE
+    return unseen
+
+
+def score_map(
+    world: World,
+    map_states: np.ndarray,
+    map_origin: Sequence[int],
+    cell: float,
+    radius: float,
+    start_xy: Sequence[float],
+) -> Score:
+    """The score of one map of ``world`` explored from ``start_xy`` by a disc of ``radius``."""
+    ref = reachable_reference(world, cell, radius, start_xy)
+    return Score(
+        coverage_reachable=coverage_reachable(map_states, map_origin, ref),
+        unseen=unseen_reachable(map_states, map_origin, ref),
+        origin=ref.origin,
+        cell=ref.cell,
+    )
+
+
+def coverage_of(
+    world: World,
+    config: Any,
+    start: Sequence[float],
+    map_states: np.ndarray,
+    map_origin: Sequence[int],
+) -> float:
+    """``coverage_reachable`` of a map of ``world`` explored from ``start`` with ``config`` (an
+    :class:`~hybridmap.config.ExplorationConfig`: its cell size and robot radius)."""
+    ref = reachable_reference(world, config.map.cell_size, config.robot.radius, start)
+    return coverage_reachable(map_states, map_origin, ref)
+
+
+def score_result(result: Any) -> Score:
+    """The score of an exploration result (anything with ``world``, ``config``, ``map.states()``
+    and ``stats['start']``, as :class:`hybridmap.sim.Result`)."""
+    if result.world is None:
+        raise ValueError("result.world is None; accepted: a result that keeps its world")
+    states, origin = result.map.states()
+    start = result.stats["start"]
+    if not (len(start) >= 2 and all(math.isfinite(float(v)) for v in start[:2])):
+        raise ValueError(f"stats['start'] = {start!r} is invalid; accepted: finite (x, y, theta)")
+    return score_map(
+        result.world,
+        states,
+        origin,
+        result.config.map.cell_size,
+        result.config.robot.radius,
+        (float(start[0]), float(start[1])),
+    )

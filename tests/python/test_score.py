@@ -1,0 +1,140 @@
+"""The ground-truth scorer (hybridmap.score): the C++ reachable reference equals the reference
+coverage has always used, and the score and the unseen mask follow from it."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hybridmap import ExplorationConfig, World, _core
+from hybridmap.score import (
+    coverage_reachable,
+    reachable_reference,
+    score_result,
+    unseen_reachable,
+)
+from hybridmap.sim import coverage, explore, reference_free
+
+SHARED = {
+    "autolab": ("autolab.png", (25.0, 20.0)),
+    "cave": ("cave.png", (25.0, 20.0)),
+    "mbicp": ("mbicp.png", (28.0, 10.0)),
+    "building_31": ("building_31.yaml", None),
+    "tb3_sandbox": ("tb3_sandbox.yaml", None),
+}
+
+
+def _shared(worlds_dir, name: str) -> World:
+    file, size = SHARED[name]
+    path = worlds_dir / file
+    return World.from_yaml(path) if size is None else World.from_image(path, size=size)
+
+
+def _random_map(ref_shape: tuple[int, int], seed: int) -> np.ndarray:
+    """A map larger than the world on every side, states 0-3 at random."""
+    rng = np.random.default_rng(seed)
+    h, w = ref_shape
+    return rng.integers(0, 4, size=(h + 7, w + 11)).astype(np.uint8)
+
+
+@pytest.mark.parametrize("name", sorted(SHARED))
+def test_reference_equals_the_old_reference_on_shared_worlds(worlds_dir, name) -> None:
+    """On every shared world the C++ reference mask is the old reference_free mask, cell for cell,
+    and both give the same coverage (to 1e-3) of the same map."""
+    world = _shared(worlds_dir, name)
+    start = world.default_start()[:2]
+    old, old_origin = reference_free(world, 0.07, 0.25, start)
+    ref = reachable_reference(world, 0.07, 0.25, start)
+    assert ref.origin == old_origin
+    assert ref.mask.shape == old.shape
+    assert np.array_equal(ref.mask, old)
+    assert ref.count == int(old.sum()) > 0
+    states = _random_map(old.shape, 1)
+    origin = (old_origin[0] - 3, old_origin[1] - 5)
+    assert coverage_reachable(states, origin, ref) == pytest.approx(
+        coverage(states, origin, old, old_origin), abs=1e-3
+    )
+
+
+@pytest.mark.parametrize("cell, radius", [(0.05, 0.25), (0.1, 0.3), (0.07, 0.0)])
+def test_reference_equals_the_old_reference_for_other_cells_and_radii(cell, radius) -> None:
+    """The two computations agree for other cell sizes and radii, on a world off the origin."""
+    base = World.builtin("office")
+    world = World.from_array(base.occupancy, 0.05, origin=(-3.3, 1.7))
+    start = world.default_start(radius)[:2]
+    old, old_origin = reference_free(world, cell, radius, start)
+    ref = reachable_reference(world, cell, radius, start)
+    assert ref.origin == old_origin
+    assert np.array_equal(ref.mask, old)
+
+
+def test_full_and_empty_maps_score_one_and_zero() -> None:
+    """A map marking every cell free scores 1 and leaves nothing unseen; an unknown map scores 0
+    and leaves every reference cell unseen."""
+    world = World.builtin("office")
+    ref = reachable_reference(world, 0.07, 0.25, world.default_start()[:2])
+    full = np.ones(ref.mask.shape, dtype=np.uint8)
+    assert coverage_reachable(full, ref.origin, ref) == 1.0
+    assert not unseen_reachable(full, ref.origin, ref).any()
+    empty = np.zeros_like(full)
+    assert coverage_reachable(empty, ref.origin, ref) == 0.0
+    assert np.array_equal(unseen_reachable(empty, ref.origin, ref), ref.mask)
+
+
+def test_score_and_unseen_mask_add_up_and_follow_the_map_origin() -> None:
+    """Seen + unseen = every reference cell, and a map shifted by a cell with its origin shifted
+    the same way scores the same."""
+    world = World.builtin("caves")
+    ref = reachable_reference(world, 0.07, 0.25, world.default_start()[:2])
+    states = _random_map(ref.mask.shape, 2)
+    origin = (ref.origin[0] - 4, ref.origin[1] - 2)
+    cov = coverage_reachable(states, origin, ref)
+    unseen = unseen_reachable(states, origin, ref)
+    assert int(unseen.sum()) == ref.count - round(cov * ref.count)
+    shifted = np.zeros((states.shape[0] + 1, states.shape[1] + 1), dtype=np.uint8)
+    shifted[1:, 1:] = states
+    assert coverage_reachable(shifted, (origin[0] - 1, origin[1] - 1), ref) == cov
+    assert coverage_reachable(states, (origin[0] + 10**6, origin[1]), ref) == 0.0
+
+
+def test_exploration_stats_carry_coverage_reachable_and_score_result_reproduces_it() -> None:
+    """A run's stats.json value equals score_result of the run, and its unseen cells are the
+    reference cells the final map does not mark free."""
+    world = World.builtin("office")
+    result = explore(world, ExplorationConfig(max_sim_time=60.0), seed=0)
+    value = result.stats["coverage_reachable"]
+    assert 0.0 < value < 1.0
+    assert value == pytest.approx(result.stats["coverage"], abs=1e-3)
+    score = score_result(result)
+    assert round(score.coverage_reachable, 5) == value
+    ref = reachable_reference(world, 0.07, 0.25, result.stats["start"])
+    assert score.unseen_cells == ref.count - round(score.coverage_reachable * ref.count)
+
+
+def test_map_png_draws_the_unseen_cells(tmp_path) -> None:
+    """map.png of an unfinished run differs from the same picture drawn without the unseen
+    layer (and the run's output folder holds it)."""
+    from hybridmap import viz
+
+    world = World.builtin("office")
+    result = explore(world, ExplorationConfig(max_sim_time=30.0), seed=0)
+    score = score_result(result)
+    assert score.unseen_cells > 0
+    arr, origin = result.map.dense()
+    kw = {"trajectory": result.trajectory[:, :2], "figsize": (4.0, 3.0), "dpi": 60}
+    viz.plot_map(tmp_path / "a.png", arr, origin, 0.07, 49, **kw)
+    viz.plot_map(
+        tmp_path / "b.png", arr, origin, 0.07, 49, unseen=(score.unseen, score.origin), **kw
+    )
+    assert (tmp_path / "a.png").read_bytes() != (tmp_path / "b.png").read_bytes()
+    result.save(tmp_path / "run")
+    assert (tmp_path / "run" / "map.png").is_file()
+
+
+def test_bad_cell_and_start_are_refused() -> None:
+    """A non-positive cell or a start outside the world is a ValueError naming the value."""
+    world = World.builtin("office")
+    with pytest.raises(ValueError, match="cell = 0 is invalid"):
+        _core.reachable_reference(world.raster, 0.0, 0.25, 1.0, 1.0)
+    with pytest.raises(ValueError, match="start .* is invalid"):
+        reachable_reference(world, 0.07, 0.25, (100.0, 1.0))
