@@ -18,6 +18,7 @@ def write_outputs(result: Result, out: Path) -> Path:
     """Write every output of a run (explore or map-log) into `out` and return it."""
     from . import viz
     from .mapping import HybridMap
+    from .score import score_result
 
     out.mkdir(parents=True, exist_ok=True)
     m = result.map
@@ -25,10 +26,12 @@ def write_outputs(result: Result, out: Path) -> Path:
     cell = m.config.cell_size
     graph = m.graph
     world = result.world
-    occ = None
+    occ = unseen = None
     if world is not None:
         x0, y0 = world.origin
         occ = (world.occupancy, (x0, x0 + world.width_m, y0, y0 + world.height_m))
+        score = score_result(result)
+        unseen = (score.unseen, score.origin)
     traj = (
         result.trajectory[:, :2]
         if result.trajectory is not None and len(result.trajectory)
@@ -41,6 +44,7 @@ def write_outputs(result: Result, out: Path) -> Path:
         title=f"{name}: {result.stats.get('mapper', 'hybrid')} map", world_occupancy=occ,
         frontiers_left=(result.stats.get("abandoned_frontiers", []),
                         result.stats.get("unreachable_frontiers", [])),
+        unseen=unseen,
     )  # fmt: skip
     files = ["stats.json", "map.png", "map.pgm", "map.yaml"]
     if graph is not None:

@@ -21,6 +21,7 @@ from .exploration import Event, GlobalExplorer, GoalKind, HybridExplorer, State
 from .globalmap import GlobalGridMap
 from .mapper import Mapper
 from .mapping import HybridMap
+from .score import coverage_of
 from .stats import exploration_run_stats
 from .world import World
 
@@ -193,7 +194,6 @@ def explore(
     termination = "time_limit"
     explorer_time = 0.0
     next_progress = progress_every
-    ref_free: tuple[np.ndarray, tuple[int, int]] | None = None
     shown_cov, shown_at = 0.0, -1e9
     loop.recording = record_scans
     chunk = max(1, int(round(progress_every / cfg.dt))) if progress is not None else steps_max
@@ -207,13 +207,10 @@ def explore(
         event = ev.name.lower()
         if progress is not None and loop.time >= next_progress:
             next_progress += progress_every
-            if ref_free is None:  # once, and only for a progress display
-                ref_free = reference_free(
-                    world, cfg.map.cell_size, cfg.robot.radius, (start[0], start[1])
-                )
             if loop.time - shown_at >= 30.0:  # a dense copy of the map: not at every update
                 states, sorigin = hmap.states()
-                shown_cov, shown_at = coverage(states, sorigin, *ref_free), loop.time
+                shown_cov = coverage_of(world, cfg, start, states, sorigin)
+                shown_at = loop.time
             progress(
                 {
                     "sim_time": loop.time,
@@ -270,12 +267,13 @@ def explore(
     timings["topology"] = getattr(explorer, "topology_time", 0.0)
     timings["planning"] = explorer.planning_time
     states, sorigin = hmap.states()
-    if ref_free is None:
-        ref_free = reference_free(world, cfg.map.cell_size, cfg.robot.radius, (start[0], start[1]))
+    # The reachable free space (C++, computed once per world and start): the ground truth of
+    # both coverage numbers ("coverage" is kept for older readers of stats.json).
+    cov = coverage_of(world, cfg, start, states, sorigin)
     run_stats = exploration_run_stats(
         world_name=world.name, cfg=cfg, start=start, seed=seed, termination=termination,
         loop=loop, explorer=explorer, hmap=hmap, wall=wall,
-        coverage=coverage(states, sorigin, *ref_free), timings=timings,
+        coverage=cov, coverage_reachable=cov, timings=timings,
     )  # fmt: skip
     stats = run_stats.to_dict()
     return Result(

@@ -223,6 +223,7 @@ def exploration_run_stats(
     wall: float,
     coverage: float,
     timings: dict[str, float],
+    coverage_reachable: float | None = None,
 ) -> RunStats:
     """The stats of a finished exploration, read from the simulation loop (``_core.Simulation``),
     the explorer and the map: rounded as stats.json always had them."""
@@ -232,6 +233,7 @@ def exploration_run_stats(
         termination=termination,
         real_time_factor=round(sim_time / wall, 1) if wall > 0 else None,
         coverage=round(coverage, 5),
+        coverage_reachable=None if coverage_reachable is None else round(coverage_reachable, 5),
         collisions=int(loop.collisions),
         steps=int(loop.steps),
         planning_cpu_s=round(explorer.planning_time, 6),

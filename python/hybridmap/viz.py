@@ -22,6 +22,7 @@ import networkx as nx
 import numpy as np
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.collections import LineCollection
+from matplotlib.colors import to_rgba
 from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
@@ -51,6 +52,7 @@ _PASSAGE = "#d81b60"
 _TRAJECTORY = "#1e88e5"
 _START = "#43a047"
 _END = "#e53935"
+_UNSEEN = "#e040fb"  # reachable by the robot's disc but never marked free (coverage_reachable)
 
 _NORMAL = {"N": (0.0, 1.0), "S": (0.0, -1.0), "E": (1.0, 0.0), "W": (-1.0, 0.0)}
 
@@ -74,6 +76,7 @@ def plot_map(
     grid_keys: Iterable[Sequence[int]] | None = None,
     label_grids: bool = True,
     frontiers_left: tuple[Sequence[Any], Sequence[Any]] = ((), ()),
+    unseen: tuple[Any, Sequence[int]] | None = None,
     figsize: tuple[float, float] = FIGSIZE,
     dpi: int = DPI,
 ) -> None:
@@ -99,6 +102,9 @@ def plot_map(
         label_grids: write "[ix, iy]" into a corner of each outlined grid.
         frontiers_left: (abandoned, unreachable) frontiers at the end of the run, each a
             mapping with "x" and "y" (stats.json's abandoned_frontiers, unreachable_frontiers).
+        unseen: (mask, (gx0, gy0)): cells of the same size that the robot could reach but the
+            map does not mark free (:func:`hybridmap.score.unseen_reachable`), drawn in their
+            own colour.
     """
     lo, (gx0, gy0), cell_size, grid_cells = _map_arguments(
         logodds, origin_cell, cell_size, grid_cells, p_free, p_occupied
@@ -117,6 +123,8 @@ def plot_map(
     )
     bounds = _Bounds()
     handles = _draw_cells(ax, lo, map_extent, p_free, p_occupied, bounds)
+    if unseen is not None:
+        handles += _draw_unseen(ax, unseen, cell_size, bounds)
 
     keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
     if grid_keys is None:
@@ -638,6 +646,28 @@ def _graph_handles(g: nx.Graph, sizes: tuple[float, float] = (8, 6)) -> list[Any
     if "passage" in edge_kinds:
         handles.append(Line2D([], [], color=_PASSAGE, lw=2.2, label="passage"))
     return handles
+
+
+def _draw_unseen(
+    ax: Any, unseen: tuple[Any, Sequence[int]], cell_size: float, bounds: _Bounds
+) -> list[Any]:
+    """The reachable cells the map left unseen, over the map, cropped to where they are."""
+    mask = np.asarray(unseen[0], dtype=bool)
+    if mask.ndim != 2:
+        raise ValueError(f"unseen mask shape = {mask.shape} is invalid; accepted: a 2D array")
+    ux, uy = _int_pair(unseen[1], "unseen origin")
+    rows, cols = np.nonzero(mask)
+    if not len(rows):
+        return []
+    r0, r1, c0, c1 = rows.min(), rows.max() + 1, cols.min(), cols.max() + 1
+    rgba = np.zeros((r1 - r0, c1 - c0, 4), dtype=np.float32)
+    rgba[mask[r0:r1, c0:c1]] = to_rgba(_UNSEEN, 0.85)
+    extent = ((ux + c0) * cell_size, (ux + c1) * cell_size, (uy + r0) * cell_size,
+              (uy + r1) * cell_size)  # fmt: skip
+    ax.imshow(rgba, origin="lower", extent=extent, interpolation="nearest", zorder=2)
+    bounds.add_box(*extent)
+    area = len(rows) * cell_size * cell_size
+    return [Patch(facecolor=_UNSEEN, label=f"reachable, unseen ({area:.1f} m²)")]
 
 
 def _world(
