@@ -61,8 +61,8 @@ PlannerParams params_for(bool directional) {
   return prm;
 }
 
-std::optional<GridRect> rect_for(int which) {
-  if (which == 0) return GridRect{5, 5, 49, 49};
+std::optional<Rect> rect_for(int which) {
+  if (which == 0) return Rect{5, 5, 49, 49};
   return std::nullopt;
 }
 

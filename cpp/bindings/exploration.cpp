@@ -27,15 +27,14 @@ Eigen::Map<const LogOddsArray> view_of(const PatchArray& a) {
   return Eigen::Map<const LogOddsArray>(a.data(), a.shape(0), a.shape(1));
 }
 
-PatchRegion to_region(const py::object& region, const PatchArray& a) {
-  if (region.is_none()) return PatchRegion{0, 0, a.shape(1), a.shape(0)};
+Rect to_region(const py::object& region, const PatchArray& a) {
+  if (region.is_none()) return Rect{0, 0, a.shape(1), a.shape(0)};
   auto seq = region.cast<py::sequence>();
   if (seq.size() != 4) {
     throw InvalidArgument("region has " + std::to_string(seq.size()) +
                           " values; accepted: (x0, y0, width, height) in patch columns/rows, or None");
   }
-  return PatchRegion{seq[0].cast<CellIndex>(), seq[1].cast<CellIndex>(), seq[2].cast<CellIndex>(),
-                     seq[3].cast<CellIndex>()};
+  return Rect{seq[0].cast<CellIndex>(), seq[1].cast<CellIndex>(), seq[2].cast<CellIndex>(), seq[3].cast<CellIndex>()};
 }
 
 /// The default sensor model with the given classification thresholds (only p_free matters here).

@@ -63,34 +63,19 @@ std::vector<Cell> to_cells(const py::handle& h) {
   return out;
 }
 
-std::optional<GridRect> to_rect(const py::object& o) {
+std::optional<Rect> to_rect(const py::object& o) {
   if (o.is_none()) return std::nullopt;
   auto seq = o.cast<py::sequence>();
   if (seq.size() != 4) {
     throw InvalidArgument("grid_rect has " + std::to_string(seq.size()) +
                           " values; accepted: None or (x0, y0, width, height) in patch columns/rows");
   }
-  return GridRect{seq[0].cast<CellIndex>(), seq[1].cast<CellIndex>(), seq[2].cast<CellIndex>(),
-                  seq[3].cast<CellIndex>()};
-}
-
-const char* edge_upper(Edge e) {
-  switch (e) {
-    case Edge::North:
-      return "NORTH";
-    case Edge::East:
-      return "EAST";
-    case Edge::South:
-      return "SOUTH";
-    case Edge::West:
-      return "WEST";
-  }
-  return "?";
+  return Rect{seq[0].cast<CellIndex>(), seq[1].cast<CellIndex>(), seq[2].cast<CellIndex>(), seq[3].cast<CellIndex>()};
 }
 
 std::string gateway_repr(const Gateway& g) {
   std::ostringstream os;
-  os << std::setprecision(6) << "Gateway(key=(" << g.key.ix << ", " << g.key.iy << "), edge=Edge." << edge_upper(g.edge)
+  os << std::setprecision(6) << "Gateway(key=(" << g.key.ix << ", " << g.key.iy << "), edge=Edge." << edge_name(g.edge)
      << ", first=" << g.first << ", last=" << g.last << ", center=(" << g.center_x << ", " << g.center_y
      << "), width=" << g.width << ")";
   return os.str();
@@ -147,11 +132,18 @@ void register_planning(py::module_& m) {
 
   // ---------------------------------------------------------------- gateways
   py::enum_<Edge>(m, "Edge", "Edge of a grid: NORTH = +y (local row N-1), EAST = +x, SOUTH = -y, WEST = -x.")
-      .value("NORTH", Edge::North)
-      .value("EAST", Edge::East)
-      .value("SOUTH", Edge::South)
-      .value("WEST", Edge::West)
-      .def_property_readonly("opposite", &opposite, "the facing edge of the adjacent grid");
+      .value(edge_name(Edge::North), Edge::North)
+      .value(edge_name(Edge::East), Edge::East)
+      .value(edge_name(Edge::South), Edge::South)
+      .value(edge_name(Edge::West), Edge::West)
+      .def_property_readonly("opposite", &opposite, "the facing edge of the adjacent grid")
+      .def_property_readonly(
+          "step",
+          [](Edge e) {
+            const EdgeStep s = edge_step(e);
+            return py::make_tuple(s.dx, s.dy);
+          },
+          "(dx, dy) from a grid to the grid across this edge: NORTH (0, 1), EAST (1, 0), ...");
 
   py::class_<Gateway>(m, "Gateway",
                       "A metric gateway (paper §II-C): a maximal run of edge cells free with clearance on both sides.")
@@ -353,7 +345,7 @@ void register_planning(py::module_& m) {
         const std::vector<Cell> gs = to_cells(goals);
         const Patch p = sg.grid_patch(k, halo);
         const CellIndex n = sg.grid_cells();
-        LocalPlanner pl(p, sg.model(), sg.cell_size(), params, GridRect{halo, halo, n, n});
+        LocalPlanner pl(p, sg.model(), sg.cell_size(), params, Rect{halo, halo, n, n});
         pl.search(s);
         py::list out;
         for (const Cell& g : gs) out.append(py::make_tuple(pl.cost(g), path_array(pl.path(g))));

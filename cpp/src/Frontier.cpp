@@ -7,20 +7,13 @@
 #include <string>
 
 #include "hybridmap/SuperGrid.hpp"
+#include "hybridmap/Validation.hpp"
 
 namespace hybridmap {
 
 namespace {
 
-void require_param(bool ok, const char* name, int value, const char* accepted) {
-  if (!ok) {
-    std::ostringstream os;
-    os << name << " = " << value << " is invalid; accepted: " << accepted;
-    throw InvalidArgument(os.str());
-  }
-}
-
-void require_region(const PatchRegion& g, CellIndex cols, CellIndex rows) {
+void require_region(const Rect& g, CellIndex cols, CellIndex rows) {
   const bool ok = g.x0 >= 0 && g.y0 >= 0 && g.width >= 0 && g.height >= 0 && g.x0 <= cols && g.y0 <= rows &&
                   g.width <= cols - g.x0 && g.height <= rows - g.y0;
   if (!ok) {
@@ -101,13 +94,12 @@ void kmeans(const std::vector<double>& xs, const std::vector<double>& ys, int k,
 }  // namespace
 
 void FrontierParams::validate() const {
-  require_param(min_size >= 1, "min_size", min_size, "an integer >= 1 (cells)");
-  require_param(k >= 1, "k", k, "an integer >= 1 (representatives per frontier)");
-  require_param(kmeans_iterations >= 0, "kmeans_iterations", kmeans_iterations, "an integer >= 0");
+  require(min_size >= 1, "min_size", min_size, "an integer >= 1 (cells)");
+  require(k >= 1, "k", k, "an integer >= 1 (representatives per frontier)");
+  require(kmeans_iterations >= 0, "kmeans_iterations", kmeans_iterations, "an integer >= 0");
 }
 
-StateArray frontier_mask(const Eigen::Ref<const LogOddsArray>& data, const SensorModel& model,
-                         const PatchRegion& region) {
+StateArray frontier_mask(const Eigen::Ref<const LogOddsArray>& data, const SensorModel& model, const Rect& region) {
   const CellIndex cols = data.cols(), rows = data.rows();
   require_region(region, cols, rows);
   StateArray mask = StateArray::Zero(region.height, region.width);
@@ -138,7 +130,7 @@ StateArray frontier_mask(const Eigen::Ref<const LogOddsArray>& data, const Senso
 }
 
 std::vector<FrontierGroup> extract_frontiers(const Eigen::Ref<const LogOddsArray>& data, Cell origin,
-                                             const SensorModel& model, const PatchRegion& region,
+                                             const SensorModel& model, const Rect& region,
                                              const FrontierParams& params) {
   params.validate();
   const StateArray mask = frontier_mask(data, model, region);
@@ -233,21 +225,21 @@ std::vector<FrontierGroup> extract_frontiers(const Eigen::Ref<const LogOddsArray
   return out;
 }
 
-std::vector<FrontierGroup> extract_frontiers(const Patch& patch, const SensorModel& model, const PatchRegion& region,
+std::vector<FrontierGroup> extract_frontiers(const Patch& patch, const SensorModel& model, const Rect& region,
                                              const FrontierParams& params) {
   return extract_frontiers(patch.data, patch.origin, model, region, params);
 }
 
 std::vector<FrontierGroup> extract_frontiers(const Patch& patch, const SensorModel& model,
                                              const FrontierParams& params) {
-  return extract_frontiers(patch.data, patch.origin, model, PatchRegion{0, 0, patch.width(), patch.height()}, params);
+  return extract_frontiers(patch.data, patch.origin, model, Rect{0, 0, patch.width(), patch.height()}, params);
 }
 
 std::vector<FrontierGroup> extract_grid_frontiers(const SuperGrid& sg, GridKey key, const FrontierParams& params) {
   params.validate();
   const Patch p = sg.grid_patch(key, 1);
   const CellIndex n = sg.grid_cells();
-  return extract_frontiers(p.data, p.origin, sg.model(), PatchRegion{1, 1, n, n}, params);
+  return extract_frontiers(p.data, p.origin, sg.model(), Rect{1, 1, n, n}, params);
 }
 
 }  // namespace hybridmap

@@ -9,34 +9,6 @@
 
 namespace hybridmap {
 
-const char* edge_name(Edge e) {
-  switch (e) {
-    case Edge::North:
-      return "north";
-    case Edge::East:
-      return "east";
-    case Edge::South:
-      return "south";
-    case Edge::West:
-      return "west";
-  }
-  return "?";
-}
-
-Edge opposite(Edge e) {
-  switch (e) {
-    case Edge::North:
-      return Edge::South;
-    case Edge::East:
-      return Edge::West;
-    case Edge::South:
-      return Edge::North;
-    case Edge::West:
-      return Edge::East;
-  }
-  return e;
-}
-
 void GatewayParams::validate(int grid_cells) const {
   if (lookahead_cells < 1 || lookahead_cells > grid_cells - 1) {
     std::ostringstream os;
@@ -56,10 +28,10 @@ namespace {
 
 struct EdgeWalk {
   Edge edge;
-  // Global cell of edge index i: (x0 + i * ax, y0 + i * ay); the perpendicular runs (px, py)
-  // outward, so the checked cells are edge cell + t * (px, py) for t in [-L, L].
+  // Global cell of edge index i: (x0 + i * ax, y0 + i * ay); the perpendicular runs outward
+  // (edge_step(edge)), so the checked cells are edge cell + t * step for t in [-L, L].
   CellIndex x0, y0;
-  int ax, ay, px, py;
+  int ax, ay;
 };
 
 void require_inside(const Patch& p, CellIndex x_lo, CellIndex x_hi, CellIndex y_lo, CellIndex y_hi) {
@@ -95,20 +67,21 @@ std::vector<Gateway> detect_gateways(const Patch& patch, GridKey key, int grid_c
   require_inside(patch, gx0 - look, gx0 + n - 1 + look, gy0, gy0 + n - 1);
 
   const EdgeWalk walks[4] = {
-      {Edge::North, gx0, gy0 + n - 1, 1, 0, 0, 1},
-      {Edge::East, gx0 + n - 1, gy0, 0, 1, 1, 0},
-      {Edge::South, gx0, gy0, 1, 0, 0, -1},
-      {Edge::West, gx0, gy0, 0, 1, -1, 0},
+      {Edge::North, gx0, gy0 + n - 1, 1, 0},
+      {Edge::East, gx0 + n - 1, gy0, 0, 1},
+      {Edge::South, gx0, gy0, 1, 0},
+      {Edge::West, gx0, gy0, 0, 1},
   };
 
   std::vector<Gateway> out;
   for (const EdgeWalk& w : walks) {
+    const EdgeStep out_step = edge_step(w.edge);
     auto clear = [&](int i) {
       const CellIndex ex = w.x0 + static_cast<CellIndex>(i) * w.ax;
       const CellIndex ey = w.y0 + static_cast<CellIndex>(i) * w.ay;
       for (int t = -look; t <= look; ++t) {
-        const CellIndex c = ex + t * w.px - patch.origin.x;
-        const CellIndex r = ey + t * w.py - patch.origin.y;
+        const CellIndex c = ex + t * out_step.dx - patch.origin.x;
+        const CellIndex r = ey + t * out_step.dy - patch.origin.y;
         if (!model.is_free(patch.data(r, c))) return false;
       }
       return true;

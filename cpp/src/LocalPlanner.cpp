@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "hybridmap/DistanceTransform.hpp"
+#include "hybridmap/Validation.hpp"
 
 namespace hybridmap {
 
@@ -43,30 +44,25 @@ int direction_of(CellIndex dx, CellIndex dy) {
   return -1;
 }
 
-void check_param(const char* name, double v, bool ok, const char* accepted) {
-  if (!ok || !std::isfinite(v)) {
-    std::ostringstream os;
-    os << name << " = " << v << " is invalid; accepted: " << accepted;
-    throw InvalidArgument(os.str());
-  }
-}
-
 }  // namespace
 
 void PlannerParams::validate() const {
-  check_param("robot_radius", robot_radius, robot_radius >= 0.0, "a finite number >= 0 (metres)");
-  check_param("w_turn", w_turn, w_turn >= 0.0, "a finite number >= 0");
-  check_param("w_obstacle", w_obstacle, w_obstacle >= 0.0, "a finite number >= 0");
-  check_param("obstacle_influence", obstacle_influence, obstacle_influence > 0.0, "a finite number > 0 (metres)");
-  check_param("w_edge", w_edge, w_edge >= 0.0, "a finite number >= 0");
-  check_param("edge_margin", edge_margin, edge_margin > 0.0, "a finite number > 0 (metres)");
-  check_param("start_escape_radius", start_escape_radius, start_escape_radius >= 0.0, "a finite number >= 0 (metres)");
+  require(std::isfinite(robot_radius) && robot_radius >= 0.0, "robot_radius", robot_radius,
+          "a finite number >= 0 (metres)");
+  require(std::isfinite(w_turn) && w_turn >= 0.0, "w_turn", w_turn, "a finite number >= 0");
+  require(std::isfinite(w_obstacle) && w_obstacle >= 0.0, "w_obstacle", w_obstacle, "a finite number >= 0");
+  require(std::isfinite(obstacle_influence) && obstacle_influence > 0.0, "obstacle_influence", obstacle_influence,
+          "a finite number > 0 (metres)");
+  require(std::isfinite(w_edge) && w_edge >= 0.0, "w_edge", w_edge, "a finite number >= 0");
+  require(std::isfinite(edge_margin) && edge_margin > 0.0, "edge_margin", edge_margin, "a finite number > 0 (metres)");
+  require(std::isfinite(start_escape_radius) && start_escape_radius >= 0.0, "start_escape_radius", start_escape_radius,
+          "a finite number >= 0 (metres)");
 }
 
 LocalPlanner::LocalPlanner(const Patch& patch, const SensorModel& model, double cell_size, const PlannerParams& params,
-                           std::optional<GridRect> grid_rect)
+                           std::optional<Rect> grid_rect)
     : origin_(patch.origin), width_(patch.width()), height_(patch.height()), cell_(cell_size), params_(params) {
-  check_param("cell_size", cell_size, cell_size > 0.0, "a finite number > 0 (metres)");
+  require(std::isfinite(cell_size) && cell_size > 0.0, "cell_size", cell_size, "a finite number > 0 (metres)");
   params_.validate();
   if (width_ < 1 || height_ < 1) {
     std::ostringstream os;
@@ -79,7 +75,7 @@ LocalPlanner::LocalPlanner(const Patch& patch, const SensorModel& model, double 
     throw InvalidArgument(os.str());
   }
   if (grid_rect) {
-    const GridRect& g = *grid_rect;
+    const Rect& g = *grid_rect;
     if (g.width < 1 || g.height < 1 || g.x0 < 0 || g.y0 < 0 || g.x0 + g.width > width_ || g.y0 + g.height > height_) {
       std::ostringstream os;
       os << "grid_rect (" << g.x0 << ", " << g.y0 << ", " << g.width << ", " << g.height
@@ -119,7 +115,7 @@ LocalPlanner::LocalPlanner(const Patch& patch, const SensorModel& model, double 
       occupied_[i] = occ(r, c);
       double f = 1.0 + params_.w_obstacle * std::max(0.0, (infl - clr) / infl);
       if (grid_rect && params_.w_edge > 0.0) {
-        const GridRect& g = *grid_rect;
+        const Rect& g = *grid_rect;
         const double ex = std::min(c - g.x0 + 0.5, g.x0 + g.width - c - 0.5);
         const double ey = std::min(r - g.y0 + 0.5, g.y0 + g.height - r - 0.5);
         const double dist = std::max(0.0, std::min(ex, ey)) * cell_;
@@ -391,7 +387,7 @@ DoubleArray LocalPlanner::costs() const {
   return out;
 }
 
-double LocalPlanner::best_near(Cell center, int radius, const std::optional<GridRect>& region, Cell* best) const {
+double LocalPlanner::best_near(Cell center, int radius, const std::optional<Rect>& region, Cell* best) const {
   if (!searched_) throw std::logic_error("LocalPlanner::best_near called before search()");
   if (radius < 0) {
     throw InvalidArgument("radius = " + std::to_string(radius) + " is invalid; accepted: an integer >= 0 (cells)");

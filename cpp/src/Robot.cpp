@@ -4,18 +4,13 @@
 #include <cmath>
 #include <sstream>
 #include <string>
+
+#include "hybridmap/Angles.hpp"
 #include "hybridmap/Validation.hpp"
 
 namespace hybridmap {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
-
-double wrap_angle(double a) {
-  a = std::remainder(a, 2.0 * kPi);  // [-pi, pi]
-  return a <= -kPi ? a + 2.0 * kPi : a;
-}
 
 void require_finite_pose(const Pose2D& p) {
   if (!(std::isfinite(p.x) && std::isfinite(p.y) && std::isfinite(p.theta))) {

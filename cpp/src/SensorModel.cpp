@@ -3,17 +3,9 @@
 #include <cmath>
 #include <sstream>
 
-namespace hybridmap {
+#include "hybridmap/Validation.hpp"
 
-namespace {
-void require(bool ok, const char* name, double value, const char* accepted) {
-  if (!ok) {
-    std::ostringstream os;
-    os << name << " = " << value << " is invalid; accepted: " << accepted;
-    throw InvalidArgument(os.str());
-  }
-}
-}  // namespace
+namespace hybridmap {
 
 SensorModel::SensorModel(double p_hit, double p_miss, double p_min, double p_max, double p_free, double p_occupied)
     : p_hit_(p_hit), p_miss_(p_miss), p_min_(p_min), p_max_(p_max), p_free_(p_free), p_occ_(p_occupied) {

@@ -5,45 +5,24 @@
 #include <limits>
 #include <sstream>
 
+#include "hybridmap/Angles.hpp"
+#include "hybridmap/Validation.hpp"
+
 namespace hybridmap {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kTwoPi = 2.0 * kPi;
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Heading errors beyond this keep the previous turning sense (150 deg).
 constexpr double kReverseTurnAngle = 5.0 * kPi / 6.0;
 /// Bound on remembered obstacle points.
 constexpr std::size_t kMaxMemory = 8192;
 
-/// Angle wrapped to (-pi, pi].
-double wrap(double a) {
-  if (a > 4.0 * kPi || a < -4.0 * kPi) a = std::fmod(a, kTwoPi);
-  while (a > kPi) a -= kTwoPi;
-  while (a <= -kPi) a += kTwoPi;
-  return a;
-}
-/// Angle wrapped to [0, 2 pi).
-double wrap_positive(double a) {
-  a = std::fmod(a, kTwoPi);
-  if (a < 0.0) a += kTwoPi;
-  if (a >= kTwoPi) a -= kTwoPi;
-  return a;
-}
-double angle_distance(double a, double b) { return std::abs(wrap(a - b)); }
+double angle_distance(double a, double b) { return std::abs(wrap_angle(a - b)); }
 
 int positive_mod(long long k, int n) {
   long long m = k % n;
   return static_cast<int>(m < 0 ? m + n : m);
-}
-
-void require(bool ok, const char* name, double value, const char* accepted) {
-  if (!ok) {
-    std::ostringstream os;
-    os << name << " = " << value << " is invalid; accepted: " << accepted;
-    throw InvalidArgument(os.str());
-  }
 }
 
 bool finite_positive(double x) { return std::isfinite(x) && x > 0.0; }
@@ -104,7 +83,7 @@ void VfhPlus::reset() {
   mem_y_.clear();
 }
 
-double VfhPlus::sector_angle(int k) const { return wrap(alpha_ * positive_mod(k, n_)); }
+double VfhPlus::sector_angle(int k) const { return wrap_angle(alpha_ * positive_mod(k, n_)); }
 
 int VfhPlus::sector_of(double angle) const {
   return positive_mod(static_cast<long long>(std::floor(wrap_positive(angle) / alpha_ + 0.5)), n_);
@@ -134,7 +113,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     throw InvalidArgument(os.str());
   }
   const VfhParams& P = params_;
-  const double theta = wrap(pose.theta);
+  const double theta = wrap_angle(pose.theta);
   const double rs = P.robot_radius + P.safety_distance;
   const double b = P.b();
   const double tdx = target_x - pose.x, tdy = target_y - pose.y;
@@ -186,7 +165,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     beam_cos_.resize(scan.size);
     beam_sin_.resize(scan.size);
     for (std::size_t i = 0; i < scan.size; ++i) {
-      beam_rel_[i] = wrap(scan.angles[i]);
+      beam_rel_[i] = wrap_angle(scan.angles[i]);
       beam_cos_[i] = std::cos(beam_rel_[i]);
       beam_sin_[i] = std::sin(beam_rel_[i]);
     }
@@ -288,7 +267,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   if (turns_in_place && speed_radius > 0.0) turning_limits(speed_radius, speed_right, speed_left);
   int free_count = 0;
   for (int k = 0; k < n_; ++k) {
-    const double rel = wrap(alpha_ * k - theta);
+    const double rel = wrap_angle(alpha_ * k - theta);
     masked_[k] = (binary_[k] != 0 || beyond_limits(rel - half, rel + half, mask_right, mask_left)) ? 1 : 0;
     free_count += masked_[k] == 0 ? 1 : 0;
   }
@@ -299,7 +278,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   //     Only for a target near enough that every point that could come within r_{r+s} of the
   //     segment is among the histogram's points (within the reach).
   auto segment_clear = [&]() {
-    const double length = target_distance, target_rel = wrap(target_dir - theta);
+    const double length = target_distance, target_rel = wrap_angle(target_dir - theta);
     if (!P.follow_clear_segment || length <= 0.0 || length + rs > reach + 1e-9 || target_rel < fov_lo ||
         target_rel > fov_hi || masked_[static_cast<std::size_t>(sector_of(target_dir))] == 0)
       return false;
@@ -316,11 +295,11 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   bool narrow = free_count == 0 && segment_clear();
   if (free_count == 0 && !narrow) {
     // No opening: stop and turn toward the target side so that the caller can recover.
-    const double err = wrap(target_dir - theta);
+    const double err = wrap_angle(target_dir - theta);
     cmd.blocked = true;
     cmd.v = 0.0;
     cmd.w = (err >= 0.0 ? 0.5 : -0.5) * P.w_max;
-    cmd.direction = wrap(target_dir);
+    cmd.direction = wrap_angle(target_dir);
     previous_v_ = 0.0;
     previous_w_ = cmd.w;
     previous_narrow_ = false;
@@ -351,13 +330,13 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       while (masked_[(k + length) % n_] == 0) ++length;
       const double right = alpha_ * k;  // right border (clockwise end), sector centre
       if (length <= P.wide_valley_sectors) {
-        consider(wrap(right + 0.5 * (length - 1) * alpha_));
+        consider(wrap_angle(right + 0.5 * (length - 1) * alpha_));
       } else {
         const double lo = s_half * alpha_, hi = (length - 1 - s_half) * alpha_;
-        consider(wrap(right + lo));
-        consider(wrap(right + hi));
+        consider(wrap_angle(right + lo));
+        consider(wrap_angle(right + hi));
         const double t = wrap_positive(target_dir - right);
-        if (t >= lo && t <= hi) consider(wrap(target_dir));
+        if (t >= lo && t <= hi) consider(wrap_angle(target_dir));
       }
     }
   }
@@ -366,13 +345,13 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   if (narrow) best_dir = target_dir;
 
   // 5. Speed and turn rate.
-  double err = wrap(best_dir - theta);
+  double err = wrap_angle(best_dir - theta);
   // Near +-180 deg the shorter way flips with small changes of the direction: keep turning the
   // way the previous step turned.
   if (std::abs(err) > kReverseTurnAngle && previous_w_ * err < 0.0) err -= std::copysign(kTwoPi, err);
-  cmd.direction = wrap(best_dir);
+  cmd.direction = wrap_angle(best_dir);
   cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
-  const double rel_dir = wrap(best_dir - theta);
+  const double rel_dir = wrap_angle(best_dir - theta);
   const bool stop_to_turn = !narrow && turns_in_place && beyond_limits(rel_dir, rel_dir, speed_right, speed_left);
   // Through a narrow passage: move only when nearly facing along it, at no more than
   // narrow_speed (the obstacle density there says nothing about the clear segment).

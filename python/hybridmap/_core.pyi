@@ -674,6 +674,11 @@ class Edge:
         the facing edge of the adjacent grid
         """
     @property
+    def step(self) -> tuple[int, int]:
+        """
+        (dx, dy) from a grid to the grid across this edge: NORTH (0, 1), EAST (1, 0), ...
+        """
+    @property
     def value(self) -> int: ...
 
 class Gateway:

@@ -23,6 +23,9 @@ from typing import Any
 
 import networkx as nx
 
+from .edges import EDGES, edge_letter, neighbour_key, opposite_edge
+from .edges import as_grid_key as _as_key
+
 __all__ = [
     "EDGES",
     "GatewayInfo",
@@ -33,65 +36,12 @@ __all__ = [
     "opposite_edge",
 ]
 
-#: Edge letters in the detector's order: North (+y, local row N-1), East (+x), South, West.
-EDGES: tuple[str, ...] = ("N", "E", "S", "W")
-_EDGE_NAMES = {
-    "N": "N", "NORTH": "N",
-    "E": "E", "EAST": "E",
-    "S": "S", "SOUTH": "S",
-    "W": "W", "WEST": "W",
-}  # fmt: skip
-_OPPOSITE = {"N": "S", "S": "N", "E": "W", "W": "E"}
-_STEP = {"N": (0, 1), "S": (0, -1), "E": (1, 0), "W": (-1, 0)}
-
 AREA = "area"
 GATEWAY = "gateway"
 AREA_GATEWAY = "area-gateway"
 PASSAGE = "passage"
 
 _FORMAT_VERSION = 1
-
-
-def edge_letter(edge: Any) -> str:
-    """Normalises an edge given as 'N'/'north'/'NORTH', an enum with ``.name``, or 'Edge.NORTH'.
-
-    Raises ``ValueError`` naming the value and the accepted spellings otherwise.
-    """
-    name = getattr(edge, "name", edge)
-    if isinstance(name, str):
-        letter = _EDGE_NAMES.get(name.rsplit(".", 1)[-1].strip().upper())
-        if letter is not None:
-            return letter
-    raise ValueError(
-        f"edge = {edge!r} is invalid; accepted: one of N, E, S, W (or NORTH, EAST, SOUTH, WEST)"
-    )
-
-
-def opposite_edge(edge: Any) -> str:
-    """The edge of the adjacent grid that faces ``edge`` (N <-> S, E <-> W)."""
-    return _OPPOSITE[edge_letter(edge)]
-
-
-def neighbour_key(key: Any, edge: Any) -> tuple[int, int]:
-    """The grid across ``edge`` of grid ``key``: North of (ix, iy) is (ix, iy + 1), etc."""
-    ix, iy = _as_key(key)
-    dx, dy = _STEP[edge_letter(edge)]
-    return (ix + dx, iy + dy)
-
-
-def _as_key(key: Any) -> tuple[int, int]:
-    """A grid key as a tuple of two Python ints (accepts tuples, lists, objects with ix/iy)."""
-    if hasattr(key, "ix") and hasattr(key, "iy"):
-        return (int(key.ix), int(key.iy))
-    try:
-        ix, iy = key
-        if int(ix) != ix or int(iy) != iy:
-            raise TypeError
-        return (int(ix), int(iy))
-    except (TypeError, ValueError):
-        raise ValueError(
-            f"grid key = {key!r} is invalid; accepted: a pair of integers (ix, iy)"
-        ) from None
 
 
 def _as_xy(xy: Any, what: str = "position") -> tuple[float, float]:
@@ -766,7 +716,10 @@ class TopologicalMap:
         self._require(left, GATEWAY)
         self._require(entrance, GATEWAY)
         a, b = self.graph.nodes[left], self.graph.nodes[entrance]
-        if neighbour_key(a["grid"], a["edge"]) != b["grid"] or _OPPOSITE[a["edge"]] != b["edge"]:
+        if (
+            neighbour_key(a["grid"], a["edge"]) != b["grid"]
+            or opposite_edge(a["edge"]) != b["edge"]
+        ):
             return False
         if _spans_gap(a["first"], a["last"], b["first"], b["last"]) >= 0:
             return False
@@ -845,7 +798,7 @@ class TopologicalMap:
         for edge in EDGES:
             ours = by_edge[edge]
             nkey = neighbour_key(key, edge)
-            facing = _OPPOSITE[edge]
+            facing = opposite_edge(edge)
             theirs = self.gateways_by_edge(nkey)[facing] if ours else []
             pairs = []
             for a in ours:

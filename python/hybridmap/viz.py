@@ -26,6 +26,8 @@ from matplotlib.figure import Figure
 from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
+from .edges import EDGES, along_axis, edge_step
+
 __all__ = ["plot_map", "plot_topology", "FIGSIZE", "DPI"]
 
 #: Figure size in inches and resolution: 1500 x 1200 pixels.
@@ -49,8 +51,6 @@ _PASSAGE = "#d81b60"
 _TRAJECTORY = "#1e88e5"
 _START = "#43a047"
 _END = "#e53935"
-
-_NORMAL = {"N": (0.0, 1.0), "S": (0.0, -1.0), "E": (1.0, 0.0), "W": (-1.0, 0.0)}
 
 
 # ------------------------------------------------------------------------------ public API
@@ -463,8 +463,8 @@ def _node_positions(g: nx.Graph, offset: float) -> dict[Any, tuple[float, float]
     pos = {}
     for n, d in g.nodes(data=True):
         x, y = float(d["x"]), float(d["y"])
-        if d.get("kind") == "gateway" and d.get("edge") in _NORMAL:
-            nx_, ny_ = _NORMAL[d["edge"]]
+        if d.get("kind") == "gateway" and d.get("edge") in EDGES:
+            nx_, ny_ = edge_step(d["edge"])  # the outward normal
             x, y = x - nx_ * offset, y - ny_ * offset
         pos[n] = (x, y)
     return pos
@@ -520,10 +520,10 @@ def _draw_gateway_spans(ax: Any, g: nx.Graph) -> None:
     """The metric gateways as thick strokes along the grid edges."""
     segs = []
     for _, d in g.nodes(data=True):
-        if d.get("kind") != "gateway" or d.get("edge") not in _NORMAL:
+        if d.get("kind") != "gateway" or d.get("edge") not in EDGES:
             continue
         x, y, half = float(d["x"]), float(d["y"]), 0.5 * float(d.get("width", 0.0))
-        if d["edge"] in ("N", "S"):
+        if along_axis(d["edge"]) == 0:
             segs.append(((x - half, y), (x + half, y)))
         else:
             segs.append(((x, y - half), (x, y + half)))

@@ -21,7 +21,7 @@ using hybridmap::GridKey;
 using hybridmap::InvalidArgument;
 using hybridmap::LogOddsArray;
 using hybridmap::Patch;
-using hybridmap::PatchRegion;
+using hybridmap::Rect;
 using hybridmap::SensorModel;
 using hybridmap::SuperGrid;
 
@@ -183,14 +183,14 @@ TEST(Frontier, RegionRestrictsCellsButNeighboursAreReadFromTheHalo) {
   // Unknown everywhere except a free block whose left edge touches the region's left edge.
   Patch p = make_patch(20, 20, kUnknown);
   fill_rect(p, 5, 5, 14, 14, kFree);
-  const PatchRegion region{5, 5, 10, 10};  // exactly the free block
+  const Rect region{5, 5, 10, 10};  // exactly the free block
   const auto groups = extract_frontiers(p, SensorModel(), region);
   ASSERT_EQ(groups.size(), 1u);
   // The block's border cells see unknown cells in the halo, so they are frontier cells.
   EXPECT_EQ(groups[0].size(), 36u);
 
   // A region that covers only the left half of the block gets only its cells.
-  const auto half = extract_frontiers(p, SensorModel(), PatchRegion{0, 0, 10, 20});
+  const auto half = extract_frontiers(p, SensorModel(), Rect{0, 0, 10, 20});
   ASSERT_EQ(half.size(), 1u);
   for (const Cell& c : half[0].cells) EXPECT_LT(c.x, 10);
   EXPECT_EQ(half[0].size(), 5u + 5u + 8u);  // bottom row 5, top row 5, left column 8 more
@@ -201,12 +201,12 @@ TEST(Frontier, FreeCellsInTheHaloAreNotFrontierCells) {
   // Unknown strip at the far left of the halo: halo cells next to it are not counted, and the
   // region's cells (which do not touch it) are not frontier cells.
   fill_rect(p, 0, 0, 0, 11, kUnknown);
-  const PatchRegion region{2, 0, 10, 12};
+  const Rect region{2, 0, 10, 12};
   EXPECT_TRUE(extract_frontiers(p, SensorModel(), region).empty());
   // Moving the region one column left makes column 1 (adjacent to the strip) count.
   FrontierParams params;
   params.min_size = 1;
-  const auto groups = extract_frontiers(p, SensorModel(), PatchRegion{1, 0, 11, 12}, params);
+  const auto groups = extract_frontiers(p, SensorModel(), Rect{1, 0, 11, 12}, params);
   ASSERT_EQ(groups.size(), 1u);
   EXPECT_EQ(groups[0].size(), 12u);
   for (const Cell& c : groups[0].cells) EXPECT_EQ(c.x, 1);
@@ -263,7 +263,7 @@ TEST(Frontier, RandomMapsMatchTheDefinitionAndGroupsAreComponents) {
         const int v = pick(rng);
         p.data(r, c) = v == 0 ? kUnknown : (v == 1 ? kFree : kOcc);
       }
-    const PatchRegion region{2, 3, 20, 12};
+    const Rect region{2, 3, 20, 12};
     FrontierParams params;
     params.min_size = 1;
     params.k = 2;
@@ -344,10 +344,10 @@ TEST(Frontier, InvalidArgumentsThrow) {
   params = FrontierParams();
   params.kmeans_iterations = -1;
   EXPECT_THROW(extract_frontiers(p, SensorModel(), params), InvalidArgument);
-  EXPECT_THROW(extract_frontiers(p, SensorModel(), PatchRegion{5, 0, 6, 10}), InvalidArgument);
-  EXPECT_THROW(extract_frontiers(p, SensorModel(), PatchRegion{-1, 0, 5, 5}), InvalidArgument);
-  EXPECT_THROW(extract_frontiers(p, SensorModel(), PatchRegion{0, 0, 5, -1}), InvalidArgument);
-  EXPECT_NO_THROW(extract_frontiers(p, SensorModel(), PatchRegion{10, 10, 0, 0}));
+  EXPECT_THROW(extract_frontiers(p, SensorModel(), Rect{5, 0, 6, 10}), InvalidArgument);
+  EXPECT_THROW(extract_frontiers(p, SensorModel(), Rect{-1, 0, 5, 5}), InvalidArgument);
+  EXPECT_THROW(extract_frontiers(p, SensorModel(), Rect{0, 0, 5, -1}), InvalidArgument);
+  EXPECT_NO_THROW(extract_frontiers(p, SensorModel(), Rect{10, 10, 0, 0}));
   try {
     params = FrontierParams();
     params.k = 0;

@@ -41,7 +41,7 @@ Patch random_patch(std::mt19937& rng, int w, int h, Cell origin) {
 
 /// Exhaustive reference: every rule of the planner re-derived from its documented definition,
 /// then Bellman-Ford over all (cell, incoming direction) states with all eight turns allowed.
-DoubleArray brute_force_costs(const Patch& p, double cell, const PlannerParams& prm, std::optional<GridRect> rect,
+DoubleArray brute_force_costs(const Patch& p, double cell, const PlannerParams& prm, std::optional<Rect> rect,
                               Cell start) {
   const int w = static_cast<int>(p.width()), h = static_cast<int>(p.height());
   auto occupied = [&](int c, int r) { return kModel.is_occupied(p.data(r, c)); };
@@ -185,8 +185,7 @@ TEST(LocalPlanner, DijkstraCostsEqualExhaustiveOptimumOnRandomGrids) {
       const int w = 5 + static_cast<int>(rng() % 8), h = 5 + static_cast<int>(rng() % 8);
       const Cell origin{static_cast<CellIndex>(rng() % 200) - 100, static_cast<CellIndex>(rng() % 200) - 100};
       const Patch p = random_patch(rng, w, h, origin);
-      const std::optional<GridRect> rect =
-          cfg.rect ? std::optional<GridRect>(GridRect{1, 1, w - 2, h - 2}) : std::nullopt;
+      const std::optional<Rect> rect = cfg.rect ? std::optional<Rect>(Rect{1, 1, w - 2, h - 2}) : std::nullopt;
       const Cell start{origin.x + static_cast<CellIndex>(rng() % w), origin.y + static_cast<CellIndex>(rng() % h)};
       SCOPED_TRACE(testing::Message() << cfg.name << ", trial " << trial);
       LocalPlanner planner(p, kModel, cfg.cell, cfg.prm, rect);
@@ -220,8 +219,7 @@ TEST(LocalPlanner, AStarFindsPathsOfDijkstraCost) {
     for (int trial = 0; trial < 6; ++trial) {
       const int w = 20 + static_cast<int>(rng() % 20), h = 20 + static_cast<int>(rng() % 20);
       const Patch p = random_patch(rng, w, h, Cell{-7, 3});
-      const std::optional<GridRect> rect =
-          cfg.rect ? std::optional<GridRect>(GridRect{2, 2, w - 4, h - 4}) : std::nullopt;
+      const std::optional<Rect> rect = cfg.rect ? std::optional<Rect>(Rect{2, 2, w - 4, h - 4}) : std::nullopt;
       LocalPlanner planner(p, kModel, cfg.cell, cfg.prm, rect);
       const Cell start{-7 + static_cast<CellIndex>(rng() % w), 3 + static_cast<CellIndex>(rng() % h)};
       planner.search(start);
@@ -338,7 +336,7 @@ TEST(LocalPlanner, EdgePenaltyKeepsThePathFartherFromTheGridEdges) {
   // A 49 x 49 grid in a patch with a halo of 5; start and goal both 2 cells from the south edge.
   const int halo = 5, n = 49;
   const Patch p = make_patch(n + 2 * halo, n + 2 * halo, Cell{-halo, -halo});
-  const GridRect rect{halo, halo, n, n};
+  const Rect rect{halo, halo, n, n};
   const Cell start{4, 2}, goal{44, 2};
   PlannerParams off;
   off.w_edge = 0.0;
@@ -451,7 +449,7 @@ TEST(LocalPlanner, BucketQueueAndBinaryHeapGiveTheSameCosts) {
     PlannerParams bucket, heap;
     bucket.w_turn = heap.w_turn = trial % 2 ? 0.0 : 0.05;
     heap.bucket_queue = false;
-    const std::optional<GridRect> rect = GridRect{2, 2, w - 4, h - 4};
+    const std::optional<Rect> rect = Rect{2, 2, w - 4, h - 4};
     LocalPlanner a(p, kModel, 0.07, bucket, rect), b(p, kModel, 0.07, heap, rect);
     const Cell start{origin.x + w / 2, origin.y + h / 2};
     a.search(start);
@@ -519,8 +517,8 @@ TEST(LocalPlanner, BestNearIsTheBruteForceMinimumOfCostPlusTwiceTheDistance) {
       const Cell center{origin.x - 3 + static_cast<CellIndex>(rng() % (w + 6)),
                         origin.y - 3 + static_cast<CellIndex>(rng() % (h + 6))};
       const int radius = static_cast<int>(rng() % 5);
-      std::optional<GridRect> region;
-      if (q % 3 == 0) region = GridRect{1, 2, w - 3, h - 4};
+      std::optional<Rect> region;
+      if (q % 3 == 0) region = Rect{1, 2, w - 3, h - 4};
       double want = kInf;
       Cell want_cell{};
       for (int r = 0; r < h; ++r)
@@ -569,7 +567,7 @@ TEST(LocalPlanner, RejectsInvalidArguments) {
   EXPECT_THROW(LocalPlanner(p, kModel, 0.07, bad), InvalidArgument);
   EXPECT_THROW(LocalPlanner(p, kModel, 0.0), InvalidArgument);
   EXPECT_THROW(LocalPlanner(make_patch(0, 0, Cell{0, 0}), kModel, 0.07), InvalidArgument);
-  EXPECT_THROW(LocalPlanner(p, kModel, 0.07, PlannerParams(), GridRect{5, 5, 6, 2}), InvalidArgument);
+  EXPECT_THROW(LocalPlanner(p, kModel, 0.07, PlannerParams(), Rect{5, 5, 6, 2}), InvalidArgument);
   LocalPlanner planner(p, kModel, 0.07);
   EXPECT_THROW(planner.cost(Cell{1, 1}), std::logic_error);
   EXPECT_THROW(planner.search(Cell{10, 0}), InvalidArgument);

@@ -15,6 +15,7 @@
 #include <utility>
 #include <vector>
 
+#include "hybridmap/Angles.hpp"
 #include "hybridmap/LaserSimulator.hpp"
 #include "hybridmap/RayWalker.hpp"
 #include "hybridmap/SuperGrid.hpp"
@@ -25,8 +26,8 @@ namespace hm = hybridmap;
 
 namespace {
 
+using hm::kPi;
 constexpr double kCell = 0.07;
-constexpr double kPi = 3.14159265358979323846;
 using CellSet = std::set<std::pair<std::int64_t, std::int64_t>>;
 
 // Cells a single beam marks according to walk_ray: every visited cell but the last is free; the

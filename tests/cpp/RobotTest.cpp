@@ -5,7 +5,10 @@
 #include <cmath>
 #include <limits>
 
+#include "hybridmap/Angles.hpp"
+
 using hybridmap::InvalidArgument;
+using hybridmap::kPi;
 using hybridmap::Pose2D;
 using hybridmap::Robot;
 using hybridmap::StateArray;
@@ -13,7 +16,6 @@ using hybridmap::WorldRaster;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // 10 m x 10 m free room at 0.05 m / pixel.

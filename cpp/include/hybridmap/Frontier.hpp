@@ -25,15 +25,6 @@ struct FrontierParams {
   void validate() const;
 };
 
-/// A rectangle of a patch in patch column/row coordinates: columns [x0, x0 + width),
-/// rows [y0, y0 + height).
-struct PatchRegion {
-  CellIndex x0 = 0;
-  CellIndex y0 = 0;
-  CellIndex width = 0;
-  CellIndex height = 0;
-};
-
 /// One frontier: a maximal 8-connected set of frontier cells. All cells are global cells
 /// (patch origin + (column, row)).
 struct FrontierGroup {
@@ -62,8 +53,7 @@ struct FrontierGroup {
 /// @param[in] region rectangle of `data` to search; must lie inside it (empty is allowed)
 /// @return a mask of region.height x region.width: 1 for frontier cells, 0 elsewhere.
 /// @throws InvalidArgument if the region does not lie inside the patch.
-StateArray frontier_mask(const Eigen::Ref<const LogOddsArray>& data, const SensorModel& model,
-                         const PatchRegion& region);
+StateArray frontier_mask(const Eigen::Ref<const LogOddsArray>& data, const SensorModel& model, const Rect& region);
 
 /// Extracts the frontiers of a region of a patch (paper §II-E).
 ///
@@ -82,11 +72,11 @@ StateArray frontier_mask(const Eigen::Ref<const LogOddsArray>& data, const Senso
 /// @return the groups ordered by their first cell in row-major order (lowest y, then lowest x).
 /// @throws InvalidArgument for invalid params or a region outside the patch.
 std::vector<FrontierGroup> extract_frontiers(const Eigen::Ref<const LogOddsArray>& data, Cell origin,
-                                             const SensorModel& model, const PatchRegion& region,
+                                             const SensorModel& model, const Rect& region,
                                              const FrontierParams& params = FrontierParams());
 
 /// extract_frontiers over a region of a Patch.
-std::vector<FrontierGroup> extract_frontiers(const Patch& patch, const SensorModel& model, const PatchRegion& region,
+std::vector<FrontierGroup> extract_frontiers(const Patch& patch, const SensorModel& model, const Rect& region,
                                              const FrontierParams& params = FrontierParams());
 
 /// extract_frontiers over a whole Patch (its border cells see no unknown beyond the patch).

@@ -12,15 +12,6 @@ namespace hybridmap {
 
 class SuperGrid;
 
-/// An edge of a grid. North is the +y edge (local row N-1), East the +x edge (local column N-1),
-/// South the -y edge (local row 0), West the -x edge (local column 0).
-enum class Edge : std::uint8_t { North = 0, East = 1, South = 2, West = 3 };
-
-/// Name of an edge ("north", "east", "south", "west").
-const char* edge_name(Edge e);
-/// The edge of the adjacent grid that faces `e` (North <-> South, East <-> West).
-Edge opposite(Edge e);
-
 /// A metric gateway (paper §II-C): a maximal run of edge cells that are free with clearance on
 /// both sides of the edge.
 struct Gateway {

@@ -41,14 +41,6 @@ struct PlannerParams {
   void validate() const;
 };
 
-/// A rectangle of patch columns/rows: the grid itself inside a patch with a halo.
-struct GridRect {
-  CellIndex x0 = 0;      ///< first patch column of the grid
-  CellIndex y0 = 0;      ///< first patch row of the grid
-  CellIndex width = 0;   ///< columns
-  CellIndex height = 0;  ///< rows
-};
-
 /// Dijkstra / A* over one patch, 8-connected, without cutting corners past occupied cells.
 ///
 /// Traversable cells: free (or unknown, when allowed) with clearance > robot_radius, where the
@@ -73,7 +65,7 @@ class LocalPlanner {
   /// @param[in] grid_rect  the grid inside the patch, for the edge penalty; none = no edge penalty
   /// @throws InvalidArgument for an empty patch, bad cell size, bad params or a rectangle outside the patch.
   LocalPlanner(const Patch& patch, const SensorModel& model, double cell_size,
-               const PlannerParams& params = PlannerParams(), std::optional<GridRect> grid_rect = std::nullopt);
+               const PlannerParams& params = PlannerParams(), std::optional<Rect> grid_rect = std::nullopt);
 
   /// Dijkstra from `start` (global cell) to every cell of the patch.
   /// @throws InvalidArgument if start is outside the patch.
@@ -103,7 +95,7 @@ class LocalPlanner {
   /// @param[out] best the cell (global), left alone when nothing within reach is reachable
   /// @return its score, or +inf when no such cell is reachable.
   /// @throws InvalidArgument for radius < 0; std::logic_error before search().
-  double best_near(Cell center, int radius, const std::optional<GridRect>& region, Cell* best) const;
+  double best_near(Cell center, int radius, const std::optional<Rect>& region, Cell* best) const;
 
   /// A* from `start` to `goal` with the octile-distance heuristic (admissible and consistent:
   /// every step costs at least its length). Same optimal cost as search() + cost(); leaves the

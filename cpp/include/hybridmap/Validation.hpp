@@ -11,6 +11,17 @@
 
 namespace hybridmap {
 
+/// @throws InvalidArgument "<name> = <value> is invalid; accepted: <accepted>" unless ok.
+/// The value is printed as an ostream prints it (6 significant digits for a double).
+template <typename T>
+inline void require(bool ok, const char* name, T value, const char* accepted) {
+  if (!ok) {
+    std::ostringstream os;
+    os << name << " = " << value << " is invalid; accepted: " << accepted;
+    throw InvalidArgument(os.str());
+  }
+}
+
 /// A double printed with all its digits (so an error shows exactly what was passed).
 inline std::string format_value(double v) {
   std::ostringstream s;

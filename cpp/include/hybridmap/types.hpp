@@ -46,6 +46,64 @@ struct GridKeyHash {
   }
 };
 
+/// An edge of a grid. North is the +y edge (local row N-1), East the +x edge (local column N-1),
+/// South the -y edge (local row 0), West the -x edge (local column 0).
+enum class Edge : std::uint8_t { North = 0, East = 1, South = 2, West = 3 };
+
+/// The four edges in the order detectors report them (N, E, S, W).
+constexpr Edge kEdges[4] = {Edge::North, Edge::East, Edge::South, Edge::West};
+
+/// Name of an edge as Python spells it ("NORTH", "EAST", "SOUTH", "WEST").
+inline const char* edge_name(Edge e) {
+  switch (e) {
+    case Edge::North:
+      return "NORTH";
+    case Edge::East:
+      return "EAST";
+    case Edge::South:
+      return "SOUTH";
+    case Edge::West:
+      return "WEST";
+  }
+  return "?";
+}
+
+/// The edge of the adjacent grid that faces `e` (North <-> South, East <-> West).
+inline Edge opposite(Edge e) { return static_cast<Edge>((static_cast<std::uint8_t>(e) + 2) % 4); }
+
+/// Unit step across edge `e` in grid keys and in cells: North (0, +1), East (+1, 0), South (0, -1), West (-1, 0).
+struct EdgeStep {
+  int dx = 0;
+  int dy = 0;
+};
+inline EdgeStep edge_step(Edge e) {
+  switch (e) {
+    case Edge::North:
+      return {0, 1};
+    case Edge::East:
+      return {1, 0};
+    case Edge::South:
+      return {0, -1};
+    case Edge::West:
+      return {-1, 0};
+  }
+  return {0, 0};
+}
+
+/// The grid across edge `e` of grid `k`.
+inline GridKey neighbour_key(GridKey k, Edge e) {
+  const EdgeStep s = edge_step(e);
+  return GridKey{k.ix + s.dx, k.iy + s.dy};
+}
+
+/// A rectangle of patch columns/rows: columns [x0, x0 + width), rows [y0, y0 + height).
+struct Rect {
+  CellIndex x0 = 0;      ///< first patch column
+  CellIndex y0 = 0;      ///< first patch row
+  CellIndex width = 0;   ///< columns
+  CellIndex height = 0;  ///< rows
+};
+
 /// Planar pose in the world frame: metres and radians.
 struct Pose2D {
   double x = 0.0;
