@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "hybridmap/SuperGrid.hpp"
+#include "hybridmap/Validation.hpp"
 
 namespace hybridmap {
 
@@ -49,9 +50,7 @@ void require_inside(const Patch& p, CellIndex x_lo, CellIndex x_hi, CellIndex y_
 
 std::vector<Gateway> detect_gateways(const Patch& patch, GridKey key, int grid_cells, double cell_size,
                                      const SensorModel& model, const GatewayParams& params) {
-  if (grid_cells < 3) {
-    throw InvalidArgument("grid_cells = " + std::to_string(grid_cells) + " is invalid; accepted: an integer >= 3");
-  }
+  require_grid_cells(grid_cells);
   if (!(cell_size > 0.0) || !std::isfinite(cell_size)) {
     std::ostringstream os;
     os << "cell_size = " << cell_size << " is invalid; accepted: a finite number > 0";

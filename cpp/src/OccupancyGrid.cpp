@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <string>
 
+#include "hybridmap/Validation.hpp"
+
 namespace hybridmap {
 
 OccupancyGrid::OccupancyGrid(GridKey key, int n) : key_(key), n_(n) {
-  if (n < 3) throw InvalidArgument("grid_cells = " + std::to_string(n) + " is invalid; accepted: an integer >= 3");
+  require_grid_cells(n);
   data_.assign(static_cast<std::size_t>(n) * n, 0.0f);
 }
 

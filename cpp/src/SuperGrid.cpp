@@ -6,13 +6,13 @@
 #include <limits>
 #include <sstream>
 
+#include "hybridmap/Validation.hpp"
+
 namespace hybridmap {
 
 SuperGrid::SuperGrid(int grid_cells, double cell_size, SensorModel model)
     : n_(grid_cells), cell_(cell_size), model_(model) {
-  if (grid_cells < 3) {
-    throw InvalidArgument("grid_cells = " + std::to_string(grid_cells) + " is invalid; accepted: an integer >= 3");
-  }
+  require_grid_cells(grid_cells);
   if (!(std::isfinite(cell_size) && cell_size > 0.0)) {
     std::ostringstream os;
     os << "cell_size = " << cell_size << " is invalid; accepted: a finite number of metres > 0";

@@ -6,12 +6,14 @@
 #include <sstream>
 
 #include "hybridmap/RayWalker.hpp"
+#include "hybridmap/Validation.hpp"
 
 namespace hybridmap {
 
 Window::Window(int side, double cell_size, SensorModel model) : side_(side), cell_(cell_size), model_(model) {
-  if (side < 3 || side % 2 == 0) {
-    throw InvalidArgument("window side = " + std::to_string(side) + " is invalid; accepted: an odd integer >= 3");
+  if (side < 3 || side % 2 == 0 || side > kMaxGridCells) {
+    throw InvalidArgument("window side = " + std::to_string(side) + " is invalid; accepted: an odd integer in [3, " +
+                          std::to_string(kMaxGridCells) + "]");
   }
   if (!(std::isfinite(cell_size) && cell_size > 0.0)) {
     std::ostringstream os;

@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
+from . import _core, limits
 from .config import ExplorationConfig, LaserConfig, MapConfig
 from .io import load_hybrid_map, save_hybrid_map, write_map_server
 from .topology import TopologicalMap
@@ -41,10 +41,11 @@ class HybridMap:
         self.config = config or MapConfig()
         self.laser = laser or LaserConfig()
         self.model = sensor_model(self.config)
-        self.supergrid = _core.SuperGrid(self.config.grid_cells, self.config.cell_size, self.model)
         side = self.config.window_cells or _core.Window.min_side(
             self.laser.max_range, self.config.cell_size
         )
+        limits.check_grid(self.config.grid_cells, side)  # before the core allocates either
+        self.supergrid = _core.SuperGrid(self.config.grid_cells, self.config.cell_size, self.model)
         self.window = _core.Window(side, self.config.cell_size, self.model)
         self.graph = TopologicalMap(match_tolerance=self.config.passage_tolerance_cells)
         self.angles = beam_angles(self.laser)

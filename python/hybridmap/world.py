@@ -25,7 +25,7 @@ from typing import Any, Union
 
 import numpy as np
 
-from hybridmap import _core
+from hybridmap import _core, limits
 
 __all__ = ["BUILTIN_WORLDS", "World", "WorldError"]
 
@@ -103,6 +103,7 @@ class World:
             raise WorldError(
                 f"occupancy of dtype {arr.dtype} is invalid; accepted: a boolean or numeric array"
             )
+        _check_raster_memory(arr.shape[1], arr.shape[0], "occupancy")
         if resolution is not None:
             if res_x is not None or res_y is not None:
                 raise WorldError(
@@ -533,7 +534,12 @@ def _open_image(path: Path) -> Any:
     im = None
     try:
         im = Image.open(path)
+        _check_raster_memory(im.size[0], im.size[1], f"image '{path}'")  # before decoding it
         im.load()
+    except WorldError:
+        if im is not None:
+            im.close()
+        raise
     except (
         UnidentifiedImageError,
         OSError,
@@ -554,6 +560,18 @@ def _open_image(path: Path) -> Any:
             f"{MIN_IMAGE_SIDE} pixels"
         )
     return im
+
+
+def _check_raster_memory(width_px: int, height_px: int, what: str) -> None:
+    """Refuses a raster of more pixels than the free memory holds (limits.raster_bytes)."""
+    free = limits.available_memory()
+    need = limits.raster_bytes(width_px, height_px)
+    if need > free:
+        raise WorldError(
+            f"{what} is {width_px} x {height_px} pixels and needs about "
+            f"{limits.format_bytes(need)}; accepted: at most {limits.max_raster_pixels(free):.3g} "
+            f"pixels with the {limits.format_bytes(free)} of memory available"
+        )
 
 
 def _grey_of(im: Any) -> np.ndarray:

@@ -34,6 +34,7 @@ from hybridmap import (
     _core,
     cli,
     explore,
+    limits,
 )
 from hybridmap.logs import LogFormatError, read_carmen
 
@@ -311,6 +312,16 @@ CLI_CASES: list[tuple[str, list[str], list[str]]] = [
         ["map-log", "{d}/good.log", "--max-range", "0"],
         ["--max-range = 0.0", "accepted"],
     ),
+    (
+        "grid-cells-100001",
+        ["explore", "{d}/room.png", "--size", "8", "6", "--grid-cells", "100001"],
+        ["grid_cells = 100001", "accepted: grid_cells <="],
+    ),
+    (
+        "log-grid-cells-100001",
+        ["map-log", "{d}/good.log", "--grid-cells", "100001"],
+        ["grid_cells = 100001", "accepted: grid_cells <="],
+    ),
     ("unknown-command", ["bogus"], ["'bogus'", "choose from"]),
 ]
 
@@ -369,6 +380,7 @@ def _package_env() -> dict[str, str]:
 SUBPROCESS_CASES = [
     "missing-image",
     "grid-cells-2",
+    "grid-cells-100001",
     "start-in-obstacle",
     "log-token-count",
     "out-is-file",
@@ -419,6 +431,30 @@ API_CASES: list[tuple[str, Callable[[Path], Any], type[Exception], list[str]]] =
         lambda d: MapConfig(grid_cells=2),
         ConfigError,
         ["grid_cells = 2", "accepted: an integer >= 3"],
+    ),
+    (
+        "core-grid-cells-100001",
+        lambda d: _core.SuperGrid(100001, 0.07),
+        ValueError,
+        ["grid_cells = 100001", "accepted: an integer in [3, 46340]"],
+    ),
+    (
+        "core-window-side-huge",
+        lambda d: _core.Window(46343, 0.07),
+        ValueError,
+        ["window side = 46343", "accepted: an odd integer in [3, 46340]"],
+    ),
+    (
+        "map-grid-cells-100001",
+        lambda d: HybridMap(MapConfig(grid_cells=100001)),
+        ConfigError,
+        ["grid_cells = 100001 needs about", "accepted: grid_cells <="],
+    ),
+    (
+        "world-1e6-m-at-7-cm",
+        lambda d: limits.check_world_cells(1e6, 1e6, 0.07),
+        ConfigError,
+        ["world size = 1e+06 x 1e+06 m", "cell_size = 0.07 m", "accepted: at most"],
     ),
     (
         "map-grid-cells-float",
@@ -662,7 +698,7 @@ API_CASES: list[tuple[str, Callable[[Path], Any], type[Exception], list[str]]] =
         "core-supergrid-2",
         lambda d: _core.SuperGrid(2, 0.07),
         ValueError,
-        ["grid_cells = 2", "accepted: an integer >= 3"],
+        ["grid_cells = 2", "accepted: an integer in [3, 46340]"],
     ),
     (
         "core-window-even",
@@ -751,3 +787,46 @@ def test_rejected_scan_leaves_the_map_unchanged() -> None:
         m.integrate(_with(90, math.nan), (3.0, 3.0, 1.0))
     assert sorted(before) == m.supergrid.keys()
     assert all(np.array_equal(before[k], m.grid_array(k)) for k in before)
+
+
+# ------------------------------------------------------------------------------ memory caps
+
+
+def test_a_run_that_fits_in_memory_passes_the_caps() -> None:
+    """The caps refuse only what cannot fit: a 25 x 20 m world and 49-cell grids pass."""
+    limits.check_world_cells(25.0, 20.0, 0.07)
+    limits.check_grid(49, _core.Window.min_side(4.0, 0.07))
+    assert limits.available_memory() > 0
+
+
+def test_the_world_cap_names_the_largest_world_that_fits() -> None:
+    """With 1 GB free, a world of 1 GB / 96 B cells fits and the message says so."""
+    gb = 10**9
+    side_m = math.sqrt(gb // limits.MAP_BYTES_PER_CELL) * 0.07
+    limits.check_world_cells(side_m * 0.9, side_m * 0.9, 0.07, available=gb)
+    with pytest.raises(
+        ConfigError, match=rf"accepted: at most 1.04e\+07 cells \(e.g. {side_m:.0f} x"
+    ):
+        limits.check_world_cells(side_m * 1.1, side_m * 1.1, 0.07, available=gb)
+
+
+def test_a_raster_beyond_free_memory_is_refused_before_it_is_decoded(
+    files: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """A world image of more pixels than the free memory holds is a WorldError naming its
+    size and the most pixels accepted (here 10 kB free: 416 pixels)."""
+    monkeypatch.setattr(limits, "available_memory", lambda: 10_000)
+    with pytest.raises(WorldError, match=r"is 160 x 120 pixels .* accepted: at most 416 pixels"):
+        World.from_image(files / "room.png", size=(8.0, 6.0))
+    with pytest.raises(WorldError, match=r"occupancy is 30 x 20 pixels"):
+        World.from_array(np.zeros((20, 30), dtype=bool), resolution=0.05)
+
+
+def test_cli_refuses_a_raster_beyond_free_memory_with_one_line(
+    files: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """On the command line the raster cap is exit 2 and one error line."""
+    monkeypatch.setattr(limits, "available_memory", lambda: 10_000)
+    rc = cli.main(_argv(["explore", "{d}/room.png", "--size", "8", "6"], files, tmp_path / "out"))
+    assert rc == 2
+    _assert_one_error_line(capsys.readouterr().err, ["160 x 120 pixels", "accepted: at most"])

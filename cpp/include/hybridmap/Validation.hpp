@@ -22,6 +22,19 @@ inline void require(bool ok, const char* name, T value, const char* accepted) {
   }
 }
 
+/// Largest side of a fixed-size grid (and of the scan window): N * N cells must stay below 2^31,
+/// so a side this large is refused as an argument instead of failing as an allocation of
+/// N * N floats (46340^2 floats are already 8.6 GB).
+inline constexpr int kMaxGridCells = 46340;
+
+/// @throws InvalidArgument unless 3 <= grid_cells <= kMaxGridCells.
+inline void require_grid_cells(int grid_cells) {
+  if (grid_cells < 3 || grid_cells > kMaxGridCells) {
+    throw InvalidArgument("grid_cells = " + std::to_string(grid_cells) + " is invalid; accepted: an integer in [3, " +
+                          std::to_string(kMaxGridCells) + "]");
+  }
+}
+
 /// A double printed with all its digits (so an error shows exactly what was passed).
 inline std::string format_value(double v) {
   std::ostringstream s;
