@@ -26,8 +26,6 @@ import math
 import os
 from pathlib import Path
 
-from .config import ConfigError
-
 __all__ = [
     "GRID_BYTES_PER_CELL",
     "MAP_BYTES_PER_CELL",
@@ -148,6 +146,8 @@ def check_world_cells(
     need = world_map_bytes(width_m, height_m, cell_size)
     if need <= free:
         return
+    from .config import ConfigError  # here, not at the top: config validation calls this module
+
     cells = free // MAP_BYTES_PER_CELL
     side = math.sqrt(cells) * cell_size
     raise ConfigError(
@@ -168,6 +168,8 @@ def check_grid(grid_cells: int, window_side: int = 0, available: int | None = No
     need = grid_bytes(grid_cells) + window_bytes(window_side)
     if need <= free:
         return
+    from .config import ConfigError  # here, not at the top: config validation calls this module
+
     if window_bytes(window_side) > free:
         most = math.isqrt(free // WINDOW_BYTES_PER_CELL)
         raise ConfigError(
