@@ -79,8 +79,22 @@ class HybridMap:
         self.scans += 1
         return int(used)
 
+    def keys(self) -> list[tuple[int, int]]:
+        """Keys (ix, iy) of the allocated grids, sorted."""
+        return [(int(k[0]), int(k[1])) for k in self.supergrid.keys()]
+
     def grid_array(self, key: tuple[int, int]) -> np.ndarray:
-        """Zero-copy float32 view (rows = local y) of one grid's log-odds."""
+        """Zero-copy float32 view (rows = local y) of one grid's log-odds.
+
+        Raises ``KeyError`` naming the key and the allocated ones when no grid is there (grids
+        exist only where the laser has looked)."""
+        if not self.supergrid.has_grid(key):
+            have = self.keys()
+            shown = ", ".join(str(k) for k in have[:4]) + (", ..." if len(have) > 4 else "")
+            raise KeyError(
+                f"no grid at key {tuple(key)}; accepted: one of the {len(have)} allocated grids "
+                f"({shown or 'none yet'}), see HybridMap.keys()"
+            )
         return self.supergrid.grid_array(key)
 
     def dense(self) -> tuple[np.ndarray, tuple[int, int]]:

@@ -38,8 +38,10 @@ def write_outputs(result: Any, out: Path) -> Path:
         else None
     )
     name = result.stats.get("world", "")
+    # Only the hybrid map is made of grids; the global baseline's one dense grid has none to draw.
+    grid_cells = m.config.grid_cells if hasattr(m, "supergrid") else None
     viz.plot_map(
-        out / "map.png", arr, origin, cell, m.config.grid_cells,
+        out / "map.png", arr, origin, cell, grid_cells,
         graph=graph, trajectory=traj, p_free=m.config.p_free, p_occupied=m.config.p_occupied,
         title=f"{name}: {result.stats.get('mapper', 'hybrid')} map", world_occupancy=occ,
     )  # fmt: skip

@@ -61,7 +61,7 @@ def plot_map(
     logodds: Any,
     origin_cell: Sequence[int],
     cell_size: float,
-    grid_cells: int,
+    grid_cells: int | None,
     graph: Any = None,
     trajectory: Any = None,
     p_free: float = 0.45,
@@ -83,7 +83,8 @@ def plot_map(
         origin_cell: (gx0, gy0), the global cell of ``logodds[0, 0]``.
         cell_size: metres per cell.
         grid_cells: N, cells per grid side; grid (ix, iy) covers global cells
-            [ix*N, (ix+1)*N) x [iy*N, (iy+1)*N).
+            [ix*N, (ix+1)*N) x [iy*N, (iy+1)*N). None for a map without grids (the global
+            grid baseline): no grid outlines are drawn.
         graph: the topological graph (TopologicalMap, networkx.Graph) or None.
         trajectory: (K, 2) array of robot positions in metres, or None.
         p_free, p_occupied: the sensor model's thresholds: free p < p_free, occupied
@@ -100,13 +101,14 @@ def plot_map(
         raise ValueError(f"logodds shape = {lo.shape} is invalid; accepted: a 2D array")
     gx0, gy0 = _int_pair(origin_cell, "origin_cell")
     cell_size = _positive(cell_size, "cell_size")
-    if (
+    if grid_cells is not None and (
         isinstance(grid_cells, bool)
         or not isinstance(grid_cells, (int, np.integer))
         or grid_cells < 3
     ):
-        raise ValueError(f"grid_cells = {grid_cells!r} is invalid; accepted: an integer >= 3")
-    grid_cells = int(grid_cells)
+        raise ValueError(
+            f"grid_cells = {grid_cells!r} is invalid; accepted: an integer >= 3 (or None: no grids)"
+        )
     if not (0.0 < p_free <= 0.5 <= p_occupied < 1.0):
         raise ValueError(
             f"p_free = {p_free!r}, p_occupied = {p_occupied!r} is invalid; accepted: "
@@ -114,7 +116,7 @@ def plot_map(
         )
     traj = _trajectory(trajectory)
     g = _as_graph(graph)
-    grid_m = grid_cells * cell_size
+    grid_m = (grid_cells or 0) * cell_size
 
     fig, ax = _new_figure(figsize, dpi)
     height, width = lo.shape
@@ -142,7 +144,9 @@ def plot_map(
     ]
 
     keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
-    if grid_keys is None:
+    if grid_cells is None:
+        keys = set()
+    elif grid_keys is None:
         keys |= _observed_grids(lo, gx0, gy0, grid_cells)
         keys |= {(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)}
     if keys:
@@ -196,6 +200,8 @@ def plot_map(
         title = (
             f"Hybrid map — {len(keys)} grids, {counts['area']} area nodes, "
             f"{counts['gateway']} gateway nodes"
+            if grid_cells is not None
+            else "Occupancy grid map"
         )
     ax.set_title(title)
     ax.legend(

@@ -126,3 +126,34 @@ def test_bad_inputs_are_rejected_with_the_accepted_values(tmp_path):
     with pytest.raises(ValueError, match="graph"):
         plot_topology(tmp_path / "t.png", object())
     assert os.listdir(tmp_path) == []
+
+
+def bluish_pixels(rgb: np.ndarray) -> int:
+    """Pixels where blue exceeds red by more than 30 levels: the grid outlines (#3f6fb5 at
+    alpha 0.55) on a map of grey, white and black cells without a trajectory or a graph."""
+    return int((rgb[:, :, 2].astype(int) - rgb[:, :, 0].astype(int) > 30).sum())
+
+
+def test_grids_are_outlined_only_for_a_map_made_of_grids(tmp_path):
+    lo = np.full((2 * N, 2 * N), -2.0, dtype=np.float32)  # four grids, all free
+    plot_map(tmp_path / "grids.png", lo, (0, 0), CS, N, None)
+    plot_map(tmp_path / "dense.png", lo, (0, 0), CS, None, None)
+    assert bluish_pixels(open_png(tmp_path / "grids.png")[2]) > 1000
+    assert bluish_pixels(open_png(tmp_path / "dense.png")[2]) == 0
+
+
+@pytest.mark.parametrize("mapper", ["hybrid", "global"])
+def test_only_the_hybrid_mappers_map_png_outlines_grids(tmp_path, monkeypatch, mapper):
+    from hybridmap import ExplorationConfig, World, explore, viz
+
+    outlined: list[int] = []
+    draw = viz._draw_grids
+    monkeypatch.setattr(
+        viz,
+        "_draw_grids",
+        lambda ax, keys, *a, **k: (outlined.append(len(keys)), draw(ax, keys, *a, **k)),
+    )
+    result = explore(World.builtin("office"), ExplorationConfig(mapper=mapper, max_sim_time=20.0))
+    result.save(tmp_path / "run")
+    map_calls = outlined[:1]  # map.png is drawn first, then topology.png
+    assert (sum(map_calls) > 0) == (mapper == "hybrid")
