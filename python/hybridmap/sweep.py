@@ -565,8 +565,25 @@ def _plots(rows: list[dict[str, Any]], out: Path) -> list[Path]:
 # ------------------------------------------------------------------------------------ sweep
 
 
+class MissingDependencyError(ValueError):
+    """An optional dependency a command needs is not installed; the message says how to get it."""
+
+
+def _distributed() -> Any:
+    """Dask's ``distributed`` module, an optional extra: ``pip install 'hybridmap[distributed]'``."""
+    try:
+        import distributed
+    except ImportError:
+        raise MissingDependencyError(
+            "sweep needs Dask's distributed scheduler, which is not installed; accepted: "
+            "pip install 'hybridmap[distributed]' (or pip install 'dask[distributed]')"
+        ) from None
+    return distributed
+
+
 def _client(scheduler: str | None, workers: int) -> tuple[Any, Any]:
-    from distributed import Client, LocalCluster
+    dist = _distributed()
+    Client, LocalCluster = dist.Client, dist.LocalCluster
 
     if scheduler is None:
         cluster = LocalCluster(
@@ -619,7 +636,9 @@ def run_sweep(
     Raises:
         ConfigError / ValueError: a bad parameter, an unusable ``out`` or ``results.csv``, or an
             unreachable scheduler; a bad world is a failed row instead.
+        MissingDependencyError (a ValueError): Dask's ``distributed`` is not installed.
     """
+    _distributed()  # before anything is written: without Dask no run can be made
     size = None if size is None else tuple(size)  # type: ignore[assignment]
     _check(list(worlds), list(mappers), list(grid_cells), list(seeds), size, max_sim_time, workers)
     if size is not None:
@@ -664,7 +683,7 @@ def run_sweep(
         cluster, client = _client(scheduler, workers)
         bar = None
         try:
-            from distributed import as_completed
+            as_completed = _distributed().as_completed
 
             if progress and sys.stderr.isatty():
                 from tqdm import tqdm

@@ -192,11 +192,12 @@ def test_boxed_in_robot_ends_cleanly(worlds: dict[str, World], tmp_path: Path, m
 
 @pytest.mark.parametrize("mapper", ["hybrid", "global"])
 def test_boxed_in_robot_looks_around_before_complete(worlds: dict[str, World], mapper: str) -> None:
-    """'complete' in a closed box means the box is mapped: the robot turns to see the half
-    behind it (the laser covers 180°) before it declares the exploration complete."""
+    """A robot in a closed box maps the box before it ends, however it ends: it turns through
+    at least 180° to see the half behind it (the laser covers 180°), and the coverage is >= 0.9."""
     r = _run(worlds["box"], start=BOX_START, mapper=mapper)
-    if r.stats["termination"] == "complete":
-        assert r.stats["coverage"] >= 0.9
+    heading = np.unwrap(r.trajectory[:, 2])
+    assert heading.max() - heading.min() >= np.pi
+    assert r.stats["coverage"] >= 0.9
 
 
 @pytest.mark.parametrize("mapper", ["hybrid", "global"])

@@ -7,6 +7,7 @@ clusters are 2 worker processes with one thread each, as the CLI starts them.
 from __future__ import annotations
 
 import logging
+import sys
 from pathlib import Path
 from typing import Any
 
@@ -215,3 +216,17 @@ def test_summary_averages_ok_runs_and_counts_failures() -> None:
     assert (s["runs"], s["failed"], s["complete"]) == (2, 1, 2)
     assert s["path_length_m"] == pytest.approx(12.0)
     assert s["path_length_m_std"] == pytest.approx(2.0**1.5)
+
+
+def test_sweep_without_dask_exits_2_with_one_line_saying_how_to_install_it(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """Dask is an optional extra: without it `hybridmap sweep` names the extra and runs nothing."""
+    monkeypatch.setitem(sys.modules, "distributed", None)  # `import distributed` raises ImportError
+    out = tmp_path / "sweep"
+    rc = cli.main(["sweep", "--worlds", "caves", "--out", str(out), "--no-progress"])
+    err = capsys.readouterr().err.splitlines()
+    assert rc == 2
+    assert len(err) == 1 and err[0].startswith("hybridmap: error: "), err
+    assert "pip install 'hybridmap[distributed]'" in err[0]
+    assert not (out / "results.csv").exists()
