@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Installs what hybridmap needs on a Debian machine (as root) and pip-installs the package.
 #   bash tools/setup.sh          # build deps + the package
-#   bash tools/setup.sh --test   # also the test extras (pytest, hypothesis)
+#   bash tools/setup.sh --test   # also the test extra (pytest, hypothesis, ruff, mypy, dask[distributed])
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
