@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from . import _core
+from . import _core, limits
 from .config import ExplorationConfig, LaserConfig, MapConfig
 from .io import load_hybrid_map, save_hybrid_map, write_map_server
 from .topology import TopologicalMap
@@ -43,10 +43,11 @@ class HybridMap:
         self.config = config or MapConfig()
         self.laser = laser or LaserConfig()
         self.model = sensor_model(self.config)
-        self.supergrid = _core.SuperGrid(self.config.grid_cells, self.config.cell_size, self.model)
         side = self.config.window_cells or _core.Window.min_side(
             self.laser.max_range, self.config.cell_size
         )
+        limits.check_grid(self.config.grid_cells, side)  # before the core allocates either
+        self.supergrid = _core.SuperGrid(self.config.grid_cells, self.config.cell_size, self.model)
         self.window = _core.Window(side, self.config.cell_size, self.model)
         self.graph = TopologicalMap(match_tolerance=self.config.passage_tolerance_cells)
         self.angles = beam_angles(self.laser)
@@ -80,8 +81,22 @@ class HybridMap:
         self.scans += 1
         return int(used)
 
+    def keys(self) -> list[tuple[int, int]]:
+        """Keys (ix, iy) of the allocated grids, sorted."""
+        return [(int(k[0]), int(k[1])) for k in self.supergrid.keys()]
+
     def grid_array(self, key: tuple[int, int]) -> np.ndarray:
-        """Zero-copy float32 view (rows = local y) of one grid's log-odds."""
+        """Zero-copy float32 view (rows = local y) of one grid's log-odds.
+
+        Raises ``KeyError`` naming the key and the allocated ones when no grid is there (grids
+        exist only where the laser has looked)."""
+        if not self.supergrid.has_grid(key):
+            have = self.keys()
+            shown = ", ".join(str(k) for k in have[:4]) + (", ..." if len(have) > 4 else "")
+            raise KeyError(
+                f"no grid at key {tuple(key)}; accepted: one of the {len(have)} allocated grids "
+                f"({shown or 'none yet'}), see HybridMap.keys()"
+            )
         return self.supergrid.grid_array(key)
 
     def dense(self) -> tuple[np.ndarray, tuple[int, int]]:

@@ -28,6 +28,7 @@ from matplotlib.lines import Line2D
 from matplotlib.patches import Patch
 
 from .config import MapConfig
+from .edges import EDGES, along_axis, edge_step
 
 __all__ = ["plot_map", "plot_topology", "FIGSIZE", "DPI"]
 
@@ -54,8 +55,6 @@ _START = "#43a047"
 _END = "#e53935"
 _UNSEEN = "#e040fb"  # reachable by the robot's disc but never marked free (coverage_reachable)
 
-_NORMAL = {"N": (0.0, 1.0), "S": (0.0, -1.0), "E": (1.0, 0.0), "W": (-1.0, 0.0)}
-
 
 # ------------------------------------------------------------------------------ public API
 
@@ -65,7 +64,7 @@ def plot_map(
     logodds: Any,
     origin_cell: Sequence[int],
     cell_size: float,
-    grid_cells: int,
+    grid_cells: int | None,
     graph: Any = None,
     trajectory: Any = None,
     p_free: float = MapConfig.p_free,
@@ -89,7 +88,8 @@ def plot_map(
         origin_cell: (gx0, gy0), the global cell of ``logodds[0, 0]``.
         cell_size: metres per cell.
         grid_cells: N, cells per grid side; grid (ix, iy) covers global cells
-            [ix*N, (ix+1)*N) x [iy*N, (iy+1)*N).
+            [ix*N, (ix+1)*N) x [iy*N, (iy+1)*N). None for a map without grids (the global
+            grid baseline): no grid outlines are drawn.
         graph: the topological graph (TopologicalMap, networkx.Graph) or None.
         trajectory: (K, 2) array of robot positions in metres, or None.
         p_free, p_occupied: the sensor model's thresholds: free p < p_free, occupied
@@ -111,43 +111,33 @@ def plot_map(
     )
     traj = _trajectory(trajectory)
     g = _as_graph(graph)
-    grid_m = grid_cells * cell_size
+    grid_m = (grid_cells or 0) * cell_size
 
     fig, ax = _new_figure(figsize, dpi)
     height, width = lo.shape
-    map_extent = (
-        gx0 * cell_size,
-        (gx0 + width) * cell_size,
-        gy0 * cell_size,
-        (gy0 + height) * cell_size,
-    )
+    map_extent = (gx0 * cell_size, (gx0 + width) * cell_size)
+    map_extent += (gy0 * cell_size, (gy0 + height) * cell_size)
     bounds = _Bounds()
     handles = _draw_cells(ax, lo, map_extent, p_free, p_occupied, bounds)
     if unseen is not None:
         handles += _draw_unseen(ax, unseen, cell_size, bounds)
-
-    keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
-    if grid_keys is None:
-        keys |= _observed_grids(lo, gx0, gy0, grid_cells)
-        keys |= {(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)}
-    if keys:
-        handles += _draw_grid_outlines(ax, keys, grid_cells, grid_m, label_grids, bounds)
-
+    grid_handles, grids = _outline_grids(
+        ax, lo, (gx0, gy0), (grid_cells, grid_m), grid_keys, g, label_grids, bounds
+    )
+    handles += grid_handles
     if world_occupancy is not None:
         handles += _draw_world(ax, world_occupancy, (height, width), map_extent, bounds)
 
     if len(traj):
         handles += _draw_trajectory(ax, traj, bounds)
     handles += _draw_frontiers_left(ax, *frontiers_left)
-
     if g.number_of_nodes():
         _draw_gateway_spans(ax, g)
         pos = _draw_graph(ax, g, offset=0.06 * grid_m, area_size=70, gateway_size=26)
         bounds.add_points(np.array(list(pos.values())))
         handles += _graph_handles(g)
-
     bounds.apply(ax, margin=0.03)
-    _finish_map_axes(ax, title, handles, observed=bool(lo.size), grids=len(keys), g=g)
+    _finish_map_axes(ax, title, handles, observed=bool(lo.size), grids=grids, g=g)
     _save(fig, path, dpi)
 
 
@@ -155,10 +145,10 @@ def _map_arguments(
     logodds: Any,
     origin_cell: Sequence[int],
     cell_size: float,
-    grid_cells: int,
+    grid_cells: int | None,
     p_free: float,
     p_occupied: float,
-) -> tuple[np.ndarray, tuple[int, int], float, int]:
+) -> tuple[np.ndarray, tuple[int, int], float, int | None]:
     """plot_map's map arguments checked (ValueError naming a bad one): (float32 log-odds,
     origin cell, cell size, grid cells)."""
     lo = np.asarray(logodds, dtype=np.float32)
@@ -166,18 +156,20 @@ def _map_arguments(
         raise ValueError(f"logodds shape = {lo.shape} is invalid; accepted: a 2D array")
     origin = _int_pair(origin_cell, "origin_cell")
     cell = _positive(cell_size, "cell_size")
-    if (
+    if grid_cells is not None and (
         isinstance(grid_cells, bool)
         or not isinstance(grid_cells, (int, np.integer))
         or grid_cells < 3
     ):
-        raise ValueError(f"grid_cells = {grid_cells!r} is invalid; accepted: an integer >= 3")
+        raise ValueError(
+            f"grid_cells = {grid_cells!r} is invalid; accepted: an integer >= 3 (or None: no grids)"
+        )
     if not (0.0 < p_free <= 0.5 <= p_occupied < 1.0):
         raise ValueError(
             f"p_free = {p_free!r}, p_occupied = {p_occupied!r} is invalid; accepted: "
             "0 < p_free <= 0.5 <= p_occupied < 1"
         )
-    return lo, origin, cell, int(grid_cells)
+    return lo, origin, cell, None if grid_cells is None else int(grid_cells)
 
 
 def _draw_cells(
@@ -198,6 +190,31 @@ def _draw_cells(
         Patch(facecolor=_OCCUPIED, label="occupied"),
         Patch(facecolor=_UNKNOWN, label="unknown"),
     ]
+
+
+def _outline_grids(
+    ax: Any,
+    lo: np.ndarray,
+    origin: tuple[int, int],
+    grid: tuple[int | None, float],
+    grid_keys: Iterable[Sequence[int]] | None,
+    g: nx.Graph,
+    label_grids: bool,
+    bounds: _Bounds,
+) -> tuple[list[Any], int | None]:
+    """The grids to outline (``grid_keys``, by default those holding an observed cell or a
+    node), drawn; ``grid`` is (cells per side, metres per side), None cells for a map without
+    grids. Returns the legend handles and the number of grids (None without grids)."""
+    grid_cells, grid_m = grid
+    if grid_cells is None:
+        return [], None
+    keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
+    if grid_keys is None:
+        keys |= _observed_grids(lo, origin[0], origin[1], grid_cells)
+        keys |= {(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)}
+    if not keys:
+        return [], 0
+    return _draw_grid_outlines(ax, keys, grid_cells, grid_m, label_grids, bounds), len(keys)
 
 
 def _draw_grid_outlines(
@@ -267,10 +284,16 @@ def _draw_frontiers_left(
 
 
 def _finish_map_axes(
-    ax: Any, title: str | None, handles: list[Any], observed: bool, grids: int, g: nx.Graph
+    ax: Any,
+    title: str | None,
+    handles: list[Any],
+    observed: bool,
+    grids: int | None,
+    g: nx.Graph,
 ) -> None:
     """Axis labels, equal aspect, the background, the title (by default a summary of the
-    ``grids`` outlined and the graph's nodes) and the legend beside the map."""
+    ``grids`` outlined, None for a map without grids, and the graph's nodes) and the legend
+    beside the map."""
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_aspect("equal")
@@ -280,6 +303,8 @@ def _finish_map_axes(
         title = (
             f"Hybrid map — {grids} grids, {counts['area']} area nodes, "
             f"{counts['gateway']} gateway nodes"
+            if grids is not None
+            else "Occupancy grid map"
         )
     ax.set_title(title)
     ax.legend(
@@ -546,8 +571,8 @@ def _node_positions(g: nx.Graph, offset: float) -> dict[Any, tuple[float, float]
     pos = {}
     for n, d in g.nodes(data=True):
         x, y = float(d["x"]), float(d["y"])
-        if d.get("kind") == "gateway" and d.get("edge") in _NORMAL:
-            nx_, ny_ = _NORMAL[d["edge"]]
+        if d.get("kind") == "gateway" and d.get("edge") in EDGES:
+            nx_, ny_ = edge_step(d["edge"])  # the outward normal
             x, y = x - nx_ * offset, y - ny_ * offset
         pos[n] = (x, y)
     return pos
@@ -603,10 +628,10 @@ def _draw_gateway_spans(ax: Any, g: nx.Graph) -> None:
     """The metric gateways as thick strokes along the grid edges."""
     segs = []
     for _, d in g.nodes(data=True):
-        if d.get("kind") != "gateway" or d.get("edge") not in _NORMAL:
+        if d.get("kind") != "gateway" or d.get("edge") not in EDGES:
             continue
         x, y, half = float(d["x"]), float(d["y"]), 0.5 * float(d.get("width", 0.0))
-        if d["edge"] in ("N", "S"):
+        if along_axis(d["edge"]) == 0:
             segs.append(((x - half, y), (x + half, y)))
         else:
             segs.append(((x, y - half), (x, y + half)))

@@ -160,16 +160,18 @@ def test_sensor_faults_still_complete(
 
 
 @pytest.mark.parametrize("mapper", ["hybrid", "global"])
-def test_unreachable_frontiers_are_blacklisted_and_exploration_completes(
+def test_unreachable_frontiers_are_reported_and_exploration_completes(
     worlds: dict[str, World], tmp_path: Path, mapper: str
 ) -> None:
-    """Frontiers seen through a slit too narrow for the robot are noted as unreachable; the run
-    completes (not time_limit) with the reachable part explored and the robot never entering."""
+    """Frontiers seen through a slit too narrow for the robot are reported as unreachable (no
+    search from the robot reaches them), none is abandoned, so the run completes (not
+    time_limit) with the reachable part explored and the robot never entering."""
     r = _run(worlds["slit"], start=(2.0, 3.0, 0.0), mapper=mapper)
     s = r.stats
     assert s["termination"] == "complete"
     assert s["sim_time_s"] < 300.0
-    assert any(b["reason"] == "unreachable" for b in s["blacklist"])
+    assert s["unreachable_frontiers"] and s["abandoned_frontiers"] == []
+    assert all(f["x"] >= 5.0 - 0.25 for f in s["unreachable_frontiers"])  # behind the slit
     assert s["collisions"] == 0
     assert s["coverage"] >= 0.95
     assert r.trajectory[:, 0].max() < 5.0 - 0.25  # never in the chamber behind the slit
@@ -192,11 +194,12 @@ def test_boxed_in_robot_ends_cleanly(worlds: dict[str, World], tmp_path: Path, m
 
 @pytest.mark.parametrize("mapper", ["hybrid", "global"])
 def test_boxed_in_robot_looks_around_before_complete(worlds: dict[str, World], mapper: str) -> None:
-    """'complete' in a closed box means the box is mapped: the robot turns to see the half
-    behind it (the laser covers 180°) before it declares the exploration complete."""
+    """A robot in a closed box maps the box before it ends, however it ends: it turns through
+    at least 180° to see the half behind it (the laser covers 180°), and the coverage is >= 0.9."""
     r = _run(worlds["box"], start=BOX_START, mapper=mapper)
-    if r.stats["termination"] == "complete":
-        assert r.stats["coverage"] >= 0.9
+    heading = np.unwrap(r.trajectory[:, 2])
+    assert heading.max() - heading.min() >= np.pi
+    assert r.stats["coverage"] >= 0.9
 
 
 @pytest.mark.parametrize("mapper", ["hybrid", "global"])

@@ -11,6 +11,30 @@
 
 namespace hybridmap {
 
+/// @throws InvalidArgument "<name> = <value> is invalid; accepted: <accepted>" unless ok.
+/// The value is printed as an ostream prints it (6 significant digits for a double).
+template <typename T>
+inline void require(bool ok, const char* name, T value, const char* accepted) {
+  if (!ok) {
+    std::ostringstream os;
+    os << name << " = " << value << " is invalid; accepted: " << accepted;
+    throw InvalidArgument(os.str());
+  }
+}
+
+/// Largest side of a fixed-size grid (and of the scan window): N * N cells must stay below 2^31,
+/// so a side this large is refused as an argument instead of failing as an allocation of
+/// N * N floats (46340^2 floats are already 8.6 GB).
+inline constexpr int kMaxGridCells = 46340;
+
+/// @throws InvalidArgument unless 3 <= grid_cells <= kMaxGridCells.
+inline void require_grid_cells(int grid_cells) {
+  if (grid_cells < 3 || grid_cells > kMaxGridCells) {
+    throw InvalidArgument("grid_cells = " + std::to_string(grid_cells) + " is invalid; accepted: an integer in [3, " +
+                          std::to_string(kMaxGridCells) + "]");
+  }
+}
+
 /// A double printed with all its digits (so an error shows exactly what was passed).
 inline std::string format_value(double v) {
   std::ostringstream s;
