@@ -2,6 +2,7 @@
 
 hybridmap explore [WORLD] [options]      explore a world with a simulated robot
 hybridmap map-log LOG --out DIR          build the hybrid map along a CARMEN laser log
+hybridmap map-bag BAG --out DIR          build the hybrid map from a ROS bag's laser scans
 hybridmap sweep ...                      run an experiment grid on Dask
 """
 
@@ -172,6 +173,10 @@ def build_parser() -> argparse.ArgumentParser:
     )
     m.add_argument("--reference", choices=("octomap",), default=None)
     m.add_argument("--no-progress", action="store_true")
+
+    from .rosbag import mapbag
+
+    mapbag.add_parser(sub)
 
     s = sub.add_parser(
         "sweep",
@@ -404,7 +409,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         if a.command is None:
             parser.print_help()
             return 0
-        handler = {"explore": cmd_explore, "map-log": cmd_map_log, "sweep": cmd_sweep}[a.command]
+        from .rosbag import mapbag
+
+        handler = {
+            "explore": cmd_explore,
+            "map-log": cmd_map_log,
+            "map-bag": mapbag.run,
+            "sweep": cmd_sweep,
+        }[a.command]
         return handler(a)
     except UsageError as e:
         print(f"{PROG}: error: {e}", file=sys.stderr)

@@ -27,6 +27,7 @@ import os
 import sys
 import time
 from collections import Counter
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -40,7 +41,7 @@ from .planning import TopologyUpdater
 from .sim import Result, _version
 from .topology import as_gateway_info
 
-__all__ = ["LogResult", "grid_steps", "map_log"]
+__all__ = ["LogResult", "Scan", "ScanMapping", "grid_steps", "map_log", "map_scans", "scans_result"]
 
 #: Scans between two re-evaluations of the current grid while the pose stays in it.
 REEVALUATE_EVERY = 10
@@ -119,12 +120,12 @@ def grid_steps(
     return out
 
 
-def _progress(enabled: bool, total: int) -> Any:
+def _progress(enabled: bool, total: int, desc: str = "map-log") -> Any:
     if not enabled or not sys.stderr.isatty():
         return None
     from tqdm import tqdm
 
-    return tqdm(total=total, unit="scan", dynamic_ncols=True, file=sys.stderr, desc="map-log")
+    return tqdm(total=total, unit="scan", dynamic_ncols=True, file=sys.stderr, desc=desc)
 
 
 def _consolidate(topo: TopologyUpdater) -> dict[str, int]:
@@ -269,6 +270,203 @@ def _finish_graph(
     return {"crossed_passages_added": added, "unreached_gateways_dropped": dropped}
 
 
+#: One scan as the mapping consumes it: sensor pose (x, y, theta) in the map frame, ranges in
+#: metres (a no-return at the range cap, an invalid beam NaN), beam angles relative to the heading.
+Scan = tuple[tuple[float, float, float], np.ndarray, np.ndarray]
+
+
+@dataclass
+class ScanMapping:
+    """What :func:`map_scans` built: the map, the scans as integrated and the counters."""
+
+    hmap: HybridMap
+    scans: list[Scan]
+    timings: dict[str, float]
+    beams_used: int
+    no_returns: int
+    grid_changes: int
+    final: dict[str, int]
+
+
+class _TrajectoryTopology:
+    """The topology following a recorded trajectory (the module docstring): grid changes replayed
+    along the straight segment between poses, re-evaluation every few scans."""
+
+    def __init__(self, topo: TopologyUpdater, grid_size: float, reevaluate_every: int) -> None:
+        self.topo = topo
+        self.grid_size = grid_size
+        self.every = reevaluate_every
+        self.key: tuple[int, int] | None = None
+        self.last: tuple[float, float, float] | None = None
+        self.since_eval = 0
+        self.grid_changes = 0
+        self.crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]] = []
+
+    def step(self, pose: tuple[float, float, float]) -> None:
+        topo = self.topo
+        new = topo.hmap.key_at(pose[0], pose[1])
+        if self.key is None:
+            topo.on_grid_change(None, new, pose)
+            self.key, self.since_eval = new, 0
+        elif new != self.key:
+            assert self.last is not None
+            topo.reevaluate(self.key, self.last)  # the grid as last seen from inside it
+            for step_key, xy, at in grid_steps(
+                self.last[:2], pose[:2], self.grid_size, self.key, new
+            ):
+                topo.on_grid_change(self.key, step_key, (xy[0], xy[1], pose[2]))
+                self.crossings.append((self.key, step_key, at))
+                self.key = step_key
+                self.grid_changes += 1
+            self.since_eval = 0
+        else:
+            self.since_eval += 1
+            if self.since_eval >= self.every:
+                topo.reevaluate(self.key, pose)
+                self.since_eval = 0
+        self.last = pose
+
+    def finish(self) -> dict[str, int]:
+        if self.key is not None and self.last is not None:
+            self.topo.reevaluate(self.key, self.last)
+        final = _consolidate(self.topo)
+        final.update(_finish_graph(self.topo, self.crossings))
+        return final
+
+
+def map_scans(
+    cfg: ExplorationConfig,
+    scans: Iterable[Scan],
+    total: int,
+    *,
+    progress: bool = True,
+    desc: str = "map-log",
+    reevaluate_every: int = REEVALUATE_EVERY,
+) -> ScanMapping:
+    """Integrate recorded scans into a fresh HybridMap and build its topology along them.
+
+    Shared by ``map-log`` (CARMEN) and ``map-bag`` (ROS bags): every scan is integrated at its
+    pose with its own beam angles (``cfg.laser.max_range`` is the cap: a range >= it is a
+    no-return, NaN and ranges <= 0 are dropped), then the topology follows the trajectory.
+    """
+    pc = time.perf_counter
+    max_range = cfg.laser.max_range
+    hmap = HybridMap(cfg.map, cfg.laser)
+    follow = _TrajectoryTopology(TopologyUpdater(hmap, cfg), cfg.map.grid_size_m, reevaluate_every)
+    timings = {"mapping": 0.0, "topology": 0.0}
+    kept: list[Scan] = []
+    beams_used = no_returns = 0
+    bar = _progress(progress, total, desc)
+    try:
+        for pose, ranges, angles in scans:
+            no_returns += int(np.count_nonzero(ranges >= max_range))
+            a = pc()
+            beams_used += hmap.integrate(
+                ranges, pose, angles=angles, max_range=max_range, drop_invalid=True
+            )
+            b = pc()
+            timings["mapping"] += b - a
+            kept.append((pose, ranges, angles))
+            follow.step(pose)
+            timings["topology"] += pc() - b
+            if bar is not None:
+                bar.update(1)
+                nodes = hmap.graph.graph.number_of_nodes()
+                bar.set_postfix(grids=int(hmap.supergrid.grid_count), nodes=nodes, refresh=False)
+        a = pc()
+        final = follow.finish()
+        timings["topology"] += pc() - a
+    finally:
+        if bar is not None:
+            bar.close()
+    return ScanMapping(
+        hmap, kept, timings, beams_used, no_returns, follow.grid_changes, final
+    )  # fmt: skip
+
+
+def check_parameters(
+    cell_size: Any, max_range: Any, reference: Any, reevaluate_every: Any
+) -> float:
+    """Check the parameters shared by map-log and map-bag; returns max_range as a float."""
+    low = float(cell_size) if isinstance(cell_size, (int, float)) else 0.0
+    max_range = _check_range("max_range", max_range, low, "the cell size, in metres")
+    if reference not in (None, "octomap"):
+        raise ConfigError(f"reference = {reference!r} is invalid; accepted: None or 'octomap'")
+    if (
+        isinstance(reevaluate_every, bool)
+        or not isinstance(reevaluate_every, int)
+        or reevaluate_every < 1
+    ):
+        raise ConfigError(
+            f"reevaluate_every = {reevaluate_every!r} is invalid; accepted: an integer >= 1"
+        )
+    return max_range
+
+
+def scans_result(
+    run: ScanMapping,
+    cfg: ExplorationConfig,
+    *,
+    name: str,
+    stamps: np.ndarray,
+    source: tuple[str, dict[str, Any]],
+    timings: dict[str, float],
+    wall0: float,
+    extra: dict[str, Any] | None = None,
+    reference: str | None = None,
+    out: str | os.PathLike[str] | None = None,
+) -> LogResult:
+    """The LogResult (stats.json of DESIGN §5) of a mapped scan sequence.
+
+    ``source`` = (key, parameters) of the input (``("log", {...})`` or ``("bag", {...})``),
+    written under ``parameters``; ``timings`` holds the reading time(s); ``extra`` adds keys.
+    """
+    hmap = run.hmap
+    poses = np.array([p for p, _, _ in run.scans], dtype=np.float64).reshape(-1, 3)
+    beam_counts = np.array([len(r) for _, r, _ in run.scans], dtype=np.int64)
+    beams = cfg.laser.beams
+    counts = hmap.graph.counts()
+    span = float(stamps[-1] - stamps[0]) if len(stamps) else 0.0
+    path = float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()) if len(poses) > 1 else 0.0
+    stats: dict[str, Any] = {
+        "world": name,
+        "mapper": "hybrid",
+        "start": [round(v, 6) for v in poses[0].tolist()] if len(poses) else None,
+        "scans": len(run.scans),
+        "beams": int(beam_counts.sum()),
+        "beams_per_scan": beams
+        if np.all(beam_counts == beams)
+        else sorted(set(beam_counts.tolist())),
+        "beams_used": run.beams_used,
+        "no_return_beams": run.no_returns,
+        **(extra or {}),
+        "sim_time_s": round(span, 6),
+        "wall_time_s": round(time.perf_counter() - wall0, 4),
+        "path_length_m": round(path, 4),
+        "grids": int(hmap.supergrid.grid_count),
+        "area_nodes": counts["area_nodes"],
+        "gateway_nodes": counts["gateway_nodes"],
+        "area_gateway_edges": counts["area_gateway_edges"],
+        "passage_edges": counts["passage_edges"],
+        "grid_changes": run.grid_changes,
+        "final_graph": run.final,
+        "map_memory_bytes": hmap.memory_bytes(),
+        "timings_s": {k: round(v, 6) for k, v in {**timings, **run.timings}.items()},
+        "topology_events": dict(sorted(hmap.graph.event_counts().items())),
+        "parameters": {**cfg.to_dict(), source[0]: source[1]},
+        "version": _version(),
+    }
+    result = LogResult(
+        stats=stats, map=hmap, trajectory=poses, world=None,  # type: ignore[arg-type]
+        config=cfg, scans=run.scans,
+    )  # fmt: skip
+    if reference == "octomap":
+        from .reference import attach_octomap_reference
+
+        attach_octomap_reference(result, out)
+    return result
+
+
 def map_log(
     path: str | os.PathLike[str],
     cell_size: float = 0.07,
@@ -306,138 +504,40 @@ def map_log(
         LogFormatError (a ValueError) naming the file and line of a malformed log.
     """
     wall0 = time.perf_counter()
-    pc = time.perf_counter
-    low = float(cell_size) if isinstance(cell_size, (int, float)) else 0.0
-    max_range = _check_range("max_range", max_range, low, "the cell size, in metres")
-    if reference not in (None, "octomap"):
-        raise ConfigError(f"reference = {reference!r} is invalid; accepted: None or 'octomap'")
-    if (
-        isinstance(reevaluate_every, bool)
-        or not isinstance(reevaluate_every, int)
-        or reevaluate_every < 1
-    ):
-        raise ConfigError(
-            f"reevaluate_every = {reevaluate_every!r} is invalid; accepted: an integer >= 1"
-        )
+    max_range = check_parameters(cell_size, max_range, reference, reevaluate_every)
     # Every parameter is checked before the (possibly long) log is read.
     cfg = ExplorationConfig(
         map=MapConfig(cell_size=cell_size, grid_cells=grid_cells),
         laser=LaserConfig(fov_deg=180.0, max_range=max_range, noise_sigma=0.0),
     )
-    a = pc()
+    a = time.perf_counter()
     log: LaserLog = read_carmen(path, no_return_range)
-    t_read = pc() - a
-    beam_counts = log.beam_counts
-    beams = int(Counter(beam_counts.tolist()).most_common(1)[0][0])
+    t_read = time.perf_counter() - a
+    beams = int(Counter(log.beam_counts.tolist()).most_common(1)[0][0])
     cfg = cfg.replace(
         laser=LaserConfig(beams=beams, fov_deg=180.0, max_range=max_range, noise_sigma=0.0)
     )
-    hmap = HybridMap(cfg.map, cfg.laser)
-    topo = TopologyUpdater(hmap, cfg)
-    grid_size = cfg.map.grid_size_m
-    timings = {"read": t_read, "mapping": 0.0, "topology": 0.0}
-    scans: list[tuple[tuple[float, float, float], np.ndarray, np.ndarray]] = []
-    key: tuple[int, int] | None = None
-    crossings: list[tuple[tuple[int, int], tuple[int, int], tuple[float, float]]] = []
-    last_pose: tuple[float, float, float] | None = None
-    since_eval = 0
-    beams_used = no_returns = 0
-    grid_changes = 0
-    bar = _progress(progress, len(log))
-    try:
-        for rec in log:
-            pose = (float(rec.pose[0]), float(rec.pose[1]), float(rec.pose[2]))
-            # The log's own no-return flag becomes a range at the cap, which the window reads as
-            # "free up to max_range"; ranges <= 0 are dropped by the window (drop_invalid).
-            ranges = np.where(rec.no_return, max_range, rec.ranges)
-            no_returns += int(np.count_nonzero(ranges >= max_range))
-            a = pc()
-            beams_used += hmap.integrate(
-                ranges, pose, angles=rec.angles, max_range=max_range, drop_invalid=True
-            )
-            b = pc()
-            timings["mapping"] += b - a
-            scans.append((pose, ranges, rec.angles))
-            new = hmap.key_at(pose[0], pose[1])
-            if key is None:
-                topo.on_grid_change(None, new, pose)
-                key, since_eval = new, 0
-            elif new != key:
-                assert last_pose is not None
-                topo.reevaluate(key, last_pose)  # the grid as last seen from inside it
-                for step_key, xy, at in grid_steps(last_pose[:2], pose[:2], grid_size, key, new):
-                    topo.on_grid_change(key, step_key, (xy[0], xy[1], pose[2]))
-                    crossings.append((key, step_key, at))
-                    key = step_key
-                    grid_changes += 1
-                since_eval = 0
-            else:
-                since_eval += 1
-                if since_eval >= reevaluate_every:
-                    topo.reevaluate(key, pose)
-                    since_eval = 0
-            last_pose = pose
-            timings["topology"] += pc() - b
-            if bar is not None:
-                bar.update(1)
-                nodes = hmap.graph.graph.number_of_nodes()
-                bar.set_postfix(grids=int(hmap.supergrid.grid_count), nodes=nodes, refresh=False)
-        a = pc()
-        if key is not None and last_pose is not None:
-            topo.reevaluate(key, last_pose)
-        final = _consolidate(topo)
-        final.update(_finish_graph(topo, crossings))
-        timings["topology"] += pc() - a
-    finally:
-        if bar is not None:
-            bar.close()
-    poses = log.poses
-    stamps = log.timestamps
-    counts = hmap.graph.counts()
-    wall = pc() - wall0
-    name = Path(path).name
-    stats: dict[str, Any] = {
-        "world": name,
-        "mapper": "hybrid",
-        "start": [round(v, 6) for v in poses[0].tolist()],
-        "scans": len(log),
-        "beams": int(beam_counts.sum()),
-        "beams_per_scan": beams
-        if np.all(beam_counts == beams)
-        else sorted(set(beam_counts.tolist())),
-        "beams_used": beams_used,
-        "no_return_beams": no_returns,
-        "sim_time_s": round(float(stamps[-1] - stamps[0]), 6),
-        "wall_time_s": round(wall, 4),
-        "path_length_m": round(float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()), 4),
-        "grids": int(hmap.supergrid.grid_count),
-        "area_nodes": counts["area_nodes"],
-        "gateway_nodes": counts["gateway_nodes"],
-        "area_gateway_edges": counts["area_gateway_edges"],
-        "passage_edges": counts["passage_edges"],
-        "grid_changes": grid_changes,
-        "final_graph": final,
-        "map_memory_bytes": hmap.memory_bytes(),
-        "timings_s": {k: round(v, 6) for k, v in timings.items()},
-        "topology_events": dict(sorted(hmap.graph.event_counts().items())),
-        "parameters": {
-            **cfg.to_dict(),
-            "log": {
-                "path": str(path),
-                "max_range": max_range,
-                "no_return_range": float(no_return_range),
-                "reevaluate_every": reevaluate_every,
-                "drop_invalid": True,
-            },
-        },
-        "version": _version(),
+    # The log's own no-return flag becomes a range at the cap, which the window reads as "free
+    # up to max_range"; ranges <= 0 are dropped by the window (drop_invalid).
+    scans = (
+        (
+            (float(r.pose[0]), float(r.pose[1]), float(r.pose[2])),
+            np.where(r.no_return, max_range, r.ranges),
+            r.angles,
+        )
+        for r in log
+    )
+    run = map_scans(
+        cfg, scans, len(log), progress=progress, desc="map-log", reevaluate_every=reevaluate_every
+    )
+    params = {
+        "path": str(path),
+        "max_range": max_range,
+        "no_return_range": float(no_return_range),
+        "reevaluate_every": reevaluate_every,
+        "drop_invalid": True,
     }
-    result = LogResult(
-        stats=stats, map=hmap, trajectory=poses, world=None,  # type: ignore[arg-type]
-        config=cfg, scans=scans,
+    return scans_result(
+        run, cfg, name=Path(path).name, stamps=log.timestamps, source=("log", params),
+        timings={"read": t_read}, wall0=wall0, reference=reference, out=out,
     )  # fmt: skip
-    if reference == "octomap":
-        from .reference import attach_octomap_reference
-
-        attach_octomap_reference(result, out)
-    return result
