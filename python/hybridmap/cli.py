@@ -158,6 +158,10 @@ def build_parser() -> argparse.ArgumentParser:
     e.add_argument(
         "--print-log", action="store_true", help="print the state-machine log at the end"
     )
+    e.add_argument(
+        "--record", default=None, metavar="RUN.mcap",
+        help="also write the run as a ROS 2 bag (MCAP): /scan /odom /tf /map /plan ...",
+    )  # fmt: skip
 
     m = sub.add_parser("map-log", help="build the hybrid map along a recorded CARMEN laser log")
     m.add_argument("log", metavar="LOG", help="CARMEN log (FLASER lines), plain or gzip")
@@ -263,6 +267,11 @@ def cmd_explore(a: argparse.Namespace) -> int:
     )
     out = Path(a.out)
     _check_out(out)
+    recorder = None
+    if a.record is not None:
+        from .record import RunRecorder, check_record_path
+
+        recorder = RunRecorder(check_record_path(a.record))
     bar = _progress_bar(not a.no_progress, cfg.max_sim_time, "sim s")
 
     def progress(info: dict[str, Any]) -> None:
@@ -283,7 +292,8 @@ def cmd_explore(a: argparse.Namespace) -> int:
             seed=a.seed,
             start=tuple(a.start) if a.start else None,
             progress=progress,
-            record_scans=a.reference == "octomap",
+            record_scans=True,  # scans.npz in the run folder: `hybridmap animate` replays it
+            recorder=recorder,
         )
     finally:
         if bar is not None:
@@ -298,6 +308,8 @@ def cmd_explore(a: argparse.Namespace) -> int:
 
         attach_octomap_reference(result, out)
     result.save(out)
+    if recorder is not None:
+        recorder.write(result)
     s = result.stats
     print(
         f"{s['world']}: {s['termination']} after {s['sim_time_s']:.0f} s simulated "

@@ -1,6 +1,6 @@
 """The files one run writes (DESIGN §5): stats.json, map.png, topology.png, topology.graphml,
 map.pgm + map.yaml and the saved hybrid map (plus octomap.bt and reference.png when the run
-carries an OctoMap reference). A map-log result has no world (``world = None``): no ground-truth
+carries an OctoMap reference, and scans.npz when an exploration recorded its scans). A map-log result has no world (``world = None``): no ground-truth
 outlines are drawn."""
 
 from __future__ import annotations
@@ -57,6 +57,14 @@ def write_outputs(result: Any, out: Path) -> Path:
     if hasattr(m, "save"):
         m.save(out / "map.hmap")
         files.append("map.hmap")
+    scans = getattr(result, "scans", None)
+    if scans and world is not None:  # an exploration's scans, for its replay (`animate`)
+        from .mapping import beam_angles
+        from .scanfile import SCANS_FILE, write_scans
+
+        dt = float(result.config.dt)
+        write_scans(out / SCANS_FILE, scans, beam_angles(m.laser), m.laser.max_range, dt)
+        files.append(SCANS_FILE)
     stats = dict(result.stats)
     ref = stats.get("reference")
     if isinstance(ref, dict):  # written by reference.attach_octomap_reference

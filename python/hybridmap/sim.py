@@ -179,12 +179,15 @@ def explore(
     progress: Callable[[dict[str, Any]], None] | None = None,
     progress_every: float = 5.0,
     record_scans: bool = False,
+    recorder: Any = None,
 ) -> Result:
     """Explore `world` from `start` (default: the free point of greatest clearance) until no
     candidate remains, the time limit, or the robot is stuck.
 
     With `record_scans`, `Result.scans` keeps every (pose, ranges) fed to the map, so a reference
-    map (OctoMap) can be built from the very same scans afterwards."""
+    map (OctoMap) can be built from the very same scans afterwards. A `recorder`
+    (:class:`hybridmap.record.RunRecorder`) sees the map at least every `recorder.period_s`
+    simulated seconds and every path set; it changes nothing in the run."""
     cfg = config or ExplorationConfig()
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
         raise ConfigError(f"seed = {seed!r} is invalid; accepted: an integer >= 0")
@@ -241,6 +244,8 @@ def explore(
     shown_cov, shown_at = 0.0, -1e9
     loop.recording = record_scans
     chunk = max(1, int(round(progress_every / cfg.dt))) if progress is not None else steps_max
+    if recorder is not None:  # hand control back often enough for its snapshots
+        chunk = min(chunk, max(1, int(round(recorder.period_s / cfg.dt))))
     event = "idle"
     last_event_time, same_time_events = -1.0, 0
     while True:
@@ -249,6 +254,8 @@ def explore(
             break
         ev = loop.run(min(left, chunk))
         event = ev.name.lower()
+        if recorder is not None:
+            recorder.on_map(int(loop.scans), hmap, cfg.dt)
         if progress is not None and loop.time >= next_progress:
             next_progress += progress_every
             if ref_free is None:  # once, and only for a progress display
@@ -291,6 +298,8 @@ def explore(
             loop.set_command(*explorer.command)
         elif explorer.goal is None:
             loop.clear_path()
+            if recorder is not None:
+                recorder.on_path(int(loop.scans), None)
         elif explorer.goal is not before or event == "replan_due":
             g = explorer.goal
             loop.set_path(
@@ -298,6 +307,8 @@ def explore(
                 follow[g.kind],
                 explorer.keep_progress,
             )
+            if recorder is not None:
+                recorder.on_path(int(loop.scans), g.path if len(g.path) else np.array([g.xy]))
         explorer_time += time.perf_counter() - t0
     t = loop.time
     sim_time = round(t, 6)
