@@ -3,6 +3,7 @@
 hybridmap explore [WORLD] [options]      explore a world with a simulated robot
 hybridmap map-log LOG --out DIR          build the hybrid map along a CARMEN laser log
 hybridmap map-bag BAG --out DIR          build the hybrid map from a ROS bag's laser scans
+hybridmap animate RUN_DIR --out run.mp4  a video of a run (map, trajectory, graph)
 hybridmap sweep ...                      run an experiment grid on Dask
 """
 
@@ -178,9 +179,11 @@ def build_parser() -> argparse.ArgumentParser:
     m.add_argument("--reference", choices=("octomap",), default=None)
     m.add_argument("--no-progress", action="store_true")
 
+    from . import animate
     from .rosbag import mapbag
 
     mapbag.add_parser(sub)
+    animate.add_parser(sub)
 
     s = sub.add_parser(
         "sweep",
@@ -421,12 +424,14 @@ def main(argv: Sequence[str] | None = None) -> int:
         if a.command is None:
             parser.print_help()
             return 0
+        from . import animate
         from .rosbag import mapbag
 
         handler = {
             "explore": cmd_explore,
             "map-log": cmd_map_log,
             "map-bag": mapbag.run,
+            "animate": animate.run,
             "sweep": cmd_sweep,
         }[a.command]
         return handler(a)
