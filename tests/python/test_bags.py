@@ -134,6 +134,8 @@ def write_bag(
     flip: bool = False,
     skip_tf: range = range(0),
     tf_delay_ns: int = 0,
+    link_on_tf: bool = False,
+    map_odom_every: int = 0,
 ) -> Path:
     """A bag of /scan, base_link poses on /tf or /odom, and the static base_link -> laser link.
     The storage follows the suffix: .bag (ROS 1), .mcap, .db3, or a folder (ROS 2, MCAP)."""
@@ -159,7 +161,7 @@ def write_bag(
 
     tfm = "tf2_msgs/msg/TFMessage"
     w.open()
-    if static:
+    if static and not link_on_tf:
         put(
             "/tf_static",
             tfm,
@@ -173,12 +175,13 @@ def write_bag(
             if pose_topic == "/tf":
                 q = quaternion_of_yaw(float(pose[2]))
                 t = (float(pose[0]), float(pose[1]), 0.0)
-                put(
-                    "/tf",
-                    tfm,
-                    ns,
-                    message(ts, tfm, transforms=[_tf(ts, ns, "odom", "base_link", t, q)]),
-                )
+                tfs = [_tf(ts, ns, "odom", "base_link", t, q)]
+                if link_on_tf:  # as ROS 1's static_transform_publisher does, every 100 ms
+                    tfs.append(_tf(ts, ns, "base_link", "laser", *link))
+                if map_odom_every and i % map_odom_every == 0:  # a localiser's slow correction
+                    drift = (1e-3 * i, 0.0, 0.0)
+                    tfs.append(_tf(ts, ns, "map", "odom", drift, (0.0, 0.0, 0.0, 1.0)))
+                put("/tf", tfm, ns, message(ts, tfm, transforms=tfs))
             elif pose_topic:
                 put(pose_topic, "nav_msgs/msg/Odometry", ns, _odometry(ts, ns, pose))
             ns -= tf_delay_ns
@@ -316,6 +319,31 @@ def test_odometry_topic_gives_the_poses_of_tf(
     via_odom = map_bag(bag, odom_topic="/odom", progress=False)
     assert via_odom.stats["parameters"]["bag"]["pose_source"] == "/odom"
     assert same_grids(via_odom.map, via_tf.map)
+
+
+def test_laser_link_repeated_on_tf_is_a_static_link(
+    tmp_path: Path, trajectory: np.ndarray, offset_scans: list[np.ndarray]
+) -> None:
+    link = ((OFFSET, 0.0, 0.0), (0.0, 0.0, 0.0, 1.0))
+    static = map_bag(
+        write_bag(tmp_path / "s.bag", trajectory, offset_scans, link=link), progress=False
+    )
+    bag = write_bag(tmp_path / "d.bag", trajectory, offset_scans, link=link, link_on_tf=True)
+    on_tf = map_bag(bag, progress=False)
+    assert on_tf.stats["skipped_scans"] == 0 and same_grids(on_tf.map, static.map)
+
+
+def test_map_frame_preferred_and_odom_when_map_is_too_sparse(
+    tmp_path: Path, centred: tuple[np.ndarray, list[np.ndarray]]
+) -> None:
+    base, scans = centred
+    dense = map_bag(write_bag(tmp_path / "m.mcap", base, scans, map_odom_every=1), progress=False)
+    assert dense.stats["parameters"]["bag"]["fixed_frame"] == "map"
+    assert dense.stats["skipped_scans"] == 0
+    sparse = map_bag(write_bag(tmp_path / "s.mcap", base, scans, map_odom_every=50), progress=False)
+    assert sparse.stats["parameters"]["bag"]["fixed_frame"] == "odom"
+    odom = map_bag(write_bag(tmp_path / "o.mcap", base, scans), progress=False)
+    assert sparse.stats["skipped_scans"] == 0 and same_grids(sparse.map, odom.map)
 
 
 def test_scans_without_a_pose_nearby_are_skipped_and_counted(

@@ -175,6 +175,12 @@ def map_bag(
     fixed = _fixed_frame(tree, frame, odom_frame, looked)
     cap = _cap(raw, max_range, cell_size)
     scans, stamps, skipped = bag_scans(raw, tree, fixed, cap, tolerance_s)
+    if fixed == "map" and skipped > len(raw) // 2 and "odom" in tree.ancestors(frame):
+        # map -> odom published too rarely to cover the scans (a localiser's correction at a
+        # low rate): the odometry frame maps more of them.
+        alt = bag_scans(raw, tree, "odom", cap, tolerance_s)
+        if alt[2] < skipped:
+            fixed, (scans, stamps, skipped) = "odom", alt
     if not scans:
         raise BagError(
             f"bag '{path}' has no poses for its {len(raw)} scans: no transform {fixed} -> "

@@ -154,8 +154,13 @@ class _Link:
         if self.static:
             return self.transforms[-1]
         if self._order is None:
+            # A link on /tf that never moves (ROS 1's static_transform_publisher, a driver
+            # publishing its mount) holds at every stamp, like a /tf_static one.
+            self._constant = all(t == self.transforms[0] for t in self.transforms)
             self._order = np.argsort(np.asarray(self.stamps, dtype=np.int64), kind="stable")
             self._sorted = np.asarray(self.stamps, dtype=np.int64)[self._order]
+        if self._constant:
+            return self.transforms[0]
         s = self._sorted
         i = int(np.searchsorted(s, stamp, side="left"))
         if i < len(s) and s[i] == stamp:
