@@ -107,6 +107,10 @@ class BagWriter:
 
             plugin = StoragePlugin.MCAP if self.storage == "mcap" else StoragePlugin.SQLITE3
             self._writer = Writer2(self._inner, version=9, storage_plugin=plugin)
+            if self.storage == "mcap":  # zstd chunks, which ros2 bag, Foxglove and rosbags read
+                from rosbags.rosbag2.enums import CompressionFormat, CompressionMode
+
+                self._writer.set_compression(CompressionMode.STORAGE, CompressionFormat.ZSTD)
         self._writer.open()
 
     def write(self, topic: str, msgtype: str, t_ns: int, msg: Any, latched: bool = False) -> None:
