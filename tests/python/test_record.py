@@ -165,3 +165,26 @@ def test_record_needs_an_mcap_path(
     err = capsys.readouterr().err
     assert err.startswith("hybridmap: error: --record") and err.count("\n") == 1
     assert ".mcap" in err
+
+
+def test_foxglove_mcap_library_decodes_every_message_in_time_order(
+    recorded: tuple[Path, Path, dict[str, Any]],
+) -> None:
+    # The reference MCAP reader (Foxglove's `mcap` + `mcap-ros2-support`), independent of rosbags:
+    # a ROS 2 profile, ros2msg schemas, every message decodable from the file's own schemas.
+    from mcap.reader import make_reader
+    from mcap_ros2.decoder import DecoderFactory
+
+    with recorded[1].open("rb") as f:
+        reader = make_reader(f, decoder_factories=[DecoderFactory()])
+        assert reader.get_header().profile == "ros2"
+        summary = reader.get_summary()
+        assert summary is not None
+        assert {s.encoding for s in summary.schemas.values()} == {"ros2msg"}
+        times, topics = [], set()
+        for _, channel, msg, decoded in reader.iter_decoded_messages(log_time_order=False):
+            times.append(msg.log_time)
+            topics.add(channel.topic)
+            assert decoded is not None
+    assert times == sorted(times) and len(times) == summary.statistics.message_count
+    assert "/scan" in topics and "/map" in topics
