@@ -238,6 +238,7 @@ def test_lookup_interpolates_between_samples_and_refuses_far_stamps() -> None:
     assert mid.t[0] == pytest.approx(0.5) and yaw_of_quaternion(mid.q) == pytest.approx(0.5)
     assert tree.lookup("odom", "base_link", 5 * 10**7, 10**7) is None  # samples too far
     assert tree.lookup("odom", "base_link", 2 * 10**8, 10**9) is None  # no extrapolation
+    assert tree.lookup("odom", "camera", 0, 10**9) is None  # not linked to odom
 
 
 # --------------------------------------------------------------------------- storage formats

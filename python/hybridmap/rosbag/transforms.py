@@ -197,18 +197,22 @@ class TransformTree:
         return out
 
     def lookup(self, fixed: str, frame: str, stamp: int, tolerance_ns: int) -> Transform | None:
-        """Pose of ``frame`` in ``fixed`` at ``stamp`` (None: a link has no sample near it).
-        ``fixed`` must be an ancestor of ``frame``."""
+        """Pose of ``frame`` in ``fixed`` at ``stamp``; None when a link has no sample near it or
+        ``fixed`` is not an ancestor of ``frame``."""
         tf = Transform()
         node = frame.lstrip("/")
-        while node != fixed:
-            link = self.links[node]
+        for _ in range(len(self.links) + 1):
+            if node == fixed:
+                return tf
+            link = self.links.get(node)
+            if link is None:
+                return None
             step = link.at(stamp, tolerance_ns)
             if step is None:
                 return None
             tf = compose(step, tf)
             node = link.parent
-        return tf
+        return None  # a cycle in the bag's transforms
 
     def frames(self) -> list[str]:
         return sorted(set(self.links) | {ln.parent for ln in self.links.values()})
