@@ -119,6 +119,32 @@ def _scan(ts: Any, ns: int, frame: str, ranges: np.ndarray, flip: bool = False) 
     )  # fmt: skip
 
 
+class _Out:
+    """A bag being written with rosbags: ROS 1 for a .bag path, else ROS 2 (MCAP; sqlite3 for
+    .db3)."""
+
+    def __init__(self, path: Path, sqlite: bool = False) -> None:
+        from rosbags.rosbag1 import Writer as Writer1
+        from rosbags.rosbag2 import StoragePlugin
+        from rosbags.rosbag2 import Writer as Writer2
+
+        self.ros1 = path.suffix == ".bag"
+        self.ts = typestore(self.ros1)
+        plugin = StoragePlugin.SQLITE3 if sqlite or path.suffix == ".db3" else StoragePlugin.MCAP
+        self.w: Any = (
+            Writer1(path) if self.ros1 else Writer2(path, version=9, storage_plugin=plugin)
+        )
+        self.conns: dict[str, Any] = {}
+        self.w.open()
+
+    def put(self, topic: str, msgtype: str, ns: int, msg: Any) -> None:
+        if topic not in self.conns:
+            self.conns[topic] = self.w.add_connection(topic, msgtype, typestore=self.ts)
+        ts = self.ts
+        data = ts.serialize_ros1(msg, msgtype) if self.ros1 else ts.serialize_cdr(msg, msgtype)
+        self.w.write(self.conns[topic], ns, data)
+
+
 def write_bag(
     path: Path,
     base: np.ndarray,
@@ -139,28 +165,11 @@ def write_bag(
 ) -> Path:
     """A bag of /scan, base_link poses on /tf or /odom, and the static base_link -> laser link.
     The storage follows the suffix: .bag (ROS 1), .mcap, .db3, or a folder (ROS 2, MCAP)."""
-    from rosbags.rosbag1 import Writer as Writer1
-    from rosbags.rosbag2 import StoragePlugin
-    from rosbags.rosbag2 import Writer as Writer2
-
     ros1 = path.suffix == ".bag"
-    ts = typestore(ros1)
-    if ros1:
-        w: Any = Writer1(path)
-    else:
-        inner = path.with_suffix("") if path.suffix else path
-        plugin = StoragePlugin.SQLITE3 if path.suffix == ".db3" else StoragePlugin.MCAP
-        w = Writer2(inner, version=9, storage_plugin=plugin)
-    conns: dict[str, Any] = {}
-
-    def put(topic: str, msgtype: str, ns: int, msg: Any) -> None:
-        if topic not in conns:
-            conns[topic] = w.add_connection(topic, msgtype, typestore=ts)
-        data = ts.serialize_ros1(msg, msgtype) if ros1 else ts.serialize_cdr(msg, msgtype)
-        w.write(conns[topic], ns, data)
-
+    inner = path if ros1 or not path.suffix else path.with_suffix("")
+    out = _Out(inner, sqlite=path.suffix == ".db3")
+    ts, put = out.ts, out.put
     tfm = "tf2_msgs/msg/TFMessage"
-    w.open()
     if static and not link_on_tf:
         put(
             "/tf_static",
@@ -186,7 +195,7 @@ def write_bag(
                 put(pose_topic, "nav_msgs/msg/Odometry", ns, _odometry(ts, ns, pose))
             ns -= tf_delay_ns
         put("/scan", "sensor_msgs/msg/LaserScan", ns, _scan(ts, ns, scan_frame, r, flip))
-    w.close()
+    out.w.close()
     if not ros1 and path.suffix:  # a single storage file, as `ros2 bag record` users share them
         (inner / next(p.name for p in inner.iterdir() if p.suffix == path.suffix)).rename(path)
     return path
@@ -493,43 +502,72 @@ def test_cli_writes_the_outputs_of_map_log(good_bag: Path, tmp_path: Path) -> No
     assert HybridMap.load(out).supergrid.grid_count == stats["grids"]
 
 
+def test_cli_reference_octomap_compares_the_same_scans(good_bag: Path, tmp_path: Path) -> None:
+    out = tmp_path / "ref"
+    args = ["map-bag", str(good_bag), "--out", str(out), "--no-progress", "--reference", "octomap"]
+    assert main(args) == 0
+    stats = json.loads((out / "stats.json").read_text())
+    assert (out / "octomap.bt").is_file() and "octomap.bt" in stats["files"]
+    assert stats["reference"]["agreement"] >= 0.9
+
+
 # --------------------------------------------------------------------------- the real log
 
 
-def test_real_log_as_a_ros2_bag_agrees_with_map_log(data_dir: Path, tmp_path: Path) -> None:
+@pytest.fixture(scope="module")
+def aces_map_log(data_dir: Path) -> Any:
+    return map_log(data_dir / "aces-corrected.log.gz", progress=False)
+
+
+#: A laser 0.3 m ahead of base_link, 0.12 m to its right, turned 0.1 rad left (its pose in base_link).
+MOUNT = (0.3, -0.12, 0.1)
+
+
+@pytest.mark.parametrize(
+    ("name", "mounted"), [("aces", False), ("aces.bag", True), ("aces.db3", True)]
+)
+def test_real_log_as_a_bag_agrees_with_map_log(
+    data_dir: Path, tmp_path: Path, aces_map_log: Any, name: str, mounted: bool
+) -> None:
+    """The CARMEN log's laser poses as /tf: odom -> laser directly, or odom -> base_link with
+    the laser off the robot's centre (base pose = laser pose * mount^-1, the mount on /tf_static)."""
     log = read_carmen(data_dir / "aces-corrected.log.gz")
     stamps = np.round(log.timestamps * 1e9).astype(np.int64)
     assert len(np.unique(stamps)) == len(stamps)
-    ts = typestore(False)
-    from rosbags.rosbag2 import StoragePlugin, Writer
-
-    with Writer(tmp_path / "aces", version=9, storage_plugin=StoragePlugin.MCAP) as w:
-        cs = w.add_connection("/scan", "sensor_msgs/msg/LaserScan", typestore=ts)
-        ct = w.add_connection("/tf", "tf2_msgs/msg/TFMessage", typestore=ts)
-        for rec, ns in zip(log, stamps.tolist()):
-            x, y, th = (float(v) for v in rec.pose)
-            tf = _tf(ts, ns, "odom", "laser", (x, y, 0.0), quaternion_of_yaw(th))
-            w.write(
-                ct,
-                ns,
-                ts.serialize_cdr(
-                    message(ts, "tf2_msgs/msg/TFMessage", transforms=[tf]), "tf2_msgs/msg/TFMessage"
-                ),
+    out = _Out(tmp_path / name)
+    ts, tfm = out.ts, "tf2_msgs/msg/TFMessage"
+    mx, my, myaw = MOUNT
+    if mounted:
+        mount = _tf(ts, 0, "base_link", "laser", (mx, my, 0.0), quaternion_of_yaw(myaw))
+        out.put("/tf_static", tfm, int(stamps[0]), message(ts, tfm, transforms=[mount]))
+    for rec, ns in zip(log, stamps.tolist()):
+        x, y, th = (float(v) for v in rec.pose)
+        if mounted:
+            bth = th - myaw
+            x, y, th = (
+                x - (mx * math.cos(bth) - my * math.sin(bth)),
+                y - (mx * math.sin(bth) + my * math.cos(bth)),
+                bth,
             )
-            r = np.where(rec.no_return, np.inf, rec.ranges).astype(np.float32)
-            a = rec.angles
-            scan = message(
-                ts, "sensor_msgs/msg/LaserScan", header=header(ts, ns, "laser"),
-                angle_min=float(a[0]), angle_max=float(a[-1]), angle_increment=float(a[1] - a[0]),
-                range_min=0.0, range_max=80.0, ranges=r,
-            )  # fmt: skip
-            w.write(cs, ns, ts.serialize_cdr(scan, "sensor_msgs/msg/LaserScan"))
-    from_bag = map_bag(tmp_path / "aces", progress=False)
-    from_log = map_log(data_dir / "aces-corrected.log.gz", progress=False)
-    agreement = states_agreement(from_bag.map, from_log.map)
+        child = "base_link" if mounted else "laser"
+        tf = _tf(
+            ts, ns, "odom", child, (x, y, 0.0), quaternion_of_yaw(math.remainder(th, 2 * math.pi))
+        )
+        out.put("/tf", tfm, ns, message(ts, tfm, transforms=[tf]))
+        a = rec.angles
+        scan = message(
+            ts, "sensor_msgs/msg/LaserScan", header=header(ts, ns, "laser"),
+            angle_min=float(a[0]), angle_max=float(a[-1]), angle_increment=float(a[1] - a[0]),
+            range_min=0.0, range_max=80.0,
+            ranges=np.where(rec.no_return, np.inf, rec.ranges).astype(np.float32),
+        )  # fmt: skip
+        out.put("/scan", "sensor_msgs/msg/LaserScan", ns, scan)
+    out.w.close()
+    from_bag = map_bag(tmp_path / name, progress=False)
+    agreement = states_agreement(from_bag.map, aces_map_log.map)
     per_scan = from_bag.stats["timings_s"]["mapping"] / from_bag.stats["scans"]
     print(
-        f"aces: map-bag vs map-log agreement {agreement:.6f}, mapping {per_scan * 1e3:.3f} ms/scan"
+        f"aces {name}: map-bag vs map-log agreement {agreement:.6f}, mapping {per_scan * 1e3:.3f} ms/scan"
     )
     assert from_bag.stats["scans"] == len(log) and from_bag.stats["skipped_scans"] == 0
     assert agreement >= 0.999
