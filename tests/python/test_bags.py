@@ -250,6 +250,25 @@ def test_lookup_interpolates_between_samples_and_refuses_far_stamps() -> None:
     assert tree.lookup("odom", "camera", 0, 10**9) is None  # not linked to odom
 
 
+@pytest.mark.parametrize("name", ["w.bag", "w.mcap", "w.db3", "w_folder"])
+def test_bag_writer_output_reads_back_in_each_format(tmp_path: Path, name: str) -> None:
+    from hybridmap.rosbag.read import open_bag
+    from hybridmap.rosbag.write import BagWriter
+
+    path = tmp_path / name
+    with BagWriter(path) as bag:
+        for i in range(5):
+            msg = _scan(bag.ts, i * 10**8, "laser", np.full(N, 1.0 + 0.5 * i))
+            bag.write("/scan", "sensor_msgs/msg/LaserScan", i * 10**8, msg, latched=i == 0)
+    assert sorted(p.name for p in tmp_path.iterdir()) == [name]  # nothing but the bag
+    reader = open_bag(path)
+    try:
+        got = [(t, float(m.ranges[0])) for _, _, t, m in reader.messages(["/scan"])]
+    finally:
+        reader.close()
+    assert got == [(i * 10**8, 1.0 + 0.5 * i) for i in range(5)]
+
+
 # --------------------------------------------------------------------------- storage formats
 
 

@@ -100,7 +100,7 @@ class Bag:
 
 def _damaged(path: Path, e: BaseException) -> BagError:
     why = str(e).strip().splitlines()[0] if str(e).strip() else type(e).__name__
-    return BagError(f"bag '{path}' cannot be read ({why}); accepted: an intact {ACCEPTED}")
+    return BagError(f"bag '{path}' cannot be read ({why}); accepted: an undamaged bag ({ACCEPTED})")
 
 
 def open_bag(path: str | os.PathLike[str]) -> Bag:
