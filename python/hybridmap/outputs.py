@@ -1,7 +1,7 @@
 """The files one run writes (DESIGN §5): stats.json, map.png, topology.png, topology.graphml,
 map.pgm + map.yaml and the saved hybrid map (plus octomap.bt and reference.png when the run
-carries an OctoMap reference, and scans.npz when an exploration recorded its scans). A map-log result has no world (``world = None``): no ground-truth
-outlines are drawn."""
+carries an OctoMap reference, and scans.npz when an exploration recorded its scans). A map-log
+result has no world (``world = None``): no ground-truth outlines are drawn."""
 
 from __future__ import annotations
 
