@@ -472,6 +472,7 @@ def test_scan_frame_not_connected_to_the_fixed_frame(
     bag = write_bag(tmp_path / "c.mcap", base[:20], scans[:20], scan_frame="front_laser")
     err = _fails(["map-bag", str(bag), "--out", str(tmp_path / "o")], capsys)
     assert "scan frame 'front_laser' is not connected" in err and "'map' or 'odom'" in err
+    assert "the bag's frames: base_link, laser, odom" in err
 
 
 @pytest.mark.parametrize("name", ["t.bag", "t.mcap", "t.db3"])

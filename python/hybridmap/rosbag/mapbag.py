@@ -50,16 +50,16 @@ def _fixed_frame(tree: TransformTree, frame: str, odom_frame: str | None, looked
             return f
     where = ", ".join(looked)
     names = " or ".join(f"'{f}'" for f in wanted)
-    if len(chain) == 1 and not tree.links:
+    if not tree.links:
+        what = f"no transforms in {where}" if where else "no /tf, /tf_static or Odometry topic"
         raise BagError(
-            f"no poses: the bag has no transforms in {where or 'no /tf, /tf_static or Odometry topic'} "
-            f"(looked for {names} -> '{frame}'); accepted: a bag with /tf (and /tf_static), or "
-            "--odom-topic naming a nav_msgs/Odometry topic"
+            f"no poses: the bag has {what} (looked for {names} -> '{frame}'); accepted: a bag "
+            "with /tf (and /tf_static), or --odom-topic naming a nav_msgs/Odometry topic"
         )
     raise BagError(
-        f"scan frame '{frame}' is not connected to the fixed frame {names}: its chain in "
-        f"{where or 'the bag'} is {' -> '.join(chain)}; accepted: transforms linking {names} to "
-        f"'{frame}'"
+        f"scan frame '{frame}' is not connected to the fixed frame {names}: its chain in {where} "
+        f"is {' -> '.join(chain)} (the bag's frames: {', '.join(tree.frames())}); accepted: "
+        f"transforms linking {names} to '{frame}'"
     )
 
 
