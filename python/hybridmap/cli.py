@@ -2,6 +2,8 @@
 
 hybridmap explore [WORLD] [options]      explore a world with a simulated robot
 hybridmap map-log LOG --out DIR          build the hybrid map along a CARMEN laser log
+hybridmap map-bag BAG --out DIR          build the hybrid map from a ROS bag's laser scans
+hybridmap animate RUN_DIR --out run.mp4  a video of a run (map, trajectory, graph)
 hybridmap sweep ...                      run an experiment grid on Dask
 
 The options that set a config field are generated from the config dataclasses
@@ -17,6 +19,7 @@ from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
+from . import animate
 from ._version import package_version
 from .cli_common import (
     PROG,
@@ -32,6 +35,7 @@ from .cli_common import (
 )
 from .config import MAPPERS, ExplorationConfig, check_above
 from .flags import add_config_arguments, config_from_args, finite_float, flag_used, integer
+from .rosbag import mapbag
 
 __all__ = ["PROG", "UsageError", "build_parser", "main"]
 
@@ -44,6 +48,8 @@ def build_parser() -> argparse.ArgumentParser:
     sub = p.add_subparsers(dest="command", metavar="COMMAND", parser_class=Parser)
     add_explore_parser(sub)
     add_map_log_parser(sub)
+    mapbag.add_parser(sub)
+    animate.add_parser(sub)
     add_sweep_parser(sub)
     return p
 
@@ -64,6 +70,10 @@ def add_explore_parser(sub: Any) -> None:
     e.add_argument(
         "--print-log", action="store_true", help="print the state-machine log at the end"
     )
+    e.add_argument(
+        "--record", default=None, metavar="RUN.mcap",
+        help="also write the run as a ROS 2 bag (MCAP): /scan /odom /tf /map /plan ...",
+    )  # fmt: skip
     add_config_arguments(e)
     e.set_defaults(handler=cmd_explore)
 
@@ -130,6 +140,11 @@ def cmd_explore(a: argparse.Namespace) -> int:
     cfg: ExplorationConfig = config_from_args(a)
     out = Path(a.out)
     check_out_dir(out)
+    recorder = None
+    if a.record is not None:
+        from .record import RunRecorder, check_record_path
+
+        recorder = RunRecorder(check_record_path(a.record))
     bar = progress_bar(not a.no_progress, cfg.max_sim_time, "sim s")
 
     def progress(info: dict[str, Any]) -> None:
@@ -150,7 +165,8 @@ def cmd_explore(a: argparse.Namespace) -> int:
             seed=a.seed,
             start=tuple(a.start) if a.start else None,
             progress=progress,
-            record_scans=a.reference == "octomap",
+            record_scans=True,  # scans.npz in the run folder: `hybridmap animate` replays it
+            recorder=recorder,
         )
     finally:
         if bar is not None:
@@ -165,6 +181,8 @@ def cmd_explore(a: argparse.Namespace) -> int:
 
         attach_octomap_reference(result, out)
     result.save(out)
+    if recorder is not None:
+        recorder.write(result)
     s = result.stats
     print(
         f"{s['world']}: {s['termination']}{_abandoned_note(s)} after {s['sim_time_s']:.0f} s simulated "

@@ -279,23 +279,27 @@ def log_run_stats(
     wall: float,
     timings: dict[str, float],
     log_parameters: dict[str, Any],
+    source: str = "log",
 ) -> RunStats:
     """The stats of a map built along a recorded trajectory (``poses`` (N, 3), ``stamps`` (N,)
-    numpy arrays); ``log_parameters`` is stats.json's ``parameters.log``."""
+    numpy arrays); ``log_parameters`` is stats.json's ``parameters[source]`` ("log" for a
+    CARMEN log, "bag" for a ROS bag)."""
     graph, events = _map_counts(hmap)
     return RunStats(
         world=name,
         mapper="hybrid",
-        start=[round(v, 6) for v in poses[0].tolist()],
-        sim_time_s=round(float(stamps[-1] - stamps[0]), 6),
+        start=[round(v, 6) for v in poses[0].tolist()] if len(poses) else [],
+        sim_time_s=round(float(stamps[-1] - stamps[0]), 6) if len(stamps) else 0.0,
         wall_time_s=round(wall, 4),
-        path_length_m=round(float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()), 4),
+        path_length_m=round(float(np.hypot(*np.diff(poses[:, :2], axis=0).T).sum()), 4)
+        if len(poses) > 1
+        else 0.0,
         scans=len(poses),
         grids=hmap.grid_count(),
         graph=graph,
         map_memory_bytes=hmap.memory_bytes(),
         timings_s={k: round(v, 6) for k, v in timings.items()},
-        parameters={**cfg.to_dict(), "log": log_parameters},
+        parameters={**cfg.to_dict(), source: log_parameters},
         version=package_version(),
         topology_events=events,
         log=section,

@@ -115,8 +115,8 @@ def plot_map(
 
     fig, ax = _new_figure(figsize, dpi)
     height, width = lo.shape
-    map_extent = (gx0 * cell_size, (gx0 + width) * cell_size)
-    map_extent += (gy0 * cell_size, (gy0 + height) * cell_size)
+    x_span = (gx0 * cell_size, (gx0 + width) * cell_size)
+    map_extent = (*x_span, gy0 * cell_size, (gy0 + height) * cell_size)
     bounds = _Bounds()
     handles = _draw_cells(ax, lo, map_extent, p_free, p_occupied, bounds)
     if unseen is not None:
