@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Planning through the hierarchy vs Dijkstra over one global grid, on worlds of growing area.
+"""The explorer's own hierarchical planner vs A* over one dense grid, on worlds of growing area.
 
 Worlds: the built-in office (25 x 20 m) tiled 1 x 1, 2 x 2 and 4 x 4 (1x, 4x and 16x the area),
 with doors cut through the shared outer walls where the hallways meet them, so the tiled world
@@ -8,31 +8,31 @@ grids from ground truth at 0.07 m, gateways of every grid, one area node per tra
 component of each grid's patch).  Queries: seeded random pairs of reachable free cells in
 different grids, at least 0.4 x the world's diagonal apart.
 
-* Global: ``_core.LocalPlanner`` over the whole dense map (``export_dense``), no grid, so no
-  edge term: construction (dense export, distance transform, traversability; once per world,
-  it does not depend on the query) and one Dijkstra from the start (``search``) per query.
-  Global A* (octile heuristic, same optimum) is timed too, as the strongest single-grid rival.
-* Hierarchical (``hierarchy.HierarchicalPlanner``): a local Dijkstra from the start and one
-  from the goal, A* over the gateway graph, one local search per grid along the route; every
-  patch extraction and planner construction is inside the timed call.  Two local searches:
-  ``dijkstra`` (the paper's) and ``astar``.  The gateway graph's edge weights are local path
-  costs computed once per map (``index``, reported, not in the per-query time).
+* Global (the best single-grid search): ``_core.LocalPlanner`` over the whole dense map
+  (``export_dense``), no grid, so no edge term; A* (octile heuristic) per query, with the same
+  bucket queue as the local planner.  Its construction (dense export, distance transform,
+  traversability) does not depend on the query and is reported apart; the Dijkstra from the
+  start gives the optimum the lengths are compared with.
+* Hierarchical: ``hybridmap.planning.HierarchicalPlanner``, the planner the explorer follows
+  (``HybridExplorer.go_towards`` takes its ``next_leg``).  ``explorer``: its default, the route
+  over the map graph with the explorer's straight-line weights, one local Dijkstra per grid
+  along it; ``local-cost``: the route graph weighted by local path costs (computed once per map,
+  ``index``); ``explorer-astar``: the explorer's route, local A* legs.  Every patch extraction
+  and planner construction is inside the timed call; the index (once per map) is not.
 * Settings: the planner cost with its zigzag term (``turn``, w_turn 0.05) and plain Dijkstra
   (``plain``, w_turn 0); robot radius 0.3 m, the other weights at their defaults, for both.
-  Both use the planner's bucket queue (Dial's, one cell length wide); ``heap`` repeats ``turn``
-  with a binary heap in both planners, the Dijkstra of DESIGN §6's anchors.
 
 Every query is timed ``--repeats`` times and the fastest run kept, for both planners.
-Speed-up = median over queries of global (construction + search) / hierarchical; the length
-ratio is hierarchical / global path length (metres, along the cells).  Every hierarchical path
-is checked legal on the dense map.
+Speed-up = median over queries of global A* / hierarchical; the length ratio is hierarchical /
+optimal path length (metres, along the cells).  Every hierarchical path is checked legal on the
+dense map.
 
     python3 bench/bench_planning.py [--quick] [--pairs 30] [--repeats 3] [--seed 1]
 
 Writes bench/results/planning.{json,md,png} (``--quick``: planning_quick.*, so a quick check
-never replaces a full run) and prints the table.  DESIGN §6 target: the
-hierarchical plan >= 10x faster than the global-grid Dijkstra at 4x area, paths <= 1.15x longer,
-the gap widening with the area.
+never replaces a full run) and prints the table.  DESIGN §6 target: the explorer's hierarchical
+plan >= 10x faster than global A* at 4x area, paths <= 1.05x on the mean, the gap widening with
+the area.
 """
 
 from __future__ import annotations
@@ -52,14 +52,20 @@ from typing import Any
 import numpy as np
 
 from hybridmap import hierarchy as H
+from hybridmap.planning import HierarchicalPlanner, default_params, path_length_m
 from hybridmap.world import World
 
 ROOT = Path(__file__).resolve().parents[1]
 OUT_DIR = ROOT / "bench" / "results"
-SETTINGS = {"turn": {}, "plain": {"w_turn": 0.0}, "heap": {"bucket_queue": False}}
-VARIANTS = ("dijkstra", "astar")
+SETTINGS = {"turn": {}, "plain": {"w_turn": 0.0}}
+#: name -> (route weights, local search); the first is the explorer's own configuration.
+VARIANTS = {
+    "explorer": ("euclidean", "dijkstra"),
+    "local-cost": ("local", "dijkstra"),
+    "explorer-astar": ("euclidean", "astar"),
+}
 TARGET_SPEEDUP = 10.0
-TARGET_LENGTH = 1.15
+TARGET_LENGTH = 1.05
 
 
 def _cpu_model() -> str:
@@ -86,6 +92,87 @@ def _median(xs: list[float]) -> float:
     return float(statistics.median(xs)) if xs else math.nan
 
 
+def _legal(
+    gp: Any, plan: Any, s: tuple[int, int], t: tuple[int, int], opt: float
+) -> tuple[bool, float]:
+    """Whether the plan is a legal path on the dense map from s to t, and its cost there."""
+    cost = gp.path_cost(plan.cells)
+    ok = bool(
+        tuple(plan.cells[0]) == s
+        and tuple(plan.cells[-1]) == t
+        and math.isfinite(cost)
+        and cost >= opt - 1e-9 * opt
+    )
+    return ok, cost
+
+
+def _query(
+    gp: Any,
+    construct_s: float,
+    planners: dict[str, HierarchicalPlanner],
+    s: tuple[int, int],
+    t: tuple[int, int],
+    repeats: int,
+    cell: float,
+) -> dict[str, Any]:
+    """One query pair: the global optimum (Dijkstra), global A*, and every hierarchical variant."""
+    _, (g_path, g_cost) = _best(partial(gp.plan_cells, s, t), 1)
+    a_s, (_, a_cost) = _best(partial(gp.astar_cells, s, t), repeats)
+    g_len = path_length_m(g_path, cell)
+    row: dict[str, Any] = {
+        "start": list(s),
+        "goal": list(t),
+        "global_astar_ms": a_s * 1e3,
+        "global_astar_total_ms": (construct_s + a_s) * 1e3,
+        "global_length_m": g_len,
+        "global_cost": g_cost,
+        "astar_cost_matches": bool(abs(a_cost - g_cost) <= 1e-9 * max(1.0, g_cost)),
+    }
+    for v, hp in planners.items():
+        h_s, plan = _best(partial(hp.plan_cells, s, t), repeats)
+        if plan is None:
+            row[v] = {"failed": True}
+            continue
+        legal, legal_cost = _legal(gp, plan, s, t, g_cost)
+        row[v] = {
+            "failed": False,
+            "ms": h_s * 1e3,
+            "graph_ms": plan.timings["graph"] * 1e3,
+            "local_ms": plan.timings["local"] * 1e3,
+            "searches": plan.searches,
+            "grids_on_route": len(plan.grids),
+            "length_m": plan.length_m,
+            "length_ratio": plan.length_m / g_len,
+            "cost_ratio": legal_cost / g_cost,
+            "legal": legal,
+            "speedup": a_s / h_s,
+            "speedup_with_construction": (construct_s + a_s) / h_s,
+        }
+    return row
+
+
+def _aggregate(rows: list[dict[str, Any]], v: str, hp: HierarchicalPlanner) -> dict[str, Any]:
+    ok = [r[v] for r in rows if not r[v]["failed"]]
+    ratios = [x["length_ratio"] for x in ok]
+    return {
+        "index_ms": hp.index_time * 1e3,
+        "failures": len(rows) - len(ok),
+        "illegal": sum(not x["legal"] for x in ok),
+        "ms": _median([x["ms"] for x in ok]),
+        "graph_ms": _median([x["graph_ms"] for x in ok]),
+        "searches": _median([x["searches"] for x in ok]),
+        "speedup": _median([x["speedup"] for x in ok]),
+        "speedup_with_construction": _median([x["speedup_with_construction"] for x in ok]),
+        "length_ratio_mean": float(np.mean(ratios)) if ratios else math.nan,
+        "length_ratio_max": float(np.max(ratios)) if ratios else math.nan,
+        "cost_ratio_mean": float(np.mean([x["cost_ratio"] for x in ok])) if ok else math.nan,
+    }
+
+
+_PARAM_FIELDS = ("robot_radius", "w_turn", "w_obstacle", "obstacle_influence", "w_edge",
+                 "edge_margin", "start_escape_radius", "bucket_queue")  # fmt: skip
+
+
 def bench_world(tiles: int, pairs: int, repeats: int, seed: int) -> dict[str, Any]:
     world = H.tile_world(World.builtin("office"), tiles, tiles)
     t0 = time.perf_counter()
@@ -104,150 +191,84 @@ def bench_world(tiles: int, pairs: int, repeats: int, seed: int) -> dict[str, An
         "gateway_nodes": counts["gateway_nodes"],
         "graph_nodes": counts["area_nodes"] + counts["gateway_nodes"],
         "passages": counts["passage_edges"],
-        "crossed_passages": hmap.graph.event_counts()["passage_crossed"],
         "map_build_s": build_s,
         "settings": {},
     }
     queries = None
     for name, changes in SETTINGS.items():
-        params = H.default_params(**changes)
+        params = default_params(**changes)
         construct_s, gp = _best(partial(H.GlobalGridPlanner, hmap, params), repeats)
         out["dense_cells"] = int(gp.planner.width * gp.planner.height)
         if queries is None:
             queries = H.sample_queries(
                 gp, pairs, seed=seed + tiles, min_distance=0.4 * diag, grid_cells=n
             )
-        planners = {v: H.HierarchicalPlanner(hmap, params, local=v) for v in VARIANTS}
-        rows = []
-        for s, t in queries:
-            g_s, (g_path, g_cost) = _best(partial(gp.plan_cells, s, t), repeats)
-            a_s, (_, a_cost) = _best(partial(gp.astar_cells, s, t), repeats)
-            g_len = H.path_length_m(g_path, cell)
-            row: dict[str, Any] = {
-                "start": list(s),
-                "goal": list(t),
-                "global_search_ms": g_s * 1e3,
-                "global_total_ms": (construct_s + g_s) * 1e3,
-                "global_astar_ms": a_s * 1e3,
-                "global_length_m": g_len,
-                "global_cost": g_cost,
-                "astar_cost_matches": bool(abs(a_cost - g_cost) <= 1e-9 * max(1.0, g_cost)),
-            }
-            for v, hp in planners.items():
-                h_s, plan = _best(partial(hp.plan_cells, s, t), repeats)
-                if plan is None:
-                    row[v] = {"failed": True}
-                    continue
-                legal_cost = gp.path_cost(plan.cells)
-                legal = bool(
-                    tuple(plan.cells[0]) == s
-                    and tuple(plan.cells[-1]) == t
-                    and math.isfinite(legal_cost)
-                    and legal_cost >= g_cost - 1e-9 * g_cost
-                )
-                row[v] = {
-                    "failed": False,
-                    "ms": h_s * 1e3,
-                    "graph_ms": plan.timings["graph"] * 1e3,
-                    "local_ms": plan.timings["local"] * 1e3,
-                    "searches": plan.searches,
-                    "grids_on_route": len(plan.grids),
-                    "length_m": plan.length_m,
-                    "length_ratio": plan.length_m / g_len,
-                    "cost_ratio": legal_cost / g_cost,
-                    "legal": legal,
-                    "speedup_total": (construct_s + g_s) / h_s,
-                    "speedup_search": g_s / h_s,
-                    "speedup_astar": a_s / h_s,
-                }
-            rows.append(row)
+        planners = {
+            v: HierarchicalPlanner(hmap, params, weights=w, local=loc)
+            for v, (w, loc) in VARIANTS.items()
+        }
+        for hp in planners.values():
+            _ = hp.index  # built once per map, outside the queries
+        rows = [_query(gp, construct_s, planners, s, t, repeats, cell) for s, t in queries]
         agg: dict[str, Any] = {
-            "params": {
-                k: getattr(params, k)
-                for k in (
-                    "robot_radius",
-                    "w_turn",
-                    "w_obstacle",
-                    "obstacle_influence",
-                    "w_edge",
-                    "edge_margin",
-                    "start_escape_radius",
-                )
-            },  # fmt: skip
+            "params": {k: getattr(params, k) for k in _PARAM_FIELDS},
             "global_construct_ms": construct_s * 1e3,
-            "global_search_ms": _median([r["global_search_ms"] for r in rows]),
-            "global_total_ms": _median([r["global_total_ms"] for r in rows]),
             "global_astar_ms": _median([r["global_astar_ms"] for r in rows]),
+            "global_astar_total_ms": _median([r["global_astar_total_ms"] for r in rows]),
             "astar_cost_matches": all(r["astar_cost_matches"] for r in rows),
             "queries": rows,
         }
         for v, hp in planners.items():
-            ok = [r[v] for r in rows if not r[v]["failed"]]
-            ratios = [x["length_ratio"] for x in ok]
-            agg[v] = {
-                "index_ms": hp.index_time * 1e3,
-                "failures": len(rows) - len(ok),
-                "illegal": sum(not x["legal"] for x in ok),
-                "ms": _median([x["ms"] for x in ok]),
-                "graph_ms": _median([x["graph_ms"] for x in ok]),
-                "searches": _median([x["searches"] for x in ok]),
-                "speedup_total": _median([x["speedup_total"] for x in ok]),
-                "speedup_search": _median([x["speedup_search"] for x in ok]),
-                "speedup_astar": _median([x["speedup_astar"] for x in ok]),
-                "length_ratio_mean": float(np.mean(ratios)) if ratios else math.nan,
-                "length_ratio_max": float(np.max(ratios)) if ratios else math.nan,
-                "cost_ratio_mean": float(np.mean([x["cost_ratio"] for x in ok]))
-                if ok
-                else math.nan,
-            }
+            agg[v] = _aggregate(rows, v, hp)
         out["settings"][name] = agg
     out["pairs"] = len(queries or [])
     return out
 
 
 def targets(results: list[dict[str, Any]]) -> dict[str, Any]:
-    """DESIGN §6 verdicts, per setting and local search."""
+    """DESIGN §6 verdicts, per setting and variant (the explorer's is the one that counts)."""
     by_area = {w["area_multiple"]: w for w in results}
     verdict: dict[str, Any] = {}
     for name in SETTINGS:
         for v in VARIANTS:
             curve = [(a, by_area[a]["settings"][name][v]) for a in sorted(by_area)]
             at4 = by_area.get(4, {}).get("settings", {}).get(name, {}).get(v)
-            speedups = [s["speedup_total"] for _, s in curve]
+            speedups = [s["speedup"] for _, s in curve]
             verdict[f"{name}/{v}"] = {
-                "speedup_at_4x": at4["speedup_total"] if at4 else None,
-                "speedup_search_only_at_4x": at4["speedup_search"] if at4 else None,
+                "speedup_at_4x": at4["speedup"] if at4 else None,
+                "speedup_with_construction_at_4x": at4["speedup_with_construction"]
+                if at4
+                else None,
                 "length_ratio_mean_at_4x": at4["length_ratio_mean"] if at4 else None,
                 "length_ratio_max_at_4x": at4["length_ratio_max"] if at4 else None,
-                "speedup_at_4x_ok": bool(at4 and at4["speedup_total"] >= TARGET_SPEEDUP),
+                "speedup_at_4x_ok": bool(at4 and at4["speedup"] >= TARGET_SPEEDUP),
                 "length_at_4x_ok": bool(at4 and at4["length_ratio_mean"] <= TARGET_LENGTH),
                 "gap_widens": bool(
                     len(speedups) > 1 and all(b > a for a, b in zip(speedups, speedups[1:]))
                 ),
-                "speedup_curve": {str(a): s["speedup_total"] for a, s in curve},
+                "speedup_curve": {str(a): s["speedup"] for a, s in curve},
             }
     return verdict
 
 
 def table(results: list[dict[str, Any]], setting: str) -> list[str]:
-    head = (
-        "| area | grids | graph nodes | global ms (constr + search) | global A* ms "
-        "| hier ms (Dijkstra) | speed-up | length ratio mean / max "
-        "| hier ms (A*) | speed-up | length ratio mean / max |"
-    )
-    lines = [head, "|" + "---|" * 11]
+    head = "| area | grids | graph nodes | global A* ms (+ constr.) |"
+    for v in VARIANTS:
+        head += f" {v} ms | speed-up | length ratio mean / max |"
+    lines = [head, "|" + "---|" * (4 + 3 * len(VARIANTS))]
     for w in results:
         s = w["settings"][setting]
-        d, a = s["dijkstra"], s["astar"]
-        glob = f"{s['global_total_ms']:.1f} "
-        glob += f"({s['global_construct_ms']:.1f} + {s['global_search_ms']:.1f})"
-        cols = [f"{w['area_multiple']}x", str(w["grids"]), str(w["graph_nodes"]), glob]
-        cols.append(f"{s['global_astar_ms']:.1f}")
-        for x in (d, a):
-            cols += [f"{x['ms']:.2f}", f"{x['speedup_total']:.1f}x"]
+        cols = [f"{w['area_multiple']}x", str(w["grids"]), str(w["graph_nodes"])]
+        cols.append(f"{s['global_astar_ms']:.1f} (+ {s['global_construct_ms']:.1f})")
+        for v in VARIANTS:
+            x = s[v]
+            cols += [f"{x['ms']:.2f}", f"{x['speedup']:.1f}x"]
             cols.append(f"{x['length_ratio_mean']:.3f} / {x['length_ratio_max']:.3f}")
         lines.append("| " + " | ".join(cols) + " |")
     return lines
+
+
+_STYLE = {"explorer": "bs", "local-cost": "gD", "explorer-astar": "c^"}
 
 
 def plot(results: list[dict[str, Any]], path: Path) -> None:
@@ -258,116 +279,61 @@ def plot(results: list[dict[str, Any]], path: Path) -> None:
 
     areas = [w["area_multiple"] for w in results]
     fig, axes = plt.subplots(1, 3, figsize=(15, 4.6))
-    styles = {"turn": "-", "plain": "--"}
-    for name, ls in styles.items():
+    for name, ls in (("turn", "-"), ("plain", "--")):
         s = [w["settings"][name] for w in results]
-        ax = axes[0]
-        ax.plot(
-            areas,
-            [x["global_total_ms"] for x in s],
-            "k" + ls + "o",
-            label=f"global Dijkstra, constr.+search ({name})",
-        )
-        ax.plot(areas, [x["global_search_ms"] for x in s], "k" + ls, alpha=0.45, marker="x",
-                label=f"global Dijkstra, search only ({name})")  # fmt: skip
-        ax.plot(
-            areas,
-            [x["global_astar_ms"] for x in s],
-            "m" + ls + "^",
-            alpha=0.7,
-            label=f"global A* ({name})",
-        )
-        ax.plot(
-            areas,
-            [x["dijkstra"]["ms"] for x in s],
-            "b" + ls + "s",
-            label=f"hierarchical, local Dijkstra ({name})",
-        )
-        ax.plot(
-            areas,
-            [x["astar"]["ms"] for x in s],
-            "c" + ls + "D",
-            label=f"hierarchical, local A* ({name})",
-        )
-        axes[1].plot(
-            areas,
-            [x["dijkstra"]["speedup_total"] for x in s],
-            "b" + ls + "s",
-            label=f"local Dijkstra ({name})",
-        )
-        axes[1].plot(
-            areas,
-            [x["astar"]["speedup_total"] for x in s],
-            "c" + ls + "D",
-            label=f"local A* ({name})",
-        )
-        axes[2].plot(
-            areas,
-            [x["dijkstra"]["length_ratio_mean"] for x in s],
-            "b" + ls + "s",
-            label=f"local Dijkstra, mean ({name})",
-        )
-        axes[2].plot(
-            areas,
-            [x["dijkstra"]["length_ratio_max"] for x in s],
-            "b" + ls,
-            alpha=0.4,
-            marker="v",
-            label=f"local Dijkstra, max ({name})",
-        )
-        axes[2].plot(
-            areas,
-            [x["astar"]["length_ratio_mean"] for x in s],
-            "c" + ls + "D",
-            label=f"local A*, mean ({name})",
-        )
-    if all("heap" in w["settings"] for w in results):  # the same with a binary heap in both
-        s = [w["settings"]["heap"] for w in results]
-        for v, style in (("dijkstra", "b:s"), ("astar", "c:D")):
-            axes[1].plot(
-                areas,
-                [x[v]["speedup_total"] for x in s],
-                style,
-                alpha=0.6,
-                label=f"local {'Dijkstra' if v == 'dijkstra' else 'A*'} (turn, binary heap in both)",
-            )
-    ax = axes[0]
-    ax.set_xscale("log")
-    ax.set_yscale("log")
-    ax.set_xlabel("world area (x 25 m x 20 m)")
-    ax.set_ylabel("planning time per query (ms, median)")
-    ax.set_title("Planning time vs world area")
-    ax.legend(fontsize=6.5)
-    ax = axes[1]
-    ax.set_xscale("log")
-    ax.axhline(
-        TARGET_SPEEDUP, color="r", lw=0.8, ls=":", label=f"target {TARGET_SPEEDUP:g}x at 4x area"
-    )
-    ax.set_xlabel("world area (x 25 m x 20 m)")
-    ax.set_ylabel("speed-up: global (constr.+search) / hierarchical")
-    ax.set_title("Speed-up of the hierarchical plan")
-    ax.legend(fontsize=7)
-    ax = axes[2]
-    ax.set_xscale("log")
-    ax.axhline(TARGET_LENGTH, color="r", lw=0.8, ls=":", label=f"target <= {TARGET_LENGTH:g}")
-    ax.set_xlabel("world area (x 25 m x 20 m)")
-    ax.set_ylabel("path length: hierarchical / global")
-    ax.set_title("Path length ratio")
-    ax.legend(fontsize=6.5)
+        axes[0].plot(areas, [x["global_astar_ms"] for x in s], "k" + ls + "o",
+                     label=f"global A* ({name})")  # fmt: skip
+        for v, st in _STYLE.items():
+            style = st[0] + ls + st[1]
+            axes[0].plot(areas, [x[v]["ms"] for x in s], style, label=f"{v} ({name})")
+            axes[1].plot(areas, [x[v]["speedup"] for x in s], style, label=f"{v} ({name})")
+            axes[2].plot(areas, [x[v]["length_ratio_mean"] for x in s], style,
+                         label=f"{v}, mean ({name})")  # fmt: skip
+    axes[0].set_yscale("log")
+    axes[0].set_ylabel("planning time per query (ms, median)")
+    axes[0].set_title("Planning time vs world area")
+    axes[1].axhline(TARGET_SPEEDUP, color="r", lw=0.8, ls=":", label=f"target {TARGET_SPEEDUP:g}x")
+    axes[1].set_ylabel("speed-up: global A* / hierarchical")
+    axes[1].set_title("Speed-up of the hierarchical plan")
+    axes[2].axhline(TARGET_LENGTH, color="r", lw=0.8, ls=":", label=f"target <= {TARGET_LENGTH:g}")
+    axes[2].set_ylabel("path length: hierarchical / optimal")
+    axes[2].set_title("Path length ratio")
     for ax in axes:
+        ax.set_xscale("log")
+        ax.set_xlabel("world area (x 25 m x 20 m)")
         ax.set_xticks(areas)
         ax.set_xticklabels([f"{a}x" for a in areas])
         ax.grid(alpha=0.3, which="both")
+        ax.legend(fontsize=6.5)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
+
+
+def _target_lines(report: dict[str, Any]) -> list[str]:
+    lines = [
+        "| setting / variant | speed-up at 4x | with global construction | length ratio at 4x "
+        "(mean / max) | curve (1x, 4x, 16x) | verdict |",
+        "|---|---|---|---|---|---|",
+    ]
+    for k, v in report["targets"].items():
+        if v["speedup_at_4x"] is None:
+            continue
+        curve = ", ".join(f"{a}x: {s:.1f}" for a, s in v["speedup_curve"].items())
+        ok = v["speedup_at_4x_ok"] and v["length_at_4x_ok"] and v["gap_widens"]
+        lines.append(
+            f"| {k} | {v['speedup_at_4x']:.1f}x | {v['speedup_with_construction_at_4x']:.1f}x "
+            f"| {v['length_ratio_mean_at_4x']:.3f} / {v['length_ratio_max_at_4x']:.3f} | {curve} "
+            f"| {'met' if ok else 'not met'} |"
+        )
+    return lines
 
 
 def markdown(report: dict[str, Any]) -> str:
     res = report["worlds"]
     meta = report["meta"]
     lines = [
-        "# Planning: hierarchical (graph + local grids) vs global-grid Dijkstra",
+        "# Planning: the explorer's hierarchical planner vs A* over the dense grid",
         "",
         f"`python3 bench/bench_planning.py{' --quick' if meta['quick'] else ''}` — "
         f"{meta['pairs']} query pairs per world (seed {meta['seed']}), fastest of "
@@ -375,54 +341,37 @@ def markdown(report: dict[str, Any]) -> str:
         f"{meta['loadavg'][0]:.1f} at the start.",
         "",
         "Worlds: the built-in office tiled n x n with doors through the shared walls; fully "
-        "known hybrid maps from ground truth. Global: one `LocalPlanner` over the dense map — "
-        "construction (distance transform etc., once per world) + one Dijkstra per query. "
-        "Hierarchical: start and "
-        "goal searches, A* over the gateway graph, one local search per grid along the route, all "
-        "patch extraction and planner construction included. Speed-up = median of per-query "
-        "global (construction + search) / hierarchical.",
+        "known hybrid maps from ground truth. Global: A* (octile heuristic, bucket queue) over "
+        "the dense map; its construction (distance transform etc., once per world) in "
+        "brackets. Hierarchical: `hybridmap.planning.HierarchicalPlanner`, the planner "
+        "`HybridExplorer.go_towards` follows; `explorer` is its default (the map graph's "
+        "straight-line weights, local Dijkstra legs), `local-cost` weighs the route graph by "
+        "local path costs, `explorer-astar` plans the legs by A*; start and goal searches, the "
+        "graph search and one local search per grid along the route, all patch extraction and "
+        "planner construction included. Speed-up = median of per-query global A* / "
+        "hierarchical; length ratio = hierarchical / optimal length.",
         "",
     ]
-    for name, title in (
-        ("turn", "With the zigzag term (w_turn = 0.05)"),
-        ("plain", "Plain Dijkstra (w_turn = 0)"),
-        ("heap", "With the zigzag term, binary heap instead of the bucket queue in both planners"),
-    ):
+    for name, title in (("turn", "With the zigzag term (w_turn = 0.05)"),
+                        ("plain", "Plain Dijkstra (w_turn = 0)")):  # fmt: skip
         lines += [f"## {title}", ""] + table(res, name) + [""]
-    lines += ["## Targets (DESIGN §6)", ""]
+    lines += ["## Targets (DESIGN §6)", ""] + _target_lines(report)
+    lines += ["", "Per world: index (route graph, once per map), failures, illegal paths:", ""]
     lines += [
-        "| setting / local search | speed-up at 4x | search-only speed-up at 4x "
-        "| length ratio at 4x (mean / max) | widening curve | verdict |",
-        "|---|---|---|---|---|---|",
-    ]
-    for k, v in report["targets"].items():
-        if v["speedup_at_4x"] is None:
-            continue
-        curve = ", ".join(f"{a}x: {s:.1f}" for a, s in v["speedup_curve"].items())
-        ok = v["speedup_at_4x_ok"] and v["length_at_4x_ok"] and v["gap_widens"] is not False
-        lines.append(
-            f"| {k} | {v['speedup_at_4x']:.1f}x | {v['speedup_search_only_at_4x']:.1f}x "
-            f"| {v['length_ratio_mean_at_4x']:.3f} / {v['length_ratio_max_at_4x']:.3f} | {curve} "
-            f"| {'met' if ok else 'not met'} |"
-        )
-    lines += [
-        "",
-        "Per world: index (gateway-graph weights, once per map), failures, illegal paths:",
-        "",
-    ]
-    lines += [
-        "| area | map build s | setting | global A* cost = Dijkstra cost "
-        "| index ms (Dijkstra / A*) | failures | illegal | local searches per plan |",
+        "| area | map build s | setting | A* cost = Dijkstra cost | index ms ("
+        + " / ".join(VARIANTS)
+        + ") | failures | illegal | local searches per plan (explorer) |",
         "|---|---|---|---|---|---|---|---|",
     ]
     for w in res:
         for name in SETTINGS:
             s = w["settings"][name]
-            d, a = s["dijkstra"], s["astar"]
             cols = [f"{w['area_multiple']}x", f"{w['map_build_s']:.2f}", name]
-            cols += [str(s["astar_cost_matches"]), f"{d['index_ms']:.0f} / {a['index_ms']:.0f}"]
-            cols += [f"{d['failures']} / {a['failures']}", f"{d['illegal']} / {a['illegal']}"]
-            cols.append(f"{d['searches']:.0f}")
+            cols += [str(s["astar_cost_matches"])]
+            cols.append(" / ".join(f"{s[v]['index_ms']:.0f}" for v in VARIANTS))
+            cols.append(" / ".join(str(s[v]["failures"]) for v in VARIANTS))
+            cols.append(" / ".join(str(s[v]["illegal"]) for v in VARIANTS))
+            cols.append(f"{s['explorer']['searches']:.0f}")
             lines.append("| " + " | ".join(cols) + " |")
     lines += ["", "![planning time vs area](planning.png)", ""]
     return "\n".join(lines)
@@ -492,7 +441,7 @@ def main(argv: list[str] | None = None) -> int:
         if v["speedup_at_4x"] is not None:
             widens = {True: "yes", False: "NO", None: "n/a (one world)"}[v["gap_widens"]]
             print(
-                f"{k:16s} speed-up at 4x {v['speedup_at_4x']:5.1f}x (target >= {TARGET_SPEEDUP:g}: "
+                f"{k:22s} speed-up at 4x {v['speedup_at_4x']:5.1f}x (target >= {TARGET_SPEEDUP:g}: "
                 f"{'ok' if v['speedup_at_4x_ok'] else 'NO'}), length ratio "
                 f"{v['length_ratio_mean_at_4x']:.3f} (<= {TARGET_LENGTH:g}: "
                 f"{'ok' if v['length_at_4x_ok'] else 'NO'}), widening: {widens}"

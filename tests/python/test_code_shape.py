@@ -14,8 +14,6 @@ MAX_LINES = 80
 
 #: (file, qualified function name) over MAX_LINES today, in files under refactoring.
 ALLOWED: set[tuple[str, str]] = {
-    ("hierarchy.py", "HierarchicalPlanner._build_index"),
-    ("hierarchy.py", "HierarchicalPlanner.plan_cells"),
     ("sim.py", "explore"),
 }
 

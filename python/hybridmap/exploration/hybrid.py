@@ -11,7 +11,7 @@ import numpy as np
 
 from ..config import ExplorationConfig
 from ..mapping import HybridMap
-from ..planning import PatchPlanner, TopologyUpdater
+from ..planning import HierarchicalPlanner, PatchPlanner, TopologyUpdater
 from ..topology import neighbour_key
 from .explorer import Explorer, Pose
 from .frontiers import frontier_groups
@@ -377,34 +377,29 @@ class HybridExplorer(Explorer):
             g.set_reachability(cur, {gateway: False})
 
     def go_towards(self, moves: Moves, target: str, pose: Pose, planner: PatchPlanner) -> bool:
-        """Follow the global path lazily: plan only to the next gateway of the current grid."""
+        """Follow the global path lazily: the hierarchical planner's next leg, to the first
+        gateway of the current grid on the route (failed crossings cut from it)."""
         g = self.hmap.graph
         cur = g.current_area
-        node: str | None = None
-        for _ in range(self.tuning.crossing_retries):
-            path = g.global_path(cur, target) if cur is not None else None
-            if not path:
-                return False
-            if g.is_area(target) and g.grid_of(target) == self.key and len(path) <= 1:
-                g.set_frontiers(target, False)
-                return False
-            # First gateway of the current grid on the path: cross it.
-            node = next((n for n in path[1:] if g.is_gateway(n) and g.grid_of(n) == self.key), None)
-            if node is None or node not in self.failed_crossings:
-                break
-            # A re-evaluation linked a crossing that failed before: cut it again, plan again.
-            self.cut_crossing(node)
-            node = None
-        if node is None:
+        leg = HierarchicalPlanner(self.hmap).next_leg(
+            cur,
+            target,
+            self.key,
+            planner,
+            failed=self.failed_crossings,
+            cut=self.cut_crossing,
+            retries=self.tuning.crossing_retries,
+            overshoot=self.cfg.crossing_overshoot,
+            snap_cells=self.tuning.gateway_snap_cells,
+        )
+        if leg.status == "here":
+            g.set_frontiers(target, False)
+        elif leg.status == "unreachable" and cur is not None and leg.gateway is not None:
+            g.set_reachability(cur, {leg.gateway: False})
+        if leg.path is None:
             return False
-        cell = self.topo.gateway_cell(node, self.cfg.crossing_overshoot)
-        _, best = planner.best_near(cell, self.tuning.gateway_snap_cells)
-        if best is None:
-            if cur is not None:
-                g.set_reachability(cur, {node: False})
-            return False
-        self.goal = Goal.along(GoalKind.GATEWAY, planner.path_world(best), node=node, target=target)
-        moves.to(State.MOVING_GATEWAY, f"to {target} via {node}")
+        self.goal = Goal.along(GoalKind.GATEWAY, leg.path, node=leg.gateway, target=target)
+        moves.to(State.MOVING_GATEWAY, f"to {target} via {leg.gateway}")
         return True
 
     def extra_stats(self) -> dict[str, Any]:

@@ -1,0 +1,91 @@
+"""One C++ planner search per patch: costs and paths from one start to many goals."""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import numpy as np
+
+from .. import _core
+from ..config import ExplorationConfig
+
+
+class PatchPlanner:
+    """One C++ LocalPlanner search on a patch; costs and paths to many goals at once."""
+
+    def __init__(
+        self,
+        patch: np.ndarray,
+        origin: tuple[int, int],
+        cell: float,
+        cfg: ExplorationConfig,
+        model: Any,
+        grid_rect: tuple[int, int, int, int] | None,
+        start_cell: tuple[int, int],
+        turn_penalty: bool = True,
+    ) -> None:
+        """`turn_penalty` False: no zigzag term (w_turn = 0), a search over cells instead of
+        (cell, heading) states, about half the time."""
+        p = cfg.planner
+        params = _core.PlannerParams()
+        # Narrow passages: the disc must fit, the safety distance is a cost band. Else plan with
+        # the clearance VFH+ keeps (radius + safety).
+        if cfg.narrow_passages:
+            params.robot_radius = cfg.robot.radius
+            params.safety_margin = cfg.safety_distance
+            params.w_safety = p.w_safety
+        else:
+            params.robot_radius = cfg.robot.radius + cfg.safety_distance
+        params.w_turn = p.w_turn if turn_penalty else 0.0
+        params.w_obstacle = p.w_obstacle
+        params.obstacle_influence = p.obstacle_influence
+        params.w_edge = p.w_edge if grid_rect is not None else 0.0
+        params.edge_margin = p.edge_margin
+        self.origin = origin
+        self.cell = cell
+        self.patch = patch
+        self.shape = patch.shape
+        self.planner = _core.LocalPlanner(
+            patch, origin, cell, params, grid_rect, model.p_free, model.p_occupied
+        )
+        self.start = start_cell
+        self.inside = self._inside(start_cell)
+        if self.inside:
+            self.planner.search(start_cell)
+            self.costs = np.asarray(self.planner.costs())
+        else:
+            self.costs = np.full(self.shape, np.inf)
+
+    def _inside(self, c: tuple[int, int]) -> bool:
+        x, y = c[0] - self.origin[0], c[1] - self.origin[1]
+        return 0 <= x < self.shape[1] and 0 <= y < self.shape[0]
+
+    def cost_at(self, cells: np.ndarray) -> np.ndarray:
+        """Costs of global cells (k, 2); inf outside the patch or unreachable."""
+        if len(cells) == 0:
+            return np.zeros(0)
+        cx = cells[:, 0] - self.origin[0]
+        cy = cells[:, 1] - self.origin[1]
+        ok = (cx >= 0) & (cy >= 0) & (cx < self.shape[1]) & (cy < self.shape[0])
+        out = np.full(len(cells), np.inf)
+        out[ok] = self.costs[cy[ok], cx[ok]]
+        return out
+
+    def best_near(
+        self,
+        cell: tuple[int, int],
+        radius_cells: int,
+        region: tuple[int, int, int, int] | None = None,
+    ) -> tuple[float, tuple[int, int] | None]:
+        """Cheapest reachable cell within a disc around `cell` (cost plus twice the distance to
+        it), optionally only inside `region` (x0, y0, w, h in patch columns/rows); the first in
+        row-major order on ties (LocalPlanner.best_near)."""
+        if not self.inside:
+            return math.inf, None
+        score, best = self.planner.best_near(cell, radius_cells, region)
+        return float(score), best
+
+    def path_world(self, goal: tuple[int, int]) -> np.ndarray:
+        cells = np.asarray(self.planner.path(goal), dtype=np.float64).reshape(-1, 2)
+        return (cells + 0.5) * self.cell

@@ -1,0 +1,163 @@
+"""The one hierarchical planner: the explorer's leg is the planner's next leg, and whole plans
+with the explorer's weights follow a shortest route of the map graph and are legal paths."""
+
+from __future__ import annotations
+
+import math
+import time
+
+import networkx as nx
+import numpy as np
+import pytest
+
+from hybridmap import hierarchy as H
+from hybridmap.config import ExplorationConfig
+from hybridmap.exploration import HybridExplorer, State
+from hybridmap.exploration.machine import Moves
+from hybridmap.mapping import HybridMap
+from hybridmap.planning import HierarchicalPlanner
+from hybridmap.topology import GatewayInfo
+from hybridmap.world import World
+
+CFG = ExplorationConfig()
+N = CFG.map.grid_cells
+CS = CFG.map.cell_size
+
+
+def gw(key: tuple[int, int], edge: str, first: int, last: int) -> GatewayInfo:
+    """A gateway as the detector reports it: its centre on the edge line of grid `key`."""
+    ix, iy = key
+    along = (first + last + 1) / 2.0
+    if edge in ("N", "S"):
+        xy = ((ix * N + along) * CS, (iy + (1 if edge == "N" else 0)) * N * CS)
+    else:
+        xy = ((ix + (1 if edge == "E" else 0)) * N * CS, (iy * N + along) * CS)
+    return GatewayInfo(key, edge, first, last, xy, (last - first + 1) * CS)
+
+
+def centre(key: tuple[int, int]) -> tuple[float, float]:
+    return ((key[0] + 0.5) * N * CS, (key[1] + 0.5) * N * CS)
+
+
+class OffsetPlanner:
+    """Every cell reachable; the best cell near a goal is one cell east of it (so the leg's cell
+    shows where the snap went), a path is the start cell then that cell."""
+
+    def best_near(self, cell, radius_cells, region=None):  # type: ignore[no-untyped-def]
+        return 1.0, (int(cell[0]) + 1, int(cell[1]))
+
+    def path_world(self, goal):  # type: ignore[no-untyped-def]
+        return (np.array([[3, 3], goal], dtype=np.float64) + 0.5) * CS
+
+
+@pytest.fixture
+def ring():  # type: ignore[no-untyped-def]
+    """Four grids in a ring (0,0) -E- (1,0) -N- (1,1) -W- (0,1) -S- (0,0); the robot in (0,0)."""
+    hmap = HybridMap(CFG.map, CFG.laser)
+    tm = hmap.graph
+    a, b, c, d = (0, 0), (1, 0), (1, 1), (0, 1)
+    tm.update_gateways(b, [gw(b, "W", 20, 28), gw(b, "N", 20, 28), gw(b, "E", 20, 28)])
+    tm.update_gateways(c, [gw(c, "S", 20, 28), gw(c, "W", 20, 28)])
+    tm.update_gateways(d, [gw(d, "E", 20, 28), gw(d, "S", 20, 28)])
+    tm.update_gateways(a, [gw(a, "E", 20, 28), gw(a, "N", 20, 28)])
+    on = {
+        (k, e): next(g for g in tm.gateways_in(k) if tm.graph.nodes[g]["edge"] == e)
+        for k, edges in ((a, "EN"), (b, "WNE"), (c, "SW"), (d, "ES"))
+        for e in edges
+    }
+    tm.enter_grid(b, centre(b), None, [on[b, "W"], on[b, "N"], on[b, "E"]])
+    tm.enter_grid(c, centre(c), None, [on[c, "S"], on[c, "W"]])
+    tm.enter_grid(d, centre(d), None, [on[d, "E"], on[d, "S"]])
+    area = tm.enter_grid(a, centre(a), None, [on[a, "E"], on[a, "N"]])
+    ex = HybridExplorer(hmap, CFG, time.thread_time)
+    ex.key = a
+    return hmap, ex, area, on
+
+
+@pytest.mark.parametrize("failed", [(), ((0, 0), "E")])
+@pytest.mark.parametrize("target", [((1, 0), "E"), ((1, 1), "W"), ((0, 1), "S")])
+def test_the_explorers_leg_is_the_planners_next_leg(ring, target, failed) -> None:  # type: ignore[no-untyped-def]
+    hmap, ex, area, on = ring
+    if failed:
+        ex.crossing_failed(on[failed])
+    leg = HierarchicalPlanner(hmap).next_leg(
+        area,
+        on[target],
+        (0, 0),
+        OffsetPlanner(),
+        failed=set(ex.failed_crossings),
+        cut=ex.cut_crossing,
+        retries=ex.tuning.crossing_retries,
+        overshoot=CFG.crossing_overshoot,
+        snap_cells=ex.tuning.gateway_snap_cells,
+    )
+    assert ex.go_towards(Moves(State.GLOBAL_EXPLORATION), on[target], (*centre((0, 0)), 0.0),
+                         OffsetPlanner())  # fmt: skip
+    assert leg.status == "ok" and ex.goal is not None
+    assert ex.goal.node == leg.gateway and ex.goal.target == on[target]
+    assert leg.path is not None and leg.cell is not None
+    assert np.array_equal(ex.goal.path, leg.path)
+    assert leg.gateway in ((on[(0, 0), "N"],) if failed else (on[(0, 0), "E"], on[(0, 0), "N"]))
+    # the leg ends one cell east of the cell overshoot metres across the gateway
+    g0 = ex.topo.gateway_cell(leg.gateway, CFG.crossing_overshoot)
+    assert leg.cell == (g0[0] + 1, g0[1])
+
+
+def test_with_every_crossing_failed_the_planner_offers_no_leg(ring) -> None:  # type: ignore[no-untyped-def]
+    hmap, ex, area, on = ring
+    for edge in "EN":
+        ex.crossing_failed(on[(0, 0), edge])
+    leg = HierarchicalPlanner(hmap).next_leg(
+        area,
+        on[(1, 0), "E"],
+        (0, 0),
+        OffsetPlanner(),
+        failed=ex.failed_crossings,
+        cut=ex.cut_crossing,
+    )
+    assert leg.status == "no-route" and leg.path is None
+
+
+@pytest.fixture(scope="module")
+def known() -> tuple[HybridMap, H.GlobalGridPlanner, list]:  # type: ignore[type-arg]
+    hmap = H.ground_truth_map(H.tile_world(World.builtin("office"), 2, 1))
+    gp = H.GlobalGridPlanner(hmap)
+    pairs = H.sample_queries(gp, 6, seed=3, min_distance=15.0, grid_cells=N)
+    return hmap, gp, pairs
+
+
+def test_plans_with_the_explorers_weights_are_legal_paths_on_the_dense_map(known) -> None:  # type: ignore[no-untyped-def]
+    hmap, gp, pairs = known
+    hp = HierarchicalPlanner(hmap)  # the explorer's defaults
+    assert hp.weights == "euclidean"
+    trav = gp.traversable_mask()
+    for s, t in pairs:
+        plan = hp.plan_cells(s, t)
+        assert plan is not None
+        cells = plan.cells
+        assert tuple(cells[0]) == s and tuple(cells[-1]) == t
+        assert (np.abs(np.diff(cells, axis=0)).max(axis=1) == 1).all()
+        assert trav[cells[:, 1] - gp.origin[1], cells[:, 0] - gp.origin[0]].all()
+        assert math.isfinite(gp.path_cost(cells))
+
+
+def test_the_route_is_a_shortest_path_of_the_map_graph(known) -> None:  # type: ignore[no-untyped-def]
+    """With the explorer's weights, the route's length (start to its first gateway, the graph's
+    edges, last gateway to the goal) equals the map graph's shortest path between a start and a
+    goal node linked to the same gateways by straight lines."""
+    hmap, gp, pairs = known
+    hp = HierarchicalPlanner(hmap)
+    ix = hp.index
+    g = hmap.graph.graph
+    for s, t in pairs:
+        ends = hp._endpoints(s, t, {})
+        plan = hp.plan_cells(s, t)
+        assert plan is not None and plan.gateways
+        G = g.copy()
+        G.add_weighted_edges_from(("start", ix.ids[i], w) for i, w in ends.start_edges)
+        G.add_weighted_edges_from((ix.ids[i], "goal", w) for i, w in ends.goal_edges.items())
+        best = nx.dijkstra_path_length(G, "start", "goal", weight="weight")
+        route = [ix.idx[x] for x in plan.gateways]
+        length = dict(ends.start_edges)[route[0]] + ends.goal_edges[route[-1]]
+        length += sum(dict(ix.adj[a])[b] for a, b in zip(route, route[1:]))
+        assert length == pytest.approx(best, rel=1e-9)
