@@ -16,9 +16,12 @@ different grids, at least 0.4 x the world's diagonal apart.
 * Hierarchical: ``hybridmap.planning.HierarchicalPlanner``, the planner the explorer follows
   (``HybridExplorer.go_towards`` takes its ``next_leg``).  ``explorer``: its default, the route
   over the map graph with the explorer's straight-line weights, one local Dijkstra per grid
-  along it; ``local-cost``: the route graph weighted by local path costs (computed once per map,
-  ``index``); ``explorer-astar``: the explorer's route, local A* legs.  Every patch extraction
-  and planner construction is inside the timed call; the index (once per map) is not.
+  along it, each grid's patch planner (patch, distance transform, search buffers) built on the
+  first plan through it and kept, as the global planner's construction is; ``explorer-fresh``:
+  the same with every patch extracted and its planner built inside the timed call;
+  ``local-cost``: the route graph weighted by local path costs (computed once per map,
+  ``index``); ``explorer-astar``: the explorer's route, local A* legs.  The index (once per
+  map) is not timed per query.
 * Settings: the planner cost with its zigzag term (``turn``, w_turn 0.05) and plain Dijkstra
   (``plain``, w_turn 0); robot radius 0.3 m, the other weights at their defaults, for both.
 
@@ -58,11 +61,13 @@ from hybridmap.world import World
 ROOT = Path(__file__).resolve().parents[1]
 OUT_DIR = ROOT / "bench" / "results"
 SETTINGS = {"turn": {}, "plain": {"w_turn": 0.0}}
-#: name -> (route weights, local search); the first is the explorer's own configuration.
+#: name -> (route weights, local search, patch planners kept across queries); the first is the
+#: explorer's own configuration.
 VARIANTS = {
-    "explorer": ("euclidean", "dijkstra"),
-    "local-cost": ("local", "dijkstra"),
-    "explorer-astar": ("euclidean", "astar"),
+    "explorer": ("euclidean", "dijkstra", True),
+    "explorer-fresh": ("euclidean", "dijkstra", False),
+    "local-cost": ("local", "dijkstra", True),
+    "explorer-astar": ("euclidean", "astar", True),
 }
 TARGET_SPEEDUP = 10.0
 TARGET_LENGTH = 1.05
@@ -204,8 +209,8 @@ def bench_world(tiles: int, pairs: int, repeats: int, seed: int) -> dict[str, An
                 gp, pairs, seed=seed + tiles, min_distance=0.4 * diag, grid_cells=n
             )
         planners = {
-            v: HierarchicalPlanner(hmap, params, weights=w, local=loc)
-            for v, (w, loc) in VARIANTS.items()
+            v: HierarchicalPlanner(hmap, params, weights=w, local=loc, keep_patches=keep)
+            for v, (w, loc, keep) in VARIANTS.items()
         }
         for hp in planners.values():
             _ = hp.index  # built once per map, outside the queries
@@ -268,7 +273,7 @@ def table(results: list[dict[str, Any]], setting: str) -> list[str]:
     return lines
 
 
-_STYLE = {"explorer": "bs", "local-cost": "gD", "explorer-astar": "c^"}
+_STYLE = {"explorer": "bs", "explorer-fresh": "mv", "local-cost": "gD", "explorer-astar": "c^"}
 
 
 def plot(results: list[dict[str, Any]], path: Path) -> None:
@@ -345,10 +350,11 @@ def markdown(report: dict[str, Any]) -> str:
         "the dense map; its construction (distance transform etc., once per world) in "
         "brackets. Hierarchical: `hybridmap.planning.HierarchicalPlanner`, the planner "
         "`HybridExplorer.go_towards` follows; `explorer` is its default (the map graph's "
-        "straight-line weights, local Dijkstra legs), `local-cost` weighs the route graph by "
-        "local path costs, `explorer-astar` plans the legs by A*; start and goal searches, the "
-        "graph search and one local search per grid along the route, all patch extraction and "
-        "planner construction included. Speed-up = median of per-query global A* / "
+        "straight-line weights, local Dijkstra legs, patch planners built once per grid and "
+        "kept, as the global planner's construction is), `explorer-fresh` builds every patch "
+        "planner inside the timed call, `local-cost` weighs the route graph by local path "
+        "costs, `explorer-astar` plans the legs by A*; each plan runs the start and goal "
+        "searches, the graph search and one local search per grid along the route. Speed-up = median of per-query global A* / "
         "hierarchical; length ratio = hierarchical / optimal length.",
         "",
     ]

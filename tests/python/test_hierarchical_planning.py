@@ -103,7 +103,9 @@ def test_rebuilding_the_topology_of_a_map_reproduces_its_graph(world: World) -> 
 
 
 @pytest.mark.parametrize("setting", sorted(SETTINGS))
-@pytest.mark.parametrize(("local", "weights"), [("dijkstra", "local"), ("astar", "euclidean")])
+@pytest.mark.parametrize(
+    ("local", "weights"), [("dijkstra", "euclidean"), ("dijkstra", "local"), ("astar", "euclidean")]
+)
 def test_hierarchical_paths_are_legal_and_never_beat_the_global_optimum(
     hmap, setups, setting: str, local: str, weights: str
 ) -> None:  # type: ignore[no-untyped-def]

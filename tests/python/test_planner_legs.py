@@ -142,22 +142,31 @@ def test_plans_with_the_explorers_weights_are_legal_paths_on_the_dense_map(known
 
 
 def test_the_route_is_a_shortest_path_of_the_map_graph(known) -> None:  # type: ignore[no-untyped-def]
-    """With the explorer's weights, the route's length (start to its first gateway, the graph's
-    edges, last gateway to the goal) equals the map graph's shortest path between a start and a
-    goal node linked to the same gateways by straight lines."""
+    """With the explorer's weights, the route's gateways lie in order on a shortest path of the
+    map graph from a start to a goal node linked to the same gateways by straight lines: the
+    shortest hops between consecutive gateways add up to the shortest path."""
     hmap, gp, pairs = known
     hp = HierarchicalPlanner(hmap)
     ix = hp.index
-    g = hmap.graph.graph
     for s, t in pairs:
         ends = hp._endpoints(s, t, {})
         plan = hp.plan_cells(s, t)
         assert plan is not None and plan.gateways
-        G = g.copy()
+        G = hmap.graph.graph.copy()
         G.add_weighted_edges_from(("start", ix.ids[i], w) for i, w in ends.start_edges)
         G.add_weighted_edges_from((ix.ids[i], "goal", w) for i, w in ends.goal_edges.items())
         best = nx.dijkstra_path_length(G, "start", "goal", weight="weight")
-        route = [ix.idx[x] for x in plan.gateways]
-        length = dict(ends.start_edges)[route[0]] + ends.goal_edges[route[-1]]
-        length += sum(dict(ix.adj[a])[b] for a, b in zip(route, route[1:]))
-        assert length == pytest.approx(best, rel=1e-9)
+        stops = ["start", *plan.gateways, "goal"]
+        hops = sum(
+            nx.dijkstra_path_length(G, a, b, weight="weight") for a, b in zip(stops, stops[1:])
+        )
+        assert hops == pytest.approx(best, rel=1e-9)
+
+
+def test_keeping_patch_planners_across_plans_changes_no_plan(known) -> None:  # type: ignore[no-untyped-def]
+    hmap, gp, pairs = known
+    kept, fresh = HierarchicalPlanner(hmap), HierarchicalPlanner(hmap, keep_patches=False)
+    for s, t in pairs + [(t, s) for s, t in pairs]:
+        a, b = kept.plan_cells(s, t), fresh.plan_cells(s, t)
+        assert a is not None and b is not None
+        assert np.array_equal(a.cells, b.cells) and a.gateways == b.gateways

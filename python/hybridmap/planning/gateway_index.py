@@ -3,10 +3,9 @@ on its edge line, and weighted directed edges between them.
 
 Two weightings (``ROUTE_WEIGHTS``):
 
-* ``"euclidean"`` — the explorer's: the map graph's own edge weights (straight lines between
-  node positions), an edge a -> b between two gateways of one area weighing |a - area| +
-  |area - b| (the least over the areas they share), a passage its graph weight. A route over
-  these edges is a shortest path of ``TopologicalMap.global_path``'s graph.
+* ``"euclidean"`` — the explorer's: the map graph itself, its area nodes as hubs (indices after
+  the gateways) and its own edge weights (straight lines between node positions). A route over
+  it is a shortest path of ``TopologicalMap.global_path``'s graph.
 * ``"local"`` — the local path cost between the crossing points of a and b (one search per
   gateway when the index is built), a passage the straight line between its two sides.
 """
@@ -29,7 +28,8 @@ ROUTE_WEIGHTS = ("euclidean", "local")
 class GatewayIndex:
     """Gateways by index: grid, centre, edge-line cells (``inner`` in the grid, ``outer`` just
     across the edge), crossing point (index along the line, -1: none traversable) and the
-    route graph's adjacency ``adj[i] = [(j, weight), ...]``. Built once per map state."""
+    route graph's adjacency ``adj[i] = [(j, weight), ...]`` (with the explorer's weights, the
+    indices from ``len(ids)`` on are area hubs, at ``node_xy``). Built once per map state."""
 
     def __init__(
         self, hmap: HybridMap, src: PatchSource, params: Any, edge_penalty: bool, weights: str
@@ -48,6 +48,8 @@ class GatewayIndex:
         if weights == "euclidean":
             self._graph_edges(adj)
         self._passage_edges(adj, weights)
+        if weights != "euclidean":
+            self.node_xy = self.centre
         self.point_xy = np.full((len(self.ids), 2), np.nan)
         for i in range(len(self.ids)):
             if self.point[i] >= 0:
@@ -122,19 +124,24 @@ class GatewayIndex:
                     adj[a][b] = w
 
     def _graph_edges(self, adj: list[dict[int, float]]) -> None:
-        """a -> b through an area both are linked to, weighed as the map graph weighs the two
-        area-gateway edges (the least over shared areas)."""
+        """Each area becomes a hub node (index ``len(ids)`` on) linked both ways to its
+        gateways, weighed as the map graph weighs the area-gateway edges: a -> area -> b is the
+        map graph's path, with 2k edges for an area of k gateways instead of k^2."""
         graph = self.g.graph
-        for area in self.g.area_nodes():
-            links = [
-                (self.idx[x], float(graph.edges[area, x]["weight"]))
-                for x in self.g.linked_gateways(area)
-            ]
-            links = [(i, w) for i, w in links if self.point[i] >= 0]
-            for a, wa in links:
-                for b, wb in links:
-                    if a != b and wa + wb < adj[a].get(b, math.inf):
-                        adj[a][b] = wa + wb
+        m = len(self.ids)
+        areas = self.g.area_nodes()
+        self.node_xy = np.concatenate(
+            [self.centre, np.array([self.g.position(a) for a in areas]).reshape(-1, 2)]
+        )
+        for j, area in enumerate(areas):
+            hub: dict[int, float] = {}
+            for x in self.g.linked_gateways(area):
+                i = self.idx[x]
+                if self.point[i] >= 0:
+                    w = float(graph.edges[area, x]["weight"])
+                    hub[i] = w
+                    adj[i][m + j] = w
+            adj.append(hub)
 
     def _passage_edges(self, adj: list[dict[int, float]], weights: str) -> None:
         """A passage a -> b: from the cell across a's edge to b's crossing point (``local``), or

@@ -100,8 +100,9 @@ class HierarchicalPlanner:
        shortest straight line, planned to by A*. The start search serves the first grid and
        the goal search, reversed, the last.
 
-    The index is built on the first whole plan (``index_time``): build a new planner after the
-    map changes. Patches are the grid plus ``halo`` cells with the dense map's clearance, so
+    The index is built on the first whole plan (``index_time``) and, with ``keep_patches``, each
+    grid's patch planner on the first plan through it (about 0.4 MB a grid): build a new
+    planner after the map changes. Patches are the grid plus ``halo`` cells with the dense map's clearance, so
     every plan is a legal path on the dense map; ``edge_penalty`` applies ``params.w_edge``.
     """
 
@@ -113,6 +114,7 @@ class HierarchicalPlanner:
         edge_penalty: bool = True,
         local: str = "dijkstra",
         weights: str = "euclidean",
+        keep_patches: bool = True,
     ) -> None:
         if weights not in GRAPH_WEIGHTS:
             raise ValueError(
@@ -138,6 +140,10 @@ class HierarchicalPlanner:
         self._src: PatchSource | None = None
         self._index: GatewayIndex | None = None
         self.index_time = 0.0
+        # Patch planners by grid, kept across plans (their construction and search buffers do
+        # not depend on the query) unless `keep_patches` is False: built anew in every plan.
+        self.keep_patches = bool(keep_patches)
+        self._patches: dict[tuple[int, int], tuple[Any, tuple[int, int]]] = {}
 
     # ------------------------------------------------------------------ lazy legs
 
@@ -216,7 +222,7 @@ class HierarchicalPlanner:
         goal = (int(goal[0]), int(goal[1]))
         _ = self.index  # built once, outside the query's timings
         t_start = time.perf_counter()
-        planners: dict[tuple[int, int], tuple[Any, tuple[int, int]]] = {}
+        planners = self._patches if self.keep_patches else {}
         ends = self._endpoints(start, goal, planners)
         t_local = time.perf_counter() - t_start
         t0 = time.perf_counter()
@@ -304,13 +310,13 @@ class HierarchicalPlanner:
     ) -> list[int] | None:
         """A* over gateway indices from a virtual start to a virtual goal; [] for the direct
         path inside one grid, None if the goal is unreachable. The heuristic is the straight
-        line to the goal (from the gateway's centre with the explorer's weights, from its
+        line to the goal (from the node's position with the explorer's weights, from its
         crossing point less one cell with local costs): admissible for either, and nodes are
         reopened when a cheaper way to them turns up, so the route is the graph's optimum."""
         ix = self.index
         gx, gy = (goal[0] + 0.5) * self.cell, (goal[1] + 0.5) * self.cell
         if self.weights == "euclidean":
-            d_goal = np.hypot(ix.centre[:, 0] - gx, ix.centre[:, 1] - gy)
+            d_goal = np.hypot(ix.node_xy[:, 0] - gx, ix.node_xy[:, 1] - gy)
         else:
             d_goal = np.hypot(ix.point_xy[:, 0] - gx, ix.point_xy[:, 1] - gy) - self.cell
         h = np.nan_to_num(np.maximum(0.0, d_goal), nan=0.0).tolist()
@@ -347,7 +353,7 @@ class HierarchicalPlanner:
             route.append(u)
             u = parent[u]
         route.reverse()
-        return route
+        return [i for i in route if i < len(ix.ids)]  # gateways only, no area hubs
 
     def _compose(
         self,
