@@ -25,7 +25,8 @@ different grids, at least 0.4 x the world's diagonal apart.
 * Settings: the planner cost with its zigzag term (``turn``, w_turn 0.05) and plain Dijkstra
   (``plain``, w_turn 0); robot radius 0.3 m, the other weights at their defaults, for both.
 
-Every query is timed ``--repeats`` times and the fastest run kept, for both planners.
+Every query is timed ``--repeats`` times and the fastest run kept, for both planners, with
+Python's garbage collector off while timing.
 Speed-up = median over queries of global A* / hierarchical; the length ratio is hierarchical /
 optimal path length (metres, along the cells).  Every hierarchical path is checked legal on the
 dense map.
@@ -41,6 +42,7 @@ the area.
 from __future__ import annotations
 
 import argparse
+import gc
 import json
 import math
 import os
@@ -84,12 +86,19 @@ def _cpu_model() -> str:
 
 
 def _best(fn: Any, repeats: int) -> tuple[float, Any]:
-    """(fastest wall time in seconds, last result) of ``repeats`` calls."""
+    """(fastest wall time in seconds, last result) of ``repeats`` calls, with Python's garbage
+    collector off while timing (as ``timeit`` does) so a collection does not land in one run."""
     best, out = math.inf, None
-    for _ in range(repeats):
-        t0 = time.perf_counter()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        for _ in range(repeats):
+            t0 = time.perf_counter()
+            out = fn()
+            best = min(best, time.perf_counter() - t0)
+    finally:
+        if enabled:
+            gc.enable()
     return best, out
 
 

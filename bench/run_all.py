@@ -10,7 +10,7 @@ Steps, in order (each a separate process, so one failing does not stop the other
                (-> results/mapping.json, mapping.txt)
   planner      C++ bench/cpp/planner_bench (Google Benchmark): local Dijkstra / A* on 59x59 to
                1000x1000 (-> results/planner.json, planner.txt)
-  planning     bench/bench_planning.py, if present: hierarchical vs global-grid planning
+  planning     bench/bench_planning.py, if present: the explorer's hierarchical planner vs global A*
   exploration  bench/bench_exploration.py: hybrid vs global explorations on 5 worlds (Dask)
   gridsize     bench/bench_gridsize.py: trajectory length and planning CPU against grid side (Dask)
   memory       bench/bench_memory.py: memory vs explored area, super grid / dense / OctoMap
