@@ -249,15 +249,16 @@ class HybridExplorer(Explorer):
         centres = (np.concatenate(reps) + 0.5) * self.cell
         return centres[~self.set_aside.near(centres)]
 
-    def fallback_frontier(self, moves: Moves, pose: Pose) -> bool:
+    def fallback_frontier(self, moves: Moves, pose: Pose, replan: bool = False) -> bool:
         """The graph offers no candidate but frontiers remain (a gap in the topology): plan once
         over the super grid's dense view to the cheapest remaining frontier, like the global-grid
-        baseline would. Counted in the stats (fallback_plans), at most `fallback_budget`."""
-        if self.fallbacks >= self.tuning.fallback_budget or not any(
+        baseline would. Counted in the stats (fallback_plans), at most `fallback_budget`; the
+        re-plan of a fallback goal (`replan`) is not a new one."""
+        if (not replan and self.fallbacks >= self.tuning.fallback_budget) or not any(
             len(self.grid_frontier_reps((int(k[0]), int(k[1])))) for k in self.hmap.supergrid.keys()
         ):
             return False
-        self.fallbacks += 1
+        self.fallbacks += 0 if replan else 1
         planner, arr, origin = self.whole_map_planner(pose)
         choice = self.frontier_goal(planner, arr, origin, None, self.hmap.model, pose)
         if choice is None:
@@ -271,8 +272,7 @@ class HybridExplorer(Explorer):
     def replan_fallback(self, moves: Moves, pose: Pose) -> None:
         """Re-plan the whole-map path with what the map learnt (not a new budgeted fallback)."""
         self.goal = None
-        self.fallbacks -= 1
-        if not self.fallback_frontier(moves, pose):
+        if not self.fallback_frontier(moves, pose, replan=True):
             moves.to(State.LOCAL_EXPLORATION, "fallback goal explored")
             self.decide(moves, pose)
 
