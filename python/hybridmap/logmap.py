@@ -6,7 +6,7 @@ recorded trajectory the way it follows the simulated robot (paper §II-C): whene
 pose changes grid, :meth:`TopologyUpdater.on_grid_change` runs for the grid left and the grid
 entered; the current grid is re-evaluated (:meth:`TopologyUpdater.reevaluate`) every few scans,
 just before the trajectory leaves it and at the end. At the end, every entered grid's gateways
-are re-detected on the final map and its area nodes re-evaluated (``_consolidate``), edges the
+are re-detected on the final map and its area nodes re-evaluated (``TopologyUpdater.consolidate``), edges the
 trajectory crossed but the span rule left unpaired get their passage, and gateways no area
 reaches are left out (``_finish_graph``).
 
@@ -126,32 +126,6 @@ def _progress(enabled: bool, total: int, desc: str = "map-log") -> Any:
     from tqdm import tqdm
 
     return tqdm(total=total, unit="scan", dynamic_ncols=True, file=sys.stderr, desc=desc)
-
-
-def _consolidate(topo: TopologyUpdater) -> dict[str, int]:
-    """Bring the graph of every entered grid in line with the final map.
-
-    With a long range the scans keep changing grids long after the trajectory left them, so a
-    grid's gateways (detected when it was last entered or left) go stale and no longer match
-    their counterparts across the edge. At the end the gateways of every grid holding a node are
-    re-detected (which re-links the passages against the fresh neighbours), then each area node
-    re-runs the local path-finding from its own position (§II-C), merging areas of a grid that
-    reach a common gateway (rule (d)).
-    """
-    g = topo.hmap.graph
-    keys = sorted(g.grids())
-    for key in keys:
-        topo.hmap.update_gateways(key)
-    areas = 0
-    for key in keys:
-        for area in g.areas_in(key):
-            if area not in g.graph:  # merged into an earlier area of this grid
-                continue
-            ax, ay = g.position(area)
-            planner, _, _ = topo.grid_planner(key, (ax, ay, 0.0))
-            g.set_reachability(area, topo.reachable_gateways(key, planner), merge=True)
-            areas += 1
-    return {"grids": len(keys), "areas": areas}
 
 
 _STEP_EDGE = {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}
@@ -329,7 +303,7 @@ class _TrajectoryTopology:
     def finish(self) -> dict[str, int]:
         if self.key is not None and self.last is not None:
             self.topo.reevaluate(self.key, self.last)
-        final = _consolidate(self.topo)
+        final = self.topo.consolidate()
         final.update(_finish_graph(self.topo, self.crossings))
         return final
 

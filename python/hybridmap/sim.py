@@ -15,7 +15,7 @@ from typing import Any, Callable
 
 import numpy as np
 
-from . import _core
+from . import _core, limits
 from .config import ConfigError, ExplorationConfig
 from .exploration import Event, GlobalExplorer, GoalKind, HybridExplorer, State
 from .globalmap import GlobalGridMap
@@ -156,6 +156,8 @@ def explore(
             f"start = ({start[0]:g}, {start[1]:g}) is outside the world; accepted: x in "
             f"[{x0:g}, {x0 + world.width_m:g}], y in [{y0:g}, {y0 + world.height_m:g}]"
         )
+    # Before anything is allocated: a world whose map would not fit in memory is refused.
+    limits.check_world_cells(world.width_m, world.height_m, cfg.map.cell_size)
     raster = world.raster
     if not raster.disc_free(start[0], start[1], cfg.robot.radius):
         raise ConfigError(
@@ -267,6 +269,12 @@ def explore(
             if recorder is not None:
                 recorder.on_path(int(loop.scans), g.path if len(g.path) else np.array([g.xy]))
         explorer_time += time.perf_counter() - t0
+    if isinstance(explorer, HybridExplorer):
+        # Gateways detected while the grid across was unknown never matched their counterparts:
+        # every grid's gateways re-detected on the final map (as map-log does).
+        t0 = time.perf_counter()
+        explorer.topo.consolidate()
+        explorer.topology_time += time.perf_counter() - t0
     wall = time.perf_counter() - wall0
     trajectory = np.asarray(loop.trajectory(), dtype=np.float64)
     scans = None

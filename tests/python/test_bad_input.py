@@ -91,6 +91,11 @@ def files(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 CLI_CASES: list[tuple[str, list[str], list[str]]] = [
     (
+        "size-1e6",
+        ["explore", "{d}/room.png", "--size", "1e6", "1e6"],
+        ["world size = 1e+06 x 1e+06 m", "accepted: at most"],
+    ),
+    (
         "missing-image",
         ["explore", "{d}/nothere.png", "--size", "8", "6"],
         ["nothere.png", "does not exist", "accepted"],

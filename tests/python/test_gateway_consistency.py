@@ -25,11 +25,6 @@ N = 49
 DATA = Path(__file__).resolve().parents[1] / "data" / "worlds"
 
 
-@pytest.mark.xfail(
-    reason="needs the end-of-run consolidation of the gateways in sim.explore (the lead's part "
-    "of issue 11): map-log already re-detects every grid on the final map, explore does not",
-    strict=True,
-)
 def test_saved_graph_of_autolab_seed_0_is_connected(tmp_path: Path) -> None:
     out = tmp_path / "autolab"
     argv = [str(DATA / "autolab.png"), "--size", "25", "20", "--seed", "0"]

@@ -122,3 +122,28 @@ class TopologyUpdater:
             planner, _, _ = self.grid_planner(key, pose)
         g.set_reachability(area, self.reachable_gateways(key, planner))
         return area
+
+    def consolidate(self) -> dict[str, int]:
+        """Bring the graph of every entered grid in line with the final map.
+
+        With a long range the scans keep changing grids long after the trajectory left them, so a
+        grid's gateways (detected when it was last entered or left) go stale and no longer match
+        their counterparts across the edge. At the end the gateways of every grid holding a node are
+        re-detected (which re-links the passages against the fresh neighbours), then each area node
+        re-runs the local path-finding from its own position (§II-C), merging areas of a grid that
+        reach a common gateway (rule (d)).
+        """
+        g = self.hmap.graph
+        keys = sorted(g.grids())
+        for key in keys:
+            self.hmap.update_gateways(key)
+        areas = 0
+        for key in keys:
+            for area in g.areas_in(key):
+                if area not in g.graph:  # merged into an earlier area of this grid
+                    continue
+                ax, ay = g.position(area)
+                planner, _, _ = self.grid_planner(key, (ax, ay, 0.0))
+                g.set_reachability(area, self.reachable_gateways(key, planner), merge=True)
+                areas += 1
+        return {"grids": len(keys), "areas": areas}
