@@ -344,6 +344,11 @@ class ExplorationConfig:
     vfh_crawl_take: float = option(
         0.2, "share of the safety distance a crawled passage must keep", metavar="F"
     )
+    # With narrow passages, VFH+ enlarges obstacles by radius + this (not + safety_distance):
+    # through a door with a few centimetres to spare on each side its histogram stays open.
+    vfh_safety: float = option(
+        0.02, "clearance VFH+ keeps beyond the radius with narrow passages, in metres", metavar="M"
+    )
     # Frontiers shorter than the narrowest passage the robot fits through (2 x (radius + safety)
     # = 0.6 m) are mostly walls seen at grazing angles: 10 cells of 0.07 m.
     frontier_min_size: int = option(10, "shortest frontier in cells", metavar="N")
@@ -386,6 +391,7 @@ class ExplorationConfig:
                 raise ConfigError(
                     f"{name} = {getattr(self, name)!r} is invalid; accepted: True or False"
                 )
+        _non_negative("vfh_safety", self.vfh_safety)
         take = check_number("vfh_crawl_take", self.vfh_crawl_take)
         if not 0 <= take <= 1:
             raise ConfigError(

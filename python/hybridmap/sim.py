@@ -119,6 +119,7 @@ def vfh_params(cfg: ExplorationConfig) -> Any:
     vp.remember_unseen = cfg.vfh_memory
     vp.follow_clear_segment = cfg.vfh_clear_segment
     if cfg.narrow_passages:
+        vp.safety_distance = min(cfg.vfh_safety, cfg.safety_distance)
         vp.segment_take = cfg.vfh_crawl_take
     vp.v_max = cfg.robot.v_max
     vp.w_max = math.radians(cfg.robot.w_max_deg)
