@@ -146,6 +146,33 @@ Immutable.
             return py::make_tuple(p.first, p.second);
           },
           "(x, y) world centre of the free pixel of greatest clearance; ValueError if nothing is free")
+      .def(
+          "default_start",
+          [](const WorldRaster& w, double radius) {
+            std::pair<double, double> p;
+            {
+              py::gil_scoped_release release;
+              p = w.default_start(radius);
+            }
+            return py::make_tuple(p.first, p.second);
+          },
+          py::arg("radius"),
+          "(x, y) world centre of the pixel of greatest clearance within the largest region a disc of this "
+          "radius can reach (regions as reachable_mask; ties: greatest clearance, then first pixel in row-major "
+          "order); max_clearance_point() when no pixel has clearance > radius")
+      .def(
+          "clear_of",
+          [](const WorldRaster& w, double radius) {
+            StateArray mask;
+            {
+              py::gil_scoped_release release;
+              mask = w.clear_of(radius);
+            }
+            return own_mask(std::move(mask));
+          },
+          py::arg("radius"),
+          "uint8 mask (height, width), 1 where clearance() > radius, streamed from the distance transform "
+          "(no whole-world array of doubles)")
       .def(py::pickle(
           [](py::handle self) {
             const auto& w = self.cast<const WorldRaster&>();

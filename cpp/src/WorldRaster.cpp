@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -29,6 +30,66 @@ std::int64_t ceil_index(double u) {
   return static_cast<std::int64_t>(std::ceil(u));
 }
 
+// Scanline flood fill, 8-connected: every pixel of value `from` joined to (sx, sy) through pixels of
+// value `from` becomes `to` (from != to). The stack holds one seed per run of a neighbouring row,
+// not one per pixel, so it stays small in open space. Returns the number of pixels changed.
+std::int64_t flood(StateArray& marks, std::int64_t sx, std::int64_t sy, std::uint8_t from, std::uint8_t to) {
+  const std::int64_t w = marks.cols();
+  const std::int64_t h = marks.rows();
+  std::uint8_t* m = marks.data();
+  std::vector<std::pair<std::int64_t, std::int64_t>> stack{{sx, sy}};
+  std::int64_t area = 0;
+  while (!stack.empty()) {
+    const auto [x, y] = stack.back();
+    stack.pop_back();
+    std::uint8_t* row = m + y * w;
+    if (row[x] != from) continue;
+    std::int64_t l = x;
+    std::int64_t r = x;
+    while (l > 0 && row[l - 1] == from) --l;
+    while (r + 1 < w && row[r + 1] == from) ++r;
+    std::fill(row + l, row + r + 1, to);
+    area += r - l + 1;
+    const std::int64_t a = std::max<std::int64_t>(l - 1, 0);
+    const std::int64_t b = std::min<std::int64_t>(r + 1, w - 1);
+    for (const std::int64_t ny : {y - 1, y + 1}) {
+      if (ny < 0 || ny >= h) continue;
+      const std::uint8_t* next = m + ny * w;
+      for (std::int64_t i = a; i <= b; ++i) {
+        if (next[i] != from) continue;
+        stack.emplace_back(i, ny);
+        while (i <= b && next[i] == from) ++i;
+      }
+    }
+  }
+  return area;
+}
+
+// Labels every 8-connected region of pixels marked 1 (marking it 2) and returns the first pixel,
+// in row-major order, of each region of the largest area.
+std::vector<std::int64_t> largest_regions(StateArray& marks) {
+  const std::int64_t w = marks.cols();
+  const std::int64_t n = marks.size();
+  std::vector<std::pair<std::int64_t, std::int64_t>> regions;  // (first pixel, area)
+  std::int64_t best_area = 0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    if (marks.data()[i] != 1) continue;
+    const std::int64_t area = flood(marks, i % w, i / w, 1, 2);
+    regions.emplace_back(i, area);
+    best_area = std::max(best_area, area);
+  }
+  std::vector<std::int64_t> largest;
+  for (const auto& [first, area] : regions)
+    if (area == best_area) largest.push_back(first);
+  return largest;
+}
+
+void require_radius(double radius) {
+  if (!(std::isfinite(radius) && radius >= 0.0)) {
+    throw InvalidArgument("radius = " + format_value(radius) + " is invalid; accepted: a finite number >= 0");
+  }
+}
+
 }  // namespace
 
 WorldRaster::WorldRaster(const StateArray& occupancy, double res_x, double res_y, double x0, double y0)
@@ -47,12 +108,15 @@ WorldRaster::WorldRaster(const StateArray& occupancy, double res_x, double res_y
   // A point p of a pixel lies within sqrt(2)/2 of its centre c, and an occupied pixel square q
   // within sqrt(2)/2 of its own centre: |p - q| >= D - sqrt(2) for the centre distance D. The
   // margin below keeps the run strictly shorter than that bound whatever the rounding.
-  const DoubleArray d = distance_transform(occ_, 1.0, 1.0, true);
   free_run_.resize(height(), width());
-  for (Eigen::Index i = 0; i < d.size(); ++i) {
-    const double run = std::floor(d.data()[i] - 1.41421356237309504880 - 1e-6);
-    free_run_.data()[i] = static_cast<std::uint8_t>(run <= 0.0 ? 0.0 : std::min(run, double{kMaxFreeRun}));
-  }
+  const std::int64_t w = width();
+  distance_transform_rows(occ_, 1.0, 1.0, true, [this, w](Eigen::Index r, const double* d) {
+    std::uint8_t* out = free_run_.data() + r * w;
+    for (std::int64_t c = 0; c < w; ++c) {
+      const double run = std::floor(d[c] - 1.41421356237309504880 - 1e-6);
+      out[c] = static_cast<std::uint8_t>(run <= 0.0 ? 0.0 : std::min(run, double{kMaxFreeRun}));
+    }
+  });
 }
 
 std::int64_t WorldRaster::pixel_x(double x) const { return floor_index((x - x0_) / res_x_); }
@@ -65,8 +129,31 @@ bool WorldRaster::occupied_at(double x, double y) const {
 
 const DoubleArray& WorldRaster::clearance() const {
   ClearanceCache& cache = *clearance_;
-  std::call_once(cache.once, [this, &cache] { cache.data = distance_transform(occ_, res_x_, res_y_, true); });
+  std::call_once(cache.once, [this, &cache] {
+    cache.data = distance_transform(occ_, res_x_, res_y_, true);
+    cache.ready.store(true, std::memory_order_release);
+  });
   return cache.data;
+}
+
+void WorldRaster::for_each_clearance_row(const std::function<void(std::int64_t, const double*)>& emit) const {
+  if (clearance_->ready.load(std::memory_order_acquire)) {
+    const DoubleArray& cl = clearance_->data;
+    for (std::int64_t r = 0; r < height(); ++r) emit(r, cl.data() + r * width());
+    return;
+  }
+  distance_transform_rows(occ_, res_x_, res_y_, true, [&emit](Eigen::Index r, const double* row) { emit(r, row); });
+}
+
+StateArray WorldRaster::clear_of(double radius) const {
+  require_radius(radius);
+  StateArray mask(height(), width());
+  const std::int64_t w = width();
+  for_each_clearance_row([&mask, w, radius](std::int64_t r, const double* row) {
+    std::uint8_t* out = mask.data() + r * w;
+    for (std::int64_t c = 0; c < w; ++c) out[c] = row[c] > radius ? 1 : 0;
+  });
+  return mask;
 }
 
 bool WorldRaster::disc_free(double x, double y, double r) const {
@@ -108,9 +195,7 @@ StateArray WorldRaster::reachable_mask(double x, double y, double radius) const 
     throw InvalidArgument("start (" + format_value(x) + ", " + format_value(y) +
                           ") is invalid; accepted: finite coordinates");
   }
-  if (!(std::isfinite(radius) && radius >= 0.0)) {
-    throw InvalidArgument("radius = " + format_value(radius) + " is invalid; accepted: a finite number >= 0");
-  }
+  require_radius(radius);
   const std::int64_t sx = pixel_x(x);
   const std::int64_t sy = pixel_y(y);
   if (sx < 0 || sy < 0 || sx >= width() || sy >= height()) {
@@ -119,44 +204,36 @@ StateArray WorldRaster::reachable_mask(double x, double y, double radius) const 
                           format_value(x0_ + width_m()) + "] x [" + format_value(y0_) + ", " +
                           format_value(y0_ + height_m()) + "]");
   }
-  const DoubleArray& cl = clearance();
-  const std::int64_t w = width();
-  const std::int64_t h = height();
-  StateArray mask = StateArray::Zero(h, w);
-  std::vector<std::int64_t> stack;
-  auto passable = [&](std::int64_t px, std::int64_t py) {
-    return px >= 0 && py >= 0 && px < w && py < h && cl(py, px) > radius;
-  };
-  auto push = [&](std::int64_t px, std::int64_t py) {
-    if (passable(px, py) && mask(py, px) == 0) {
-      mask(py, px) = 1;
-      stack.push_back(py * w + px);
-    }
-  };
-  push(sx, sy);
-  if (stack.empty()) {
+  // 1 = a centre may stand here; the flood marks the reachable ones 2.
+  StateArray mask = clear_of(radius);
+  if (mask(sy, sx) == 1) {
+    flood(mask, sx, sy, 1, 2);
+  } else {
     // The start pixel's centre is too close to an obstacle; the disc centre at (x, y) may still be
     // fine, so accept the qualifying neighbours as seeds.
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx) push(sx + dx, sy + dy);
+    for (std::int64_t dy = -1; dy <= 1; ++dy)
+      for (std::int64_t dx = -1; dx <= 1; ++dx) {
+        const std::int64_t px = sx + dx;
+        const std::int64_t py = sy + dy;
+        if (px >= 0 && py >= 0 && px < width() && py < height() && mask(py, px) == 1) flood(mask, px, py, 1, 2);
+      }
   }
-  while (!stack.empty()) {
-    const std::int64_t idx = stack.back();
-    stack.pop_back();
-    const std::int64_t px = idx % w;
-    const std::int64_t py = idx / w;
-    for (int dy = -1; dy <= 1; ++dy)
-      for (int dx = -1; dx <= 1; ++dx)
-        if (dx != 0 || dy != 0) push(px + dx, py + dy);
-  }
+  for (Eigen::Index i = 0; i < mask.size(); ++i) mask.data()[i] = mask.data()[i] == 2 ? 1 : 0;
   return mask;
 }
 
 StateArray WorldRaster::reachable_free(double x, double y, double radius) const {
-  const StateArray centres = reachable_mask(x, y, radius);
-  const DoubleArray d = distance_transform(centres, res_x_, res_y_, false);
+  StateArray centres = reachable_mask(x, y, radius);
   const double reach = radius + 0.5 * std::hypot(res_x_, res_y_);
-  return ((d <= reach) && (occ_ == 0)).cast<std::uint8_t>();
+  const std::int64_t w = width();
+  // The transform reads its input before it emits the first row, so the rows are written over
+  // `centres`: no second whole-world mask.
+  distance_transform_rows(centres, res_x_, res_y_, false, [&](Eigen::Index r, const double* d) {
+    const std::uint8_t* occ = occ_.data() + r * w;
+    std::uint8_t* o = centres.data() + r * w;
+    for (std::int64_t c = 0; c < w; ++c) o[c] = (d[c] <= reach && occ[c] == 0) ? 1 : 0;
+  });
+  return centres;
 }
 
 std::pair<double, double> WorldRaster::max_clearance_point() const {
@@ -164,18 +241,85 @@ std::pair<double, double> WorldRaster::max_clearance_point() const {
     throw InvalidArgument("raster of " + std::to_string(width()) + " x " + std::to_string(height()) +
                           " pixels has no free pixel; accepted: a raster with at least one free pixel");
   }
-  const DoubleArray& cl = clearance();
   std::int64_t best = -1;
   double best_val = -1.0;
-  const double* data = cl.data();
-  const std::int64_t n = width() * height();
-  for (std::int64_t i = 0; i < n; ++i) {
-    if (occ_.data()[i] == 0 && data[i] > best_val) {
-      best_val = data[i];
-      best = i;
+  const std::int64_t w = width();
+  for_each_clearance_row([&](std::int64_t r, const double* row) {
+    const std::uint8_t* occ = occ_.data() + r * w;
+    for (std::int64_t c = 0; c < w; ++c) {
+      if (occ[c] == 0 && row[c] > best_val) {
+        best_val = row[c];
+        best = r * w + c;
+      }
     }
-  }
+  });
   return {center_x(best % width()), center_y(best / width())};
+}
+
+std::pair<double, double> WorldRaster::default_start(double radius) const {
+  require_radius(radius);
+  const std::int64_t w = width();
+  const std::int64_t n = w * height();
+  // One pass of the clearance: where a centre may stand (1) and the clearance to float precision.
+  // The exact doubles are recomputed afterwards for the few rows that can hold the maximum.
+  std::optional<DistanceColumns> columns;
+  if (!clearance_->ready.load(std::memory_order_acquire)) columns.emplace(occ_, true);
+  StateArray marks(height(), w);
+  std::vector<float> approx(static_cast<std::size_t>(n));
+  const auto one_row = [&](Eigen::Index r, const double* row) {
+    std::uint8_t* m = marks.data() + r * w;
+    float* a = approx.data() + r * w;
+    for (std::int64_t c = 0; c < w; ++c) {
+      m[c] = row[c] > radius ? 1 : 0;
+      a[c] = static_cast<float>(row[c]);
+    }
+  };
+  if (columns) {
+    columns->emit_all(res_x_, res_y_, one_row);
+  } else {
+    for_each_clearance_row(one_row);
+  }
+  const auto exact_rows = [&](const std::vector<Eigen::Index>& which, const DistanceRowSink& emit) {
+    if (columns) {
+      columns->emit_rows(res_x_, res_y_, which, emit);
+    } else {
+      for (const Eigen::Index r : which) emit(r, clearance_->data.data() + r * w);
+    }
+  };
+  const std::vector<std::int64_t> largest = largest_regions(marks);
+  if (largest.empty()) return max_clearance_point();
+  // Rounding to float is monotonic, so each region's exact maximum is among its pixels whose
+  // float equals the region's float maximum; only their rows are computed again, exactly.
+  double win_val = -1.0;
+  std::int64_t win_idx = -1;
+  std::uint8_t* m = marks.data();
+  for (const std::int64_t first : largest) {
+    flood(marks, first % w, first / w, 2, 3);
+    float top = -1.0F;
+    for (std::int64_t i = 0; i < n; ++i)
+      if (m[i] == 3 && approx[static_cast<std::size_t>(i)] > top) top = approx[static_cast<std::size_t>(i)];
+    std::vector<Eigen::Index> rows;
+    for (std::int64_t i = 0; i < n; ++i)
+      if (m[i] == 3 && approx[static_cast<std::size_t>(i)] == top && (rows.empty() || rows.back() != i / w))
+        rows.push_back(i / w);
+    double val = -1.0;
+    std::int64_t idx = -1;
+    exact_rows(rows, [&](Eigen::Index r, const double* row) {
+      const std::uint8_t* mr = m + r * w;
+      for (std::int64_t c = 0; c < w; ++c) {
+        if (mr[c] == 3 && row[c] > val) {
+          val = row[c];
+          idx = r * w + c;
+        }
+      }
+    });
+    if (val > win_val || (val == win_val && idx < win_idx)) {
+      win_val = val;
+      win_idx = idx;
+    }
+    flood(marks, first % w, first / w, 3, 2);
+  }
+  return {center_x(win_idx % w), center_y(win_idx / w)};
 }
 
 }  // namespace hybridmap

@@ -340,6 +340,18 @@ class WorldRaster:
         """
         (x, y) world centre of the free pixel of greatest clearance; ValueError if nothing is free
         """
+    def default_start(
+        self, radius: typing.SupportsFloat | typing.SupportsIndex
+    ) -> tuple[float, float]:
+        """
+        (x, y) world centre of the pixel of greatest clearance within the largest region a disc of this radius can reach (regions as reachable_mask; ties: greatest clearance, then first pixel in row-major order); max_clearance_point() when no pixel has clearance > radius
+        """
+    def clear_of(
+        self, radius: typing.SupportsFloat | typing.SupportsIndex
+    ) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        uint8 mask (height, width), 1 where clearance() > radius, streamed from the distance transform (no whole-world array of doubles)
+        """
     def occupied(
         self,
         px: typing.SupportsInt | typing.SupportsIndex,

@@ -13,7 +13,7 @@ import json
 import os
 import struct
 import tempfile
-from collections.abc import Iterator
+from collections.abc import Iterable, Iterator
 from pathlib import Path
 from typing import Any
 
@@ -62,6 +62,10 @@ def trinary(logodds: np.ndarray, free_threshold: float, occupied_threshold: floa
     return out
 
 
+#: Map rows converted and written at a time by :func:`write_map_server`.
+PGM_BLOCK_ROWS = 256
+
+
 def write_map_server(
     stem: str | os.PathLike[str],
     logodds: np.ndarray,
@@ -75,18 +79,51 @@ def write_map_server(
     """Write ``stem.pgm`` and ``stem.yaml`` in ROS map_server format.
 
     ``logodds`` rows grow with y; the PGM's first row is the top (largest y), as map_server reads
-    it. ``origin_xy`` is the world position of the lower-left corner of cell [0, 0].
+    it. ``origin_xy`` is the world position of the lower-left corner of cell [0, 0]. The values
+    are converted and written :data:`PGM_BLOCK_ROWS` rows at a time: no second map-sized copy.
     """
+    lo = np.asarray(logodds)
+    if lo.ndim != 2:
+        raise ValueError(f"logodds shape = {lo.shape} is invalid; accepted: a 2D array")
+    h, w = lo.shape
+
+    def blocks() -> Iterator[np.ndarray]:
+        for top in range(h, 0, -PGM_BLOCK_ROWS):
+            rows = lo[max(top - PGM_BLOCK_ROWS, 0) : top]
+            yield trinary(rows, free_threshold, occupied_threshold)[::-1]
+
+    return write_map_server_blocks(stem, w, h, blocks(), origin_xy, resolution)
+
+
+def write_map_server_blocks(
+    stem: str | os.PathLike[str],
+    width: int,
+    height: int,
+    blocks: Iterable[np.ndarray],
+    origin_xy: tuple[float, float],
+    resolution: float,
+) -> tuple[Path, Path]:
+    """Write ``stem.pgm`` and ``stem.yaml`` from map_server values (254 free, 0 occupied, 205
+    unknown) handed over in blocks of whole rows, top row (largest y) first, each ``(k, width)``
+    uint8, ``height`` rows in all: a map is written without ever being dense in memory."""
     import yaml
 
     stem = Path(stem)
     pgm = stem.with_suffix(".pgm")
     yml = stem.with_suffix(".yaml")
-    img = trinary(np.asarray(logodds), free_threshold, occupied_threshold)[::-1]
-    h, w = img.shape
+    written = 0
     with atomic_write(pgm) as f:
-        f.write(f"P5\n# hybridmap\n{w} {h}\n255\n".encode("ascii"))
-        f.write(np.ascontiguousarray(img).tobytes())
+        f.write(f"P5\n# hybridmap\n{width} {height}\n255\n".encode("ascii"))
+        for block in blocks:
+            b = np.asarray(block, dtype=np.uint8)
+            if b.ndim != 2 or b.shape[1] != width:
+                raise ValueError(
+                    f"PGM block of shape {b.shape} is invalid; accepted: (rows, {width}) uint8"
+                )
+            f.write(np.ascontiguousarray(b).tobytes())
+            written += b.shape[0]
+        if written != height:
+            raise ValueError(f"PGM blocks hold {written} rows; accepted: exactly {height}")
     meta = {
         "image": pgm.name,
         "resolution": float(resolution),

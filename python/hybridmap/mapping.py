@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
 
@@ -16,7 +17,14 @@ import numpy as np
 
 from . import _core
 from .config import ExplorationConfig, LaserConfig, MapConfig
-from .io import load_hybrid_map, save_hybrid_map, write_map_server
+from .io import (
+    PGM_UNKNOWN,
+    load_hybrid_map,
+    save_hybrid_map,
+    trinary,
+    write_map_server,
+    write_map_server_blocks,
+)
 from .topology import TopologicalMap
 
 MAP_FILE = "map.hmap"
@@ -113,12 +121,40 @@ class HybridMap:
     # ------------------------------------------------------------------ files
 
     def write_map_server(self, stem: str | os.PathLike[str]) -> tuple[Path, Path]:
-        arr, origin = self.dense()
+        """ROS map_server PGM + YAML over the bounding box of all grids, streamed one row of
+        grids at a time (the same bytes as converting the dense export, without building it)."""
         c = self.config.cell_size
-        return write_map_server(
-            stem, arr, (origin[0] * c, origin[1] * c), c,
-            self.model.free_threshold, self.model.occupied_threshold,
-        )  # fmt: skip
+        box = self.supergrid.bounding_box()
+        if box is None:  # no grid yet: an empty map
+            arr, origin = self.dense()
+            return write_map_server(
+                stem, arr, (origin[0] * c, origin[1] * c), c,
+                self.model.free_threshold, self.model.occupied_threshold,
+            )  # fmt: skip
+        (cx0, cy0), (cx1, cy1) = box
+        width, height = cx1 - cx0 + 1, cy1 - cy0 + 1
+        return write_map_server_blocks(
+            stem, width, height, self._pgm_strips(cx0, cy0, cx1, cy1), (cx0 * c, cy0 * c), c
+        )
+
+    def _pgm_strips(self, cx0: int, cy0: int, cx1: int, cy1: int) -> Iterator[np.ndarray]:
+        """map_server values, one row of grids at a time, top first (cells outside every grid
+        are unknown, as in the dense export)."""
+        n = self.config.grid_cells
+        by_row: dict[int, list[int]] = {}
+        for ix, iy in self.supergrid.keys():
+            by_row.setdefault(int(iy), []).append(int(ix))
+        ft, ot = self.model.free_threshold, self.model.occupied_threshold
+        width = cx1 - cx0 + 1
+        for iy in range(cy1 // n, cy0 // n - 1, -1):
+            strip = np.full((n, width), PGM_UNKNOWN, dtype=np.uint8)
+            for ix in by_row.get(iy, ()):
+                c0 = ix * n - cx0
+                strip[:, c0 : c0 + n] = trinary(
+                    np.asarray(self.supergrid.grid_array((ix, iy))), ft, ot
+                )
+            lo, hi = max(cy0 - iy * n, 0), min(cy1 - iy * n + 1, n)  # rows inside the box
+            yield strip[lo:hi][::-1]
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Save every grid (bit-exact), the graph with its attributes and the parameters."""

@@ -9,13 +9,26 @@ import json
 from pathlib import Path
 from typing import Any
 
-from .io import atomic_write
+from .io import atomic_write, write_map_server
 
 
 def write_json(path: Path, data: dict[str, Any]) -> None:
     with atomic_write(path, "w") as f:
         json.dump(data, f, indent=2)
         f.write("\n")
+
+
+def _write_pgm(m: Any, arr: Any, origin: tuple[int, int], stem: Path) -> None:
+    """The map_server export: a hybrid map streams it from its grids; any other map converts the
+    dense array the picture already used, rather than exporting a second copy."""
+    if hasattr(m, "supergrid"):
+        m.write_map_server(stem)
+        return
+    cell = m.config.cell_size
+    write_map_server(
+        stem, arr, (origin[0] * cell, origin[1] * cell), cell,
+        m.model.free_threshold, m.model.occupied_threshold,
+    )  # fmt: skip
 
 
 def write_outputs(result: Any, out: Path) -> Path:
@@ -53,7 +66,7 @@ def write_outputs(result: Any, out: Path) -> Path:
         )
         graph.to_graphml(out / "topology.graphml")
         files += ["topology.png", "topology.graphml"]
-    m.write_map_server(out / "map")
+    _write_pgm(m, arr, origin, out / "map")
     if hasattr(m, "save"):
         m.save(out / "map.hmap")
         files.append("map.hmap")

@@ -52,6 +52,15 @@ _END = "#e53935"
 
 _NORMAL = {"N": (0.0, 1.0), "S": (0.0, -1.0), "E": (1.0, 0.0), "W": (-1.0, 0.0)}
 
+#: Span in metres up to which pictures use their nominal line widths and marker sizes; beyond
+#: it both shrink with the span (to floors), so a kilometre map is not a blot of markers.
+NOMINAL_SPAN_M = 60.0
+#: Largest side, in samples, of a raster handed to matplotlib (the map's cells, the world's
+#: pixels): larger ones are reduced by blocks first, walls kept (the figure has ~1500 pixels).
+MAX_RASTER_SIDE = 2400
+_MIN_LINE_SCALE = 0.25
+_MIN_MARKER_SCALE = 0.15
+
 
 # ------------------------------------------------------------------------------ public API
 
@@ -124,12 +133,20 @@ def plot_map(
         gy0 * cell_size,
         (gy0 + height) * cell_size,
     )
+    keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
+    if grid_keys is None:
+        keys |= _observed_grids(lo, gx0, gy0, grid_cells)
+        keys |= {(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)}
+    explored = _explored_box(lo.size > 0, map_extent, keys, grid_m, traj, g)
+    scale = _extent_scale(explored)
+    lw, mk = max(scale, _MIN_LINE_SCALE), max(scale, _MIN_MARKER_SCALE)
     bounds = _Bounds()
     if lo.size:
+        cls, shown_extent = _reduce_classes(_map_classes(lo, p_free, p_occupied), map_extent)
         ax.imshow(
-            _map_rgb(lo, p_free, p_occupied),
+            _PALETTE[cls],
             origin="lower",
-            extent=map_extent,
+            extent=shown_extent,
             interpolation="nearest",
             zorder=1,
         )
@@ -141,12 +158,8 @@ def plot_map(
         Patch(facecolor=_UNKNOWN, label="unknown"),
     ]
 
-    keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
-    if grid_keys is None:
-        keys |= _observed_grids(lo, gx0, gy0, grid_cells)
-        keys |= {(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)}
     if keys:
-        _draw_grids(ax, sorted(keys), grid_m, label_grids)
+        _draw_grids(ax, sorted(keys), grid_m, label_grids and scale == 1.0, lw=lw)
         for ix, iy in keys:
             bounds.add_box(ix * grid_m, (ix + 1) * grid_m, iy * grid_m, (iy + 1) * grid_m)
         handles.append(
@@ -155,6 +168,7 @@ def plot_map(
 
     if world_occupancy is not None:
         world, extent = _world(world_occupancy, lo.shape, map_extent)
+        world, extent = _crop_world(world, extent, explored, grid_m)
         if world.any() and not world.all():
             ax.contour(
                 world.astype(np.float32),
@@ -162,7 +176,7 @@ def plot_map(
                 extent=extent,
                 origin="lower",
                 colors=_WORLD,
-                linewidths=0.7,
+                linewidths=0.7 * lw,
                 alpha=0.9,
                 zorder=3,
             )
@@ -170,7 +184,7 @@ def plot_map(
         handles.append(Line2D([], [], color=_WORLD, lw=1.0, label="world walls"))
 
     if len(traj):
-        ax.plot(traj[:, 0], traj[:, 1], color=_TRAJECTORY, lw=1.1, alpha=0.9, zorder=4)
+        ax.plot(traj[:, 0], traj[:, 1], color=_TRAJECTORY, lw=1.1 * lw, alpha=0.9, zorder=4)
         ax.plot(*traj[0], marker="^", ms=9, mfc=_START, mec="black", mew=0.8, ls="", zorder=8)
         ax.plot(*traj[-1], marker="*", ms=13, mfc=_END, mec="black", mew=0.8, ls="", zorder=8)
         bounds.add_points(traj)
@@ -181,8 +195,9 @@ def plot_map(
         ]
 
     if g.number_of_nodes():
-        _draw_gateway_spans(ax, g)
-        pos = _draw_graph(ax, g, offset=0.06 * grid_m, area_size=70, gateway_size=26)
+        _draw_gateway_spans(ax, g, lw=lw)
+        pos = _draw_graph(ax, g, offset=0.06 * grid_m, area_size=70 * mk * mk,
+                          gateway_size=26 * mk * mk, lw_scale=lw)  # fmt: skip
         bounds.add_points(np.array(list(pos.values())))
         handles += _graph_handles(g)
 
@@ -236,17 +251,22 @@ def plot_topology(
     fig, ax = _new_figure(figsize, dpi)
     bounds = _Bounds()
     grid_m = _positive(grid_size_m, "grid_size_m") if grid_size_m is not None else None
+    scale = _extent_scale(_explored_box(False, (0, 0, 0, 0), set(), 0.0, np.zeros((0, 2)), g))
+    lw, mk = max(scale, _MIN_LINE_SCALE), max(scale, _MIN_MARKER_SCALE)
     if grid_m is not None and g.number_of_nodes():
         keys = sorted({(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)})
-        _draw_grids(ax, keys, grid_m, label=False, alpha=0.25)
+        _draw_grids(ax, keys, grid_m, label=False, alpha=0.25, lw=lw)
         for ix, iy in keys:
             bounds.add_box(ix * grid_m, (ix + 1) * grid_m, iy * grid_m, (iy + 1) * grid_m)
     if g.number_of_nodes():
         offset = 0.07 * (grid_m if grid_m is not None else 3.43)
-        pos = _draw_graph(ax, g, offset=offset, area_size=150, gateway_size=40, lw_scale=1.4)
+        pos = _draw_graph(ax, g, offset=offset, area_size=150 * mk * mk,
+                          gateway_size=40 * mk * mk, lw_scale=1.4 * lw)  # fmt: skip
         bounds.add_points(np.array(list(pos.values())))
         for n, d in g.nodes(data=True):
             x, y = pos[n]
+            if scale < 1.0:  # labels of a wide map would cover one another
+                continue
             if d["kind"] == "area":
                 ax.annotate(
                     f"[{d['grid_ix']}, {d['grid_iy']}]",
@@ -394,16 +414,115 @@ def _counts(g: nx.Graph) -> dict[str, int]:
     return {"area": kinds.count("area"), "gateway": kinds.count("gateway")}
 
 
-def _map_rgb(lo: np.ndarray, p_free: float, p_occupied: float) -> np.ndarray:
-    """Cell classes to colours, vectorised: unknown / free / occupied / uncertain."""
+_PALETTE = np.array([_UNKNOWN, _FREE, _OCCUPIED, _UNCERTAIN], dtype=np.float32)
+# Which class a reduced block shows: occupied over free over uncertain over unknown (walls stay).
+_PRIORITY = np.array([0, 2, 3, 1], dtype=np.uint8)
+_CLASS_OF_PRIORITY = np.array([0, 3, 1, 2], dtype=np.uint8)
+
+
+def _map_classes(lo: np.ndarray, p_free: float, p_occupied: float) -> np.ndarray:
+    """Cell classes, vectorised: 0 unknown / 1 free / 2 occupied / 3 uncertain."""
     l_free = math.log(p_free / (1.0 - p_free))
     l_occ = math.log(p_occupied / (1.0 - p_occupied))
     cls = np.full(lo.shape, 3, dtype=np.uint8)  # uncertain
     cls[lo < l_free] = 1
     cls[lo > l_occ] = 2
     cls[lo == 0.0] = 0
-    palette = np.array([_UNKNOWN, _FREE, _OCCUPIED, _UNCERTAIN], dtype=np.float32)
-    return palette[cls]
+    return cls
+
+
+def _block_reduce(a: np.ndarray, k: int, fill: int) -> np.ndarray:
+    """Maximum over k x k blocks (the array padded with ``fill`` to whole blocks)."""
+    h, w = a.shape
+    bh, bw = -(-h // k), -(-w // k)
+    padded = np.full((bh * k, bw * k), fill, dtype=a.dtype)
+    padded[:h, :w] = a
+    return padded.reshape(bh, k, bw, k).max(axis=(1, 3))
+
+
+def _reduce_factor(shape: tuple[int, ...]) -> int:
+    return max(1, -(-max(shape) // MAX_RASTER_SIDE)) if len(shape) == 2 and min(shape) else 1
+
+
+def _padded_extent(
+    extent: tuple[float, float, float, float], shape: tuple[int, int], k: int
+) -> tuple[float, float, float, float]:
+    """The extent of an array of ``shape`` over ``extent`` once padded to whole k x k blocks."""
+    h, w = shape
+    x0, x1, y0, y1 = extent
+    return (x0, x0 + (x1 - x0) * (-(-w // k) * k) / w, y0, y0 + (y1 - y0) * (-(-h // k) * k) / h)
+
+
+def _reduce_classes(
+    cls: np.ndarray, extent: tuple[float, float, float, float]
+) -> tuple[np.ndarray, tuple[float, float, float, float]]:
+    """A map wider than MAX_RASTER_SIDE cells, reduced by blocks (walls kept), with its extent."""
+    k = _reduce_factor(cls.shape)
+    if k == 1:
+        return cls, extent
+    reduced = _CLASS_OF_PRIORITY[_block_reduce(_PRIORITY[cls], k, 0)]
+    return reduced, _padded_extent(extent, cls.shape, k)
+
+
+def _explored_box(
+    has_map: bool,
+    map_extent: tuple[float, float, float, float],
+    keys: set[tuple[int, int]],
+    grid_m: float,
+    traj: np.ndarray,
+    g: nx.Graph,
+) -> tuple[float, float, float, float] | None:
+    """(x0, x1, y0, y1) around everything explored: the map, its grids, the trajectory and the
+    graph's nodes; None when there is nothing."""
+    b = _Bounds()
+    if has_map:
+        b.add_box(*map_extent)
+    for ix, iy in keys:
+        b.add_box(ix * grid_m, (ix + 1) * grid_m, iy * grid_m, (iy + 1) * grid_m)
+    b.add_points(traj)
+    if g.number_of_nodes():
+        b.add_points(np.array([(float(d["x"]), float(d["y"])) for _, d in g.nodes(data=True)]))
+    if not np.all(np.isfinite(b.lo)):
+        return None
+    return (float(b.lo[0]), float(b.hi[0]), float(b.lo[1]), float(b.hi[1]))
+
+
+def _extent_scale(box: tuple[float, float, float, float] | None) -> float:
+    """1 up to NOMINAL_SPAN_M, then NOMINAL_SPAN_M / span: line widths and markers follow it."""
+    if box is None:
+        return 1.0
+    span = max(box[1] - box[0], box[3] - box[2])
+    return 1.0 if span <= NOMINAL_SPAN_M else NOMINAL_SPAN_M / span
+
+
+def _crop_world(
+    world: np.ndarray,
+    extent: tuple[float, float, float, float],
+    explored: tuple[float, float, float, float] | None,
+    grid_m: float,
+) -> tuple[np.ndarray, tuple[float, float, float, float]]:
+    """The ground truth cut to the explored box (grown by a grid or 5 % of its span) and reduced
+    by blocks to at most MAX_RASTER_SIDE pixels a side: a kilometre world is neither drawn nor
+    framed whole around a small explored part. A world the box covers is returned unchanged."""
+    x0, x1, y0, y1 = extent
+    h, w = world.shape
+    if explored is not None and h and w:
+        margin = max(grid_m, 0.05 * max(explored[1] - explored[0], explored[3] - explored[2]))
+        px = (x1 - x0) / w
+        py = (y1 - y0) / h
+        c0 = max(int(math.floor((explored[0] - margin - x0) / px)), 0)
+        c1 = min(int(math.ceil((explored[1] + margin - x0) / px)), w)
+        r0 = max(int(math.floor((explored[2] - margin - y0) / py)), 0)
+        r1 = min(int(math.ceil((explored[3] + margin - y0) / py)), h)
+        if (c0, c1, r0, r1) != (0, w, 0, h) and c1 > c0 and r1 > r0:
+            world = world[r0:r1, c0:c1]
+            extent = (x0 + c0 * px, x0 + c1 * px, y0 + r0 * py, y0 + r1 * py)
+    world = world.astype(bool)
+    k = _reduce_factor(world.shape)
+    if k > 1:
+        reduced = _block_reduce(world, k, 0)
+        return reduced, _padded_extent(extent, world.shape, k)
+    return world, extent
 
 
 def _observed_grids(lo: np.ndarray, gx0: int, gy0: int, n: int) -> set[tuple[int, int]]:
@@ -422,7 +541,12 @@ def _observed_grids(lo: np.ndarray, gx0: int, gy0: int, n: int) -> set[tuple[int
 
 
 def _draw_grids(
-    ax: Any, keys: Sequence[tuple[int, int]], grid_m: float, label: bool, alpha: float = 0.55
+    ax: Any,
+    keys: Sequence[tuple[int, int]],
+    grid_m: float,
+    label: bool,
+    alpha: float = 0.55,
+    lw: float = 1.0,
 ) -> None:
     segs = set()
     for ix, iy in keys:
@@ -437,7 +561,7 @@ def _draw_grids(
         LineCollection(
             sorted(segs),
             colors=_GRID,
-            linewidths=0.6,
+            linewidths=0.6 * lw,
             linestyles=(0, (4, 2)),
             alpha=alpha,
             zorder=2,
@@ -512,11 +636,12 @@ def _draw_graph(
                    linewidths=1.0 * lw_scale, zorder=7)  # fmt: skip
         if current.any():
             ax.scatter(xy[current, 0], xy[current, 1], s=area_size * 2.6, marker="o",
-                       facecolors="none", edgecolors="black", linewidths=1.6, zorder=7)  # fmt: skip
+                       facecolors="none", edgecolors="black", linewidths=1.6 * min(lw_scale, 1.0),
+                       zorder=7)  # fmt: skip
     return pos
 
 
-def _draw_gateway_spans(ax: Any, g: nx.Graph) -> None:
+def _draw_gateway_spans(ax: Any, g: nx.Graph, lw: float = 1.0) -> None:
     """The metric gateways as thick strokes along the grid edges."""
     segs = []
     for _, d in g.nodes(data=True):
@@ -529,7 +654,7 @@ def _draw_gateway_spans(ax: Any, g: nx.Graph) -> None:
             segs.append(((x, y - half), (x, y + half)))
     if segs:
         ax.add_collection(
-            LineCollection(segs, colors=_GATEWAY, linewidths=3.0, alpha=0.45, capstyle="butt",
+            LineCollection(segs, colors=_GATEWAY, linewidths=3.0 * lw, alpha=0.45, capstyle="butt",
                            zorder=3)
         )  # fmt: skip
 
@@ -578,7 +703,7 @@ def _world(
             )
     else:
         raster, extent = world_occupancy, map_extent
-    world = np.asarray(raster).astype(bool)
+    world = np.asarray(raster)  # made boolean once cropped: a kilometre raster is not copied whole
     if world.ndim != 2 or (raster is world_occupancy and world.shape != map_shape):
         raise ValueError(
             f"world_occupancy shape = {world.shape} is invalid; accepted: the map's shape "

@@ -369,43 +369,13 @@ class World:
         of ``radius`` can move in.
 
         A Stage bitmap often has free space outside the building too (autolab's corners); the
-        largest connected region is the environment, so the start is chosen there."""
-        clear = np.asarray(self._raster.clearance())
-        eligible = clear > radius
-        if not eligible.any():
-            x, y = self._raster.max_clearance_point()
-            return (x, y, 0.0)
-        best_mask: np.ndarray | None = None
-        best_area = 0
-        remaining = int(eligible.sum())
-        masked = np.where(eligible, clear, -1.0)
-        # One C++ flood fill per region, largest clearance first, until no region left can be
-        # larger than the best found.
-        while remaining > best_area:
-            k = int(np.argmax(masked))
-            if masked.flat[k] <= radius:
-                break
-            py, px = divmod(k, clear.shape[1])
-            x = self.origin[0] + (px + 0.5) * self.res_x
-            y = self.origin[1] + (py + 0.5) * self.res_y
-            region = np.asarray(self._raster.reachable_mask(x, y, radius), dtype=bool)
-            area = int(region.sum())
-            if area == 0:
-                masked.flat[k] = -1.0
-                remaining -= 1
-                continue
-            if area > best_area:
-                best_area, best_mask = area, region
-            masked[region] = -1.0
-            remaining -= area
-        assert best_mask is not None
-        k = int(np.argmax(np.where(best_mask, clear, -1.0)))
-        py, px = divmod(k, clear.shape[1])
-        return (
-            self.origin[0] + (px + 0.5) * self.res_x,
-            self.origin[1] + (py + 0.5) * self.res_y,
-            0.0,
-        )
+        largest connected region is the environment, so the start is chosen there. Computed in
+        C++ from the streamed clearance (no whole-world array of doubles)."""
+        r = _finite_number("radius", radius)
+        if r < 0:
+            raise WorldError(f"radius = {radius!r} is invalid; accepted: a finite number >= 0")
+        x, y = self._raster.default_start(r)
+        return (x, y, 0.0)
 
     def reachable_mask(
         self, start_xy: Sequence[float] | None = None, radius: float = DEFAULT_RADIUS

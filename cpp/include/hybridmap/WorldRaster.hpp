@@ -4,7 +4,9 @@
 ///        pixels may be anisotropic).
 #pragma once
 
+#include <atomic>
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <utility>
@@ -18,6 +20,9 @@ namespace hybridmap {
 /// rectangle [x0 + px * res_x, x0 + (px + 1) * res_x) x [y0 + py * res_y, y0 + (py + 1) * res_y).
 /// Everything outside the raster is occupied (a solid border around the world).
 ///
+/// The raster is kept at its image's resolution, one byte a pixel for the occupancy and one for the
+/// free run; nothing is upsampled. The metric clearance is a whole array of doubles only when asked
+/// for (clearance()); the start, reachability and coverage queries stream it row by row instead.
 /// Copies share the lazily computed clearance map (the raster never changes after construction).
 class WorldRaster {
  public:
@@ -70,8 +75,23 @@ class WorldRaster {
 
   /// Euclidean distance in metres from every pixel centre to the centre of the nearest occupied
   /// pixel, the solid border counting as occupied (occupied pixels: 0). Computed on first use,
-  /// then cached. H x W, row 0 = lowest y.
+  /// then cached (8 bytes a pixel: the queries below do not need it). H x W, row 0 = lowest y.
   const DoubleArray& clearance() const;
+
+  /// Hands the clearance to `emit` row by row (row 0 first), bit for bit as clearance(): from the
+  /// cache when it exists, else streamed from the distance transform without caching.
+  void for_each_clearance_row(const std::function<void(std::int64_t, const double*)>& emit) const;
+
+  /// H x W mask, 1 where clearance() > radius: where a disc of that radius may put its centre.
+  StateArray clear_of(double radius) const;
+
+  /// The default start: the centre of the pixel of greatest clearance (first in row-major order on
+  /// ties) within the largest region reachable_mask() gives for this radius (ties between regions:
+  /// the one of greatest clearance, then the one whose best pixel comes first). When no pixel has
+  /// clearance > radius, max_clearance_point(). A Stage bitmap often has free space outside the
+  /// building too: the largest region is the environment.
+  /// @throws InvalidArgument for a bad radius or a raster without a free pixel.
+  std::pair<double, double> default_start(double radius) const;
 
   /// Exact footprint test: true iff no occupied pixel rectangle and no point outside the raster
   /// lies strictly inside the disc of radius r around (x, y) (touching is allowed).
@@ -104,6 +124,7 @@ class WorldRaster {
  private:
   struct ClearanceCache {
     std::once_flag once;
+    std::atomic<bool> ready{false};
     DoubleArray data;
   };
   StateArray occ_;
