@@ -7,7 +7,7 @@ of ``hybridmap.worlds_large`` (a Stage-style bitmap at 0.1 m/pixel loaded with `
 Both mappers explore each from the default start, seed 0, default parameters; the global
 baseline's simulated time is capped where it stops being practical (``GLOBAL_CAPS``).
 
-Every run is its own process (``--one``), so its peak RSS (``ru_maxrss``) is its own. Per run:
+Every run is its own process (``--one``), so its peak RSS (``VmHWM``) is its own. Per run:
 
 * start-up: imports, world loading (the raster and its free-run table), the default start —
   everything before the first simulated step; the coverage reference (``sim.reference_free``,
@@ -51,6 +51,14 @@ CAMPUS_RES = 0.1
 
 
 def _rss_mb() -> float:
+    """This process's peak resident set, MB: VmHWM, which starts afresh at exec (ru_maxrss
+    would carry the parent's peak over into a child it forked)."""
+    try:
+        for line in Path("/proc/self/status").read_text().splitlines():
+            if line.startswith("VmHWM:"):
+                return int(line.split()[1]) / 1024.0
+    except OSError:
+        pass
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0  # KiB on Linux
 
 
@@ -105,11 +113,12 @@ def run_one(spec: dict[str, Any]) -> dict[str, Any]:
     cell = cfg.map.cell_size
     explored = float((states == 1).sum()) * cell * cell
     with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(spec.get("keep_outputs") or tmp)  # kept to be looked at, when asked
         t0 = time.perf_counter()
-        res.save(tmp)
+        res.save(folder)
         t_out = time.perf_counter() - t0
-        pics = {k: _picture_px(Path(tmp) / f"{k}.png") for k in ("map", "topology")}
-        pgm_bytes = (Path(tmp) / "map.pgm").stat().st_size
+        pics = {k: _picture_px(folder / f"{k}.png") for k in ("map", "topology")}
+        pgm_bytes = (folder / "map.pgm").stat().st_size
     steps = max(int(s["steps"]), 1)
     us = {k: 1e6 * float(v) / steps for k, v in s["timings_s"].items()}
     startup = t_import + t_load + t_start
@@ -294,6 +303,14 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tiles", type=int, nargs="+", default=None, help="default 1 2 4 8")
     ap.add_argument("--no-campus", action="store_true", help="leave the campus out")
     ap.add_argument("--max-sim-time", type=float, default=None, help="default 7200")
+    ap.add_argument(
+        "--runs-from",
+        type=Path,
+        nargs="+",
+        default=[],
+        help="JSON files of runs made with --one (one object a line): used instead of running "
+        "the same world and mapper again",
+    )
     ap.add_argument("--work-dir", type=Path, default=Path(tempfile.gettempdir()) / "bench_scale")
     ap.add_argument("--out-dir", type=Path, default=OUT_DIR)
     a = ap.parse_args(argv)
@@ -307,9 +324,15 @@ def main(argv: list[str] | None = None) -> int:
         return 2
     a.work_dir.mkdir(parents=True, exist_ok=True)
     campus = None if (a.quick or a.no_campus) else _campus_image(a.work_dir)
+    done = {}
+    for f in a.runs_from:
+        for line in f.read_text().splitlines():
+            if line.strip().startswith("{"):
+                r = json.loads(line)
+                done[(r["name"], r["mapper"])] = r
     results = []
     for spec in _specs(tiles, campus, max_sim):
-        r = _spawn(spec)
+        r = done.get((spec["name"], spec["mapper"])) or _spawn(spec)
         results.append(r)
         print(json.dumps({k: r.get(k) for k in ("name", "mapper", "startup_s", "peak_rss_mb",
                                                 "rtf_process", "error")}), flush=True)  # fmt: skip

@@ -119,3 +119,35 @@ TEST(DistanceTransform, RejectsNonPositiveOrNonFiniteSpacing) {
     EXPECT_NE(std::string(e.what()).find("spacing_x = 0"), std::string::npos);
   }
 }
+
+TEST(DistanceTransform, RowsStreamedEqualTheWholeTransformBitForBit) {
+  std::mt19937 rng(11);
+  for (const bool border : {true, false}) {
+    const StateArray obs = random_obstacles(rng, 23, 31, 0.05);
+    const DoubleArray whole = hybridmap::distance_transform(obs, 0.07, 0.03, border);
+    DoubleArray streamed(obs.rows(), obs.cols());
+    Eigen::Index next = 0;
+    hybridmap::distance_transform_rows(obs, 0.07, 0.03, border, [&](Eigen::Index r, const double* row) {
+      EXPECT_EQ(r, next++);  // row 0 first, every row once
+      for (Eigen::Index c = 0; c < obs.cols(); ++c) streamed(r, c) = row[c];
+    });
+    EXPECT_EQ(next, obs.rows());
+    EXPECT_TRUE((streamed == whole).all());
+  }
+}
+
+TEST(DistanceTransform, ColumnsGiveChosenRowsAgainAtAnySpacing) {
+  std::mt19937 rng(5);
+  const StateArray obs = random_obstacles(rng, 17, 12, 0.08);
+  const hybridmap::DistanceColumns columns(obs, true);
+  for (const auto& [sx, sy] : {std::pair{1.0, 1.0}, std::pair{0.05, 0.09}}) {
+    const DoubleArray whole = hybridmap::distance_transform(obs, sx, sy, true);
+    std::vector<Eigen::Index> seen;
+    columns.emit_rows(sx, sy, {9, 2, 16}, [&](Eigen::Index r, const double* row) {
+      seen.push_back(r);
+      for (Eigen::Index c = 0; c < obs.cols(); ++c) EXPECT_EQ(row[c], whole(r, c));
+    });
+    EXPECT_EQ(seen, (std::vector<Eigen::Index>{9, 2, 16}));
+  }
+  EXPECT_THROW(columns.emit_rows(1.0, 1.0, {17}, [](Eigen::Index, const double*) {}), hybridmap::InvalidArgument);
+}

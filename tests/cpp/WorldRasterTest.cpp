@@ -116,6 +116,37 @@ TEST(WorldRaster, ClearanceEqualsBruteForceIncludingTheBorder) {
   }
 }
 
+TEST(WorldRaster, ClearOfIsTheClearanceThresholdWithOrWithoutTheCache) {
+  const WorldRaster streamed(random_raster(19, 23, 0.06, 4), 0.05, 0.08);
+  const WorldRaster cached = streamed;
+  const auto& cl = cached.clearance();  // shared: computed after the copy, used by both
+  const WorldRaster fresh(random_raster(19, 23, 0.06, 4), 0.05, 0.08);  // never cached
+  for (const double r : {0.0, 0.05, 0.1, 0.16, 0.3}) {
+    const StateArray expected = (cl > r).cast<std::uint8_t>();
+    EXPECT_TRUE((cached.clear_of(r) == expected).all()) << r;
+    EXPECT_TRUE((fresh.clear_of(r) == expected).all()) << r;
+  }
+}
+
+TEST(WorldRaster, DefaultStartIsTheBestPixelOfTheLargestRegion) {
+  // Two rooms split by a wall, the right one larger: the start is in the right room, at the first
+  // pixel (row-major) of its greatest clearance (1.1 m, columns 26 to 29 of row 10).
+  StateArray a = StateArray::Zero(21, 40);
+  a.col(15).setConstant(1);
+  const WorldRaster world(a, 0.1, 0.1);
+  const auto [x, y] = world.default_start(0.25);
+  EXPECT_DOUBLE_EQ(x, world.center_x(26));
+  EXPECT_DOUBLE_EQ(y, world.center_y(10));
+  // Equal rooms: the one whose best pixel comes first in row-major order (the left one).
+  StateArray b = StateArray::Zero(21, 41);
+  b.col(20).setConstant(1);
+  const WorldRaster twin(b, 0.1, 0.1);
+  EXPECT_DOUBLE_EQ(twin.default_start(0.25).first, twin.center_x(9));
+  // Nothing has clearance above the radius: the free pixel of greatest clearance.
+  EXPECT_EQ(world.default_start(5.0), world.max_clearance_point());
+  EXPECT_THROW(world.default_start(-1.0), hybridmap::InvalidArgument);
+}
+
 TEST(WorldRaster, ClearanceIsComputedOnceAndSharedByCopies) {
   const WorldRaster world(random_raster(8, 9, 0.1, 1), 0.1, 0.1);
   const auto* first = &world.clearance();
