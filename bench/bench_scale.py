@@ -45,7 +45,7 @@ ROOT = Path(__file__).resolve().parents[1]
 OUT_DIR = ROOT / "bench" / "results"
 STAGES = ("laser", "mapping", "explorer", "topology", "planning", "vfh", "robot")
 #: Simulated-time caps of the global baseline, by world (seconds); absent = no cap.
-GLOBAL_CAPS = {"office_8x8": 1800.0, "campus": 900.0}
+GLOBAL_CAPS = {"office_4x4": 900.0, "office_8x8": 600.0, "campus": 900.0}
 CAMPUS_SIZE = (1200.0, 615.0)
 CAMPUS_RES = 0.1
 
@@ -125,6 +125,7 @@ def run_one(spec: dict[str, Any]) -> dict[str, Any]:
     total = startup + t_explore + t_out
     return {
         **spec,
+        "loadavg_at_end": [round(v, 2) for v in os.getloadavg()],
         "world_px": [int(world.shape[1]), int(world.shape[0])],
         "world_m2": round(world.width_m * world.height_m, 1),
         "startup_s": round(startup, 3),
@@ -252,6 +253,8 @@ def plot(results: list[dict[str, Any]], path: Path) -> None:
             continue
         xs = [max(r["explored_m2"], 1.0) for r in rs]
         for k in ("laser", "mapping", "explorer", "topology", "planning", "vfh"):
+            if not any(r["us_per_step"].get(k, 0.0) > 0 for r in rs):
+                continue  # a stage this mapper does not have (the global map has no topology)
             ys = [max(r["us_per_step"].get(k, 0.0), 0.01) for r in rs]
             ax.plot(xs, ys, style, color=colours[k], label=f"{mapper} {k}", ms=4, lw=1.2)
         ax.plot(xs, [_total(r) for r in rs], style, color="black", label=f"{mapper} total", lw=2)
@@ -281,7 +284,7 @@ def plot(results: list[dict[str, Any]], path: Path) -> None:
         ax.legend(fontsize=8)
         ax.grid(alpha=0.3, which="both")
     axes[1].set_title("Peak memory of the whole process")
-    axes[2].set_title("Start-up (imports, world, default start)")
+    axes[2].set_title("Start-up, wall clock (imports, world, default start)")
     fig.tight_layout()
     fig.savefig(path, dpi=100)
     plt.close(fig)

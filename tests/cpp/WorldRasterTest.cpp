@@ -119,7 +119,7 @@ TEST(WorldRaster, ClearanceEqualsBruteForceIncludingTheBorder) {
 TEST(WorldRaster, ClearOfIsTheClearanceThresholdWithOrWithoutTheCache) {
   const WorldRaster streamed(random_raster(19, 23, 0.06, 4), 0.05, 0.08);
   const WorldRaster cached = streamed;
-  const auto& cl = cached.clearance();  // shared: computed after the copy, used by both
+  const auto& cl = cached.clearance();                                  // shared: computed after the copy, used by both
   const WorldRaster fresh(random_raster(19, 23, 0.06, 4), 0.05, 0.08);  // never cached
   for (const double r : {0.0, 0.05, 0.1, 0.16, 0.3}) {
     const StateArray expected = (cl > r).cast<std::uint8_t>();
