@@ -93,6 +93,9 @@ void require_radius(double radius) {
 }  // namespace
 
 WorldRaster::WorldRaster(const StateArray& occupancy, double res_x, double res_y, double x0, double y0)
+    : WorldRaster(StateArray(occupancy), res_x, res_y, x0, y0) {}
+
+WorldRaster::WorldRaster(StateArray&& occupancy, double res_x, double res_y, double x0, double y0)
     : res_x_(res_x), res_y_(res_y), x0_(x0), y0_(y0), clearance_(std::make_shared<ClearanceCache>()) {
   if (occupancy.rows() == 0 || occupancy.cols() == 0) {
     throw InvalidArgument("occupancy of shape (" + std::to_string(occupancy.rows()) + ", " +
@@ -103,8 +106,15 @@ WorldRaster::WorldRaster(const StateArray& occupancy, double res_x, double res_y
   require_positive("res_y", res_y);
   require_finite("x0", x0);
   require_finite("y0", y0);
-  occ_ = (occupancy != 0).cast<std::uint8_t>();
-  occupied_count_ = static_cast<std::int64_t>(occ_.cast<std::int64_t>().sum());
+  // Taken over and made 0/1 in place: a kilometre raster is not copied once more.
+  occ_ = std::move(occupancy);
+  std::int64_t count = 0;
+  for (Eigen::Index i = 0; i < occ_.size(); ++i) {
+    const std::uint8_t v = occ_.data()[i] != 0 ? 1 : 0;
+    occ_.data()[i] = v;
+    count += v;
+  }
+  occupied_count_ = count;
   // A point p of a pixel lies within sqrt(2)/2 of its centre c, and an occupied pixel square q
   // within sqrt(2)/2 of its own centre: |p - q| >= D - sqrt(2) for the centre distance D. The
   // margin below keeps the run strictly shorter than that bound whatever the rounding.

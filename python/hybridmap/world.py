@@ -151,7 +151,8 @@ class World:
             rx, ry = width_m / w_px, height_m / h_px
         else:
             rx = ry = _positive_number("resolution", resolution)
-        occ = np.ascontiguousarray((grey < DARK_THRESHOLD)[::-1])
+        occ = np.ascontiguousarray(grey[::-1] < DARK_THRESHOLD)  # one pass, one array
+        del grey
         _require_free(occ, f"image '{p}'")
         return cls(p.stem, _core.WorldRaster(occ, rx, ry, 0.0, 0.0), source=str(p))
 
@@ -361,7 +362,10 @@ class World:
         return not self._raster.occupied_at(float(x), float(y))
 
     def clearance(self) -> np.ndarray:
-        """Metres from each pixel centre to the nearest obstacle pixel centre (border included)."""
+        """Metres from each pixel centre to the nearest obstacle pixel centre (border included).
+
+        Float64, cached on first call: 8 bytes a pixel, 590 MB for a kilometre world at 0.1 m.
+        The start and reachability queries do not need it (they stream the distances)."""
         return self._raster.clearance()
 
     def default_start(self, radius: float = DEFAULT_RADIUS) -> tuple[float, float, float]:

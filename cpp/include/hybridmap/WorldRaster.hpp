@@ -33,6 +33,8 @@ class WorldRaster {
   /// @param[in] y0        world y of the bottom edge of row 0, finite
   /// @throws InvalidArgument for an empty raster or a bad resolution/origin, naming the value.
   WorldRaster(const StateArray& occupancy, double res_x, double res_y, double x0 = 0.0, double y0 = 0.0);
+  /// The same, taking the array over instead of copying it.
+  WorldRaster(StateArray&& occupancy, double res_x, double res_y, double x0 = 0.0, double y0 = 0.0);
 
   std::int64_t width() const { return occ_.cols(); }   ///< pixels along x
   std::int64_t height() const { return occ_.rows(); }  ///< pixels along y
