@@ -326,9 +326,19 @@ class WorldRaster:
         """
     def __repr__(self) -> str: ...
     def __setstate__(self, arg0: tuple) -> None: ...
+    def clear_of(self, radius: typing.SupportsFloat | typing.SupportsIndex) -> numpy.ndarray:
+        """
+        uint8 mask (height, width), 1 where clearance() > radius, streamed from the distance transform (no whole-world array of doubles)
+        """
     def clearance(self) -> numpy.ndarray:
         """
         Read-only float64 array (height, width): Euclidean distance in metres from each pixel centre to the nearest occupied pixel centre, the ring just outside the raster counting as occupied. Cached.
+        """
+    def default_start(
+        self, radius: typing.SupportsFloat | typing.SupportsIndex
+    ) -> tuple[float, float]:
+        """
+        (x, y) world centre of the pixel of greatest clearance within the largest region a disc of this radius can reach (regions as reachable_mask; ties: greatest clearance, then first pixel in row-major order); max_clearance_point() when no pixel has clearance > radius
         """
     def disc_free(
         self,

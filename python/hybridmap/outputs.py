@@ -6,18 +6,32 @@ result has no world (``world = None``): no ground-truth outlines are drawn."""
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
+from .io import write_map_server
+from .mapping import HybridMap
 from .stats import write_stats
 
 if TYPE_CHECKING:
     from .sim import Result
 
 
+def _write_pgm(m: Any, arr: Any, origin: tuple[int, int], stem: Path) -> None:
+    """The map_server export: a hybrid map streams it from its grids; any other map converts the
+    dense array the picture already used, rather than exporting a second copy."""
+    if isinstance(m, HybridMap):
+        m.write_map_server(stem)
+        return
+    cell = m.config.cell_size
+    write_map_server(
+        stem, arr, (origin[0] * cell, origin[1] * cell), cell,
+        m.model.free_threshold, m.model.occupied_threshold,
+    )  # fmt: skip
+
+
 def write_outputs(result: Result, out: Path) -> Path:
     """Write every output of a run (explore or map-log) into `out` and return it."""
     from . import viz
-    from .mapping import HybridMap
     from .score import score_result
 
     out.mkdir(parents=True, exist_ok=True)
@@ -58,7 +72,7 @@ def write_outputs(result: Result, out: Path) -> Path:
         )
         graph.to_graphml(out / "topology.graphml")
         files += ["topology.png", "topology.graphml"]
-    m.write_map_server(out / "map")
+    _write_pgm(m, arr, origin, out / "map")
     if isinstance(m, HybridMap):  # the baseline's dense grid has no saved-map format
         m.save(out / "map.hmap")
         files.append("map.hmap")

@@ -58,6 +58,15 @@ _UNSEEN = "#e040fb"  # reachable by the robot's disc but never marked free (cove
 
 # ------------------------------------------------------------------------------ public API
 
+#: Span in metres up to which pictures use their nominal line widths and marker sizes; beyond
+#: it both shrink with the span (to floors), so a kilometre map is not a blot of markers.
+NOMINAL_SPAN_M = 60.0
+#: Largest side, in samples, of a raster handed to matplotlib (the map's cells, the world's
+#: pixels): larger ones are reduced by blocks first, walls kept (the figure has ~1500 pixels).
+MAX_RASTER_SIDE = 2400
+_MIN_LINE_SCALE = 0.25
+_MIN_MARKER_SCALE = 0.15
+
 
 def plot_map(
     path: str | os.PathLike[str],
@@ -100,8 +109,7 @@ def plot_map(
             for a raster at its own resolution (row 0 = lowest y).
         grid_keys: grids to outline; by default those holding an observed cell or a node.
         label_grids: write "[ix, iy]" into a corner of each outlined grid.
-        frontiers_left: (abandoned, unreachable) frontiers at the end of the run, each a
-            mapping with "x" and "y" (stats.json's abandoned_frontiers, unreachable_frontiers).
+        frontiers_left: (abandoned, unreachable) frontiers left, mappings with "x" and "y".
         unseen: (mask, (gx0, gy0)): cells of the same size that the robot could reach but the
             map does not mark free (:func:`hybridmap.score.unseen_reachable`), drawn in their
             own colour.
@@ -112,32 +120,33 @@ def plot_map(
     traj = _trajectory(trajectory)
     g = _as_graph(graph)
     grid_m = (grid_cells or 0) * cell_size
-
     fig, ax = _new_figure(figsize, dpi)
-    height, width = lo.shape
-    x_span = (gx0 * cell_size, (gx0 + width) * cell_size)
-    map_extent = (*x_span, gy0 * cell_size, (gy0 + height) * cell_size)
+    map_extent = _extent_of(lo.shape, (gx0, gy0), cell_size)
+    keys = _grid_keys(lo, (gx0, gy0), grid_cells, grid_keys, g)
+    # Line widths and markers shrink with the explored span (a kilometre map stays legible).
+    explored = _explored_box(lo.size > 0, map_extent, keys, grid_m, traj, g)
+    scale = _extent_scale(explored)
+    lw, mk = max(scale, _MIN_LINE_SCALE), max(scale, _MIN_MARKER_SCALE)
     bounds = _Bounds()
     handles = _draw_cells(ax, lo, map_extent, p_free, p_occupied, bounds)
+    world = _world(world_occupancy, lo.shape, map_extent) if world_occupancy is not None else None
+    # A world much larger than the nominal span is drawn cropped to what was explored.
+    frame = explored if world is not None and _extent_scale(world[1]) < 0.25 else None
     if unseen is not None:
-        handles += _draw_unseen(ax, unseen, cell_size, bounds)
-    grid_handles, grids = _outline_grids(
-        ax, lo, (gx0, gy0), (grid_cells, grid_m), grid_keys, g, label_grids, bounds
-    )
-    handles += grid_handles
-    if world_occupancy is not None:
-        handles += _draw_world(ax, world_occupancy, (height, width), map_extent, bounds)
-
+        handles += _draw_unseen(ax, unseen, cell_size, bounds, frame)
+    if keys and grid_cells is not None:
+        labels = label_grids and scale == 1.0
+        handles += _draw_grid_outlines(ax, keys, grid_cells, grid_m, labels, bounds, lw)
+    if world is not None:
+        handles += _draw_world(ax, _crop_world(*world, frame, grid_m), bounds, lw)
     if len(traj):
-        handles += _draw_trajectory(ax, traj, bounds)
+        handles += _draw_trajectory(ax, traj, bounds, lw)
     handles += _draw_frontiers_left(ax, *frontiers_left)
     if g.number_of_nodes():
-        _draw_gateway_spans(ax, g)
-        pos = _draw_graph(ax, g, offset=0.06 * grid_m, area_size=70, gateway_size=26)
-        bounds.add_points(np.array(list(pos.values())))
-        handles += _graph_handles(g)
+        handles += _draw_map_graph(ax, g, grid_m, (lw, mk), bounds)
     bounds.apply(ax, margin=0.03)
-    _finish_map_axes(ax, title, handles, observed=bool(lo.size), grids=grids, g=g)
+    grids = None if grid_cells is None else len(keys)
+    _finish_map_axes(ax, title, handles, bool(lo.size), grids, g)
     _save(fig, path, dpi)
 
 
@@ -175,14 +184,12 @@ def _map_arguments(
 def _draw_cells(
     ax: Any, lo: np.ndarray, map_extent: Any, p_free: float, p_occupied: float, bounds: _Bounds
 ) -> list[Any]:
-    """The map's cells as an image (nothing for an empty map); returns the legend handles."""
+    """The map's cells as an image (reduced by blocks beyond MAX_RASTER_SIDE, walls kept;
+    nothing for an empty map); returns the legend handles."""
     if lo.size:
+        cls, shown_extent = _reduce_classes(_map_classes(lo, p_free, p_occupied), map_extent)
         ax.imshow(
-            _map_rgb(lo, p_free, p_occupied),
-            origin="lower",
-            extent=map_extent,
-            interpolation="nearest",
-            zorder=1,
+            _PALETTE[cls], origin="lower", extent=shown_extent, interpolation="nearest", zorder=1
         )
         bounds.add_box(*map_extent)
     return [
@@ -192,29 +199,34 @@ def _draw_cells(
     ]
 
 
-def _outline_grids(
-    ax: Any,
+def _extent_of(
+    shape: tuple[int, ...], origin: tuple[int, int], cell: float
+) -> tuple[float, float, float, float]:
+    """(x0, x1, y0, y1) in metres of an array of cells (rows = y) whose [0, 0] is `origin`."""
+    return (
+        origin[0] * cell,
+        (origin[0] + shape[1]) * cell,
+        origin[1] * cell,
+        (origin[1] + shape[0]) * cell,
+    )
+
+
+def _grid_keys(
     lo: np.ndarray,
     origin: tuple[int, int],
-    grid: tuple[int | None, float],
+    grid_cells: int | None,
     grid_keys: Iterable[Sequence[int]] | None,
     g: nx.Graph,
-    label_grids: bool,
-    bounds: _Bounds,
-) -> tuple[list[Any], int | None]:
-    """The grids to outline (``grid_keys``, by default those holding an observed cell or a
-    node), drawn; ``grid`` is (cells per side, metres per side), None cells for a map without
-    grids. Returns the legend handles and the number of grids (None without grids)."""
-    grid_cells, grid_m = grid
+) -> set[tuple[int, int]]:
+    """The grids to outline: ``grid_keys``, by default those holding an observed cell or a
+    node; none for a map without grids (``grid_cells`` None)."""
     if grid_cells is None:
-        return [], None
+        return set()
     keys = set() if grid_keys is None else {_int_pair(k, "grid key") for k in grid_keys}
     if grid_keys is None:
         keys |= _observed_grids(lo, origin[0], origin[1], grid_cells)
         keys |= {(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)}
-    if not keys:
-        return [], 0
-    return _draw_grid_outlines(ax, keys, grid_cells, grid_m, label_grids, bounds), len(keys)
+    return keys
 
 
 def _draw_grid_outlines(
@@ -224,19 +236,21 @@ def _draw_grid_outlines(
     grid_m: float,
     label_grids: bool,
     bounds: _Bounds,
+    lw: float = 1.0,
 ) -> list[Any]:
     """The outlines (and labels) of the grids ``keys``; returns the legend handles."""
-    _draw_grids(ax, sorted(keys), grid_m, label_grids)
+    _draw_grids(ax, sorted(keys), grid_m, label_grids, lw=lw)
     for ix, iy in keys:
         bounds.add_box(ix * grid_m, (ix + 1) * grid_m, iy * grid_m, (iy + 1) * grid_m)
     return [Line2D([], [], color=_GRID, lw=0.8, ls=(0, (4, 2)), label=f"grid ({grid_cells}²)")]
 
 
 def _draw_world(
-    ax: Any, world_occupancy: Any, shape: tuple[int, int], map_extent: Any, bounds: _Bounds
+    ax: Any, world_extent: tuple[np.ndarray, Any], bounds: _Bounds, lw: float = 1.0
 ) -> list[Any]:
-    """The ground truth's wall outlines; returns the legend handles."""
-    world, extent = _world(world_occupancy, shape, map_extent)
+    """The ground truth's wall outlines (a bool raster and its extent); returns the legend
+    handles."""
+    world, extent = world_extent
     if world.any() and not world.all():
         ax.contour(
             world.astype(np.float32),
@@ -244,7 +258,7 @@ def _draw_world(
             extent=extent,
             origin="lower",
             colors=_WORLD,
-            linewidths=0.7,
+            linewidths=0.7 * lw,
             alpha=0.9,
             zorder=3,
         )
@@ -252,9 +266,9 @@ def _draw_world(
     return [Line2D([], [], color=_WORLD, lw=1.0, label="world walls")]
 
 
-def _draw_trajectory(ax: Any, traj: np.ndarray, bounds: _Bounds) -> list[Any]:
+def _draw_trajectory(ax: Any, traj: np.ndarray, bounds: _Bounds, lw: float = 1.0) -> list[Any]:
     """The trajectory with its start and end marks; returns the legend handles."""
-    ax.plot(traj[:, 0], traj[:, 1], color=_TRAJECTORY, lw=1.1, alpha=0.9, zorder=4)
+    ax.plot(traj[:, 0], traj[:, 1], color=_TRAJECTORY, lw=1.1 * lw, alpha=0.9, zorder=4)
     ax.plot(*traj[0], marker="^", ms=9, mfc=_START, mec="black", mew=0.8, ls="", zorder=8)
     ax.plot(*traj[-1], marker="*", ms=13, mfc=_END, mec="black", mew=0.8, ls="", zorder=8)
     bounds.add_points(traj)
@@ -263,6 +277,19 @@ def _draw_trajectory(ax: Any, traj: np.ndarray, bounds: _Bounds) -> list[Any]:
         Line2D([], [], marker="^", ms=8, mfc=_START, mec="black", ls="", label="start"),
         Line2D([], [], marker="*", ms=11, mfc=_END, mec="black", ls="", label="end"),
     ]
+
+
+def _draw_map_graph(
+    ax: Any, g: nx.Graph, grid_m: float, scales: tuple[float, float], bounds: _Bounds
+) -> list[Any]:
+    """The graph over the map (line and marker scales ``(lw, mk)``); returns the legend
+    handles."""
+    lw, mk = scales
+    _draw_gateway_spans(ax, g, lw=lw)
+    pos = _draw_graph(ax, g, offset=0.06 * grid_m, area_size=70 * mk * mk,
+                      gateway_size=26 * mk * mk, lw_scale=lw)  # fmt: skip
+    bounds.add_points(np.array(list(pos.values())))
+    return _graph_handles(g)
 
 
 def _draw_frontiers_left(
@@ -344,39 +371,20 @@ def plot_topology(
     fig, ax = _new_figure(figsize, dpi)
     bounds = _Bounds()
     grid_m = _positive(grid_size_m, "grid_size_m") if grid_size_m is not None else None
+    scale = _extent_scale(_explored_box(False, (0, 0, 0, 0), set(), 0.0, np.zeros((0, 2)), g))
+    lw, mk = max(scale, _MIN_LINE_SCALE), max(scale, _MIN_MARKER_SCALE)
     if grid_m is not None and g.number_of_nodes():
         keys = sorted({(int(d["grid_ix"]), int(d["grid_iy"])) for _, d in g.nodes(data=True)})
-        _draw_grids(ax, keys, grid_m, label=False, alpha=0.25)
+        _draw_grids(ax, keys, grid_m, label=False, alpha=0.25, lw=lw)
         for ix, iy in keys:
             bounds.add_box(ix * grid_m, (ix + 1) * grid_m, iy * grid_m, (iy + 1) * grid_m)
     if g.number_of_nodes():
         offset = 0.07 * (grid_m if grid_m is not None else MapConfig().grid_size_m)
-        pos = _draw_graph(ax, g, offset=offset, area_size=150, gateway_size=40, lw_scale=1.4)
+        pos = _draw_graph(ax, g, offset=offset, area_size=150 * mk * mk,
+                          gateway_size=40 * mk * mk, lw_scale=1.4 * lw)  # fmt: skip
         bounds.add_points(np.array(list(pos.values())))
-        for n, d in g.nodes(data=True):
-            x, y = pos[n]
-            if d["kind"] == "area":
-                ax.annotate(
-                    f"[{d['grid_ix']}, {d['grid_iy']}]",
-                    (x, y),
-                    xytext=(0, 13 if d.get("current") else 9),
-                    textcoords="offset points",
-                    ha="center",
-                    va="bottom",
-                    fontsize=7,
-                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.75},
-                    zorder=9,
-                )
-            elif label_gateways:
-                ax.annotate(
-                    str(n),
-                    (x, y),
-                    xytext=(5, -10),
-                    textcoords="offset points",
-                    fontsize=5,
-                    color=_GATEWAY,
-                    zorder=9,
-                )
+        if scale == 1.0:  # labels of a wide map would cover one another
+            _annotate_nodes(ax, g, pos, label_gateways)
         ax.legend(
             handles=_graph_handles(g, sizes=(10, 7)),
             loc="upper left",
@@ -400,6 +408,31 @@ def plot_topology(
 
 
 # ------------------------------------------------------------------------------ helpers
+
+
+def _annotate_nodes(
+    ax: Any, g: nx.Graph, pos: dict[Any, tuple[float, float]], label_gateways: bool
+) -> None:
+    """Area nodes labelled "[ix, iy]" with their grid; gateways with their id if asked."""
+    for n, d in g.nodes(data=True):
+        x, y = pos[n]
+        if d["kind"] == "area":
+            ax.annotate(
+                f"[{d['grid_ix']}, {d['grid_iy']}]",
+                (x, y),
+                xytext=(0, 13 if d.get("current") else 9),
+                textcoords="offset points",
+                ha="center",
+                va="bottom",
+                fontsize=7,
+                bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none", "alpha": 0.75},
+                zorder=9,
+            )
+        elif label_gateways:
+            ax.annotate(
+                str(n), (x, y), xytext=(5, -10), textcoords="offset points", fontsize=5,
+                color=_GATEWAY, zorder=9,
+            )  # fmt: skip
 
 
 class _Bounds:
@@ -514,6 +547,116 @@ def _map_rgb(lo: np.ndarray, p_free: float, p_occupied: float) -> np.ndarray:
     return palette[cls]
 
 
+_PALETTE = np.array([_UNKNOWN, _FREE, _OCCUPIED, _UNCERTAIN], dtype=np.float32)
+_PRIORITY = np.array([0, 2, 3, 1], dtype=np.uint8)
+_CLASS_OF_PRIORITY = np.array([0, 3, 1, 2], dtype=np.uint8)
+
+
+def _map_classes(lo: np.ndarray, p_free: float, p_occupied: float) -> np.ndarray:
+    """Cell classes, vectorised: 0 unknown / 1 free / 2 occupied / 3 uncertain."""
+    l_free = math.log(p_free / (1.0 - p_free))
+    l_occ = math.log(p_occupied / (1.0 - p_occupied))
+    cls = np.full(lo.shape, 3, dtype=np.uint8)  # uncertain
+    cls[lo < l_free] = 1
+    cls[lo > l_occ] = 2
+    cls[lo == 0.0] = 0
+    return cls
+
+
+def _block_reduce(a: np.ndarray, k: int, fill: int) -> np.ndarray:
+    """Maximum over k x k blocks (the array padded with ``fill`` to whole blocks)."""
+    h, w = a.shape
+    bh, bw = -(-h // k), -(-w // k)
+    padded = np.full((bh * k, bw * k), fill, dtype=a.dtype)
+    padded[:h, :w] = a
+    return padded.reshape(bh, k, bw, k).max(axis=(1, 3))
+
+
+def _reduce_factor(shape: tuple[int, ...]) -> int:
+    return max(1, -(-max(shape) // MAX_RASTER_SIDE)) if len(shape) == 2 and min(shape) else 1
+
+
+def _padded_extent(
+    extent: tuple[float, float, float, float], shape: tuple[int, int], k: int
+) -> tuple[float, float, float, float]:
+    """The extent of an array of ``shape`` over ``extent`` once padded to whole k x k blocks."""
+    h, w = shape
+    x0, x1, y0, y1 = extent
+    return (x0, x0 + (x1 - x0) * (-(-w // k) * k) / w, y0, y0 + (y1 - y0) * (-(-h // k) * k) / h)
+
+
+def _reduce_classes(
+    cls: np.ndarray, extent: tuple[float, float, float, float]
+) -> tuple[np.ndarray, tuple[float, float, float, float]]:
+    """A map wider than MAX_RASTER_SIDE cells, reduced by blocks (walls kept), with its extent."""
+    k = _reduce_factor(cls.shape)
+    if k == 1:
+        return cls, extent
+    reduced = _CLASS_OF_PRIORITY[_block_reduce(_PRIORITY[cls], k, 0)]
+    return reduced, _padded_extent(extent, cls.shape, k)
+
+
+def _explored_box(
+    has_map: bool,
+    map_extent: tuple[float, float, float, float],
+    keys: set[tuple[int, int]],
+    grid_m: float,
+    traj: np.ndarray,
+    g: nx.Graph,
+) -> tuple[float, float, float, float] | None:
+    """(x0, x1, y0, y1) around everything explored: the map, its grids, the trajectory and the
+    graph's nodes; None when there is nothing."""
+    b = _Bounds()
+    if has_map:
+        b.add_box(*map_extent)
+    for ix, iy in keys:
+        b.add_box(ix * grid_m, (ix + 1) * grid_m, iy * grid_m, (iy + 1) * grid_m)
+    b.add_points(traj)
+    if g.number_of_nodes():
+        b.add_points(np.array([(float(d["x"]), float(d["y"])) for _, d in g.nodes(data=True)]))
+    if not np.all(np.isfinite(b.lo)):
+        return None
+    return (float(b.lo[0]), float(b.hi[0]), float(b.lo[1]), float(b.hi[1]))
+
+
+def _extent_scale(box: tuple[float, float, float, float] | None) -> float:
+    """1 up to NOMINAL_SPAN_M, then NOMINAL_SPAN_M / span: line widths and markers follow it."""
+    if box is None:
+        return 1.0
+    span = max(box[1] - box[0], box[3] - box[2])
+    return 1.0 if span <= NOMINAL_SPAN_M else NOMINAL_SPAN_M / span
+
+
+def _crop_world(
+    world: np.ndarray,
+    extent: tuple[float, float, float, float],
+    explored: tuple[float, float, float, float] | None,
+    grid_m: float,
+) -> tuple[np.ndarray, tuple[float, float, float, float]]:
+    """The ground truth cut to the explored box (grown by a grid or 5 % of its span) and reduced
+    by blocks to at most MAX_RASTER_SIDE pixels a side: a kilometre world is neither drawn nor
+    framed whole around a small explored part. A world the box covers is returned unchanged."""
+    x0, x1, y0, y1 = extent
+    h, w = world.shape
+    if explored is not None and h and w:
+        margin = max(grid_m, 0.05 * max(explored[1] - explored[0], explored[3] - explored[2]))
+        px = (x1 - x0) / w
+        py = (y1 - y0) / h
+        c0 = max(int(math.floor((explored[0] - margin - x0) / px)), 0)
+        c1 = min(int(math.ceil((explored[1] + margin - x0) / px)), w)
+        r0 = max(int(math.floor((explored[2] - margin - y0) / py)), 0)
+        r1 = min(int(math.ceil((explored[3] + margin - y0) / py)), h)
+        if (c0, c1, r0, r1) != (0, w, 0, h) and c1 > c0 and r1 > r0:
+            world = world[r0:r1, c0:c1]
+            extent = (x0 + c0 * px, x0 + c1 * px, y0 + r0 * py, y0 + r1 * py)
+    world = world.astype(bool)
+    k = _reduce_factor(world.shape)
+    if k > 1:
+        reduced = _block_reduce(world, k, 0)
+        return reduced, _padded_extent(extent, world.shape, k)
+    return world, extent
+
+
 def _observed_grids(lo: np.ndarray, gx0: int, gy0: int, n: int) -> set[tuple[int, int]]:
     """Grids holding at least one observed (non-zero) cell, by a block reduction."""
     if not lo.size:
@@ -530,7 +673,12 @@ def _observed_grids(lo: np.ndarray, gx0: int, gy0: int, n: int) -> set[tuple[int
 
 
 def _draw_grids(
-    ax: Any, keys: Sequence[tuple[int, int]], grid_m: float, label: bool, alpha: float = 0.55
+    ax: Any,
+    keys: Sequence[tuple[int, int]],
+    grid_m: float,
+    label: bool,
+    alpha: float = 0.55,
+    lw: float = 1.0,
 ) -> None:
     segs = set()
     for ix, iy in keys:
@@ -545,7 +693,7 @@ def _draw_grids(
         LineCollection(
             sorted(segs),
             colors=_GRID,
-            linewidths=0.6,
+            linewidths=0.6 * lw,
             linestyles=(0, (4, 2)),
             alpha=alpha,
             zorder=2,
@@ -620,11 +768,12 @@ def _draw_graph(
                    linewidths=1.0 * lw_scale, zorder=7)  # fmt: skip
         if current.any():
             ax.scatter(xy[current, 0], xy[current, 1], s=area_size * 2.6, marker="o",
-                       facecolors="none", edgecolors="black", linewidths=1.6, zorder=7)  # fmt: skip
+                       facecolors="none", edgecolors="black", linewidths=1.6 * min(lw_scale, 1.0),
+                       zorder=7)  # fmt: skip
     return pos
 
 
-def _draw_gateway_spans(ax: Any, g: nx.Graph) -> None:
+def _draw_gateway_spans(ax: Any, g: nx.Graph, lw: float = 1.0) -> None:
     """The metric gateways as thick strokes along the grid edges."""
     segs = []
     for _, d in g.nodes(data=True):
@@ -637,7 +786,7 @@ def _draw_gateway_spans(ax: Any, g: nx.Graph) -> None:
             segs.append(((x, y - half), (x, y + half)))
     if segs:
         ax.add_collection(
-            LineCollection(segs, colors=_GATEWAY, linewidths=3.0, alpha=0.45, capstyle="butt",
+            LineCollection(segs, colors=_GATEWAY, linewidths=3.0 * lw, alpha=0.45, capstyle="butt",
                            zorder=3)
         )  # fmt: skip
 
@@ -674,24 +823,43 @@ def _graph_handles(g: nx.Graph, sizes: tuple[float, float] = (8, 6)) -> list[Any
 
 
 def _draw_unseen(
-    ax: Any, unseen: tuple[Any, Sequence[int]], cell_size: float, bounds: _Bounds
+    ax: Any,
+    unseen: tuple[Any, Sequence[int]],
+    cell_size: float,
+    bounds: _Bounds,
+    frame: tuple[float, float, float, float] | None = None,
 ) -> list[Any]:
-    """The reachable cells the map left unseen, over the map, cropped to where they are."""
+    """The reachable cells the map left unseen, over the map, cropped to where they are (and to
+    `frame`, x0 x1 y0 y1, when given) and reduced by blocks to at most MAX_RASTER_SIDE."""
     mask = np.asarray(unseen[0], dtype=bool)
     if mask.ndim != 2:
         raise ValueError(f"unseen mask shape = {mask.shape} is invalid; accepted: a 2D array")
     ux, uy = _int_pair(unseen[1], "unseen origin")
+    area = int(np.count_nonzero(mask)) * cell_size * cell_size
+    if frame is not None:
+        h, w = mask.shape
+        c0 = min(max(int(math.floor(frame[0] / cell_size)) - ux, 0), w)
+        c1 = min(max(int(math.ceil(frame[1] / cell_size)) - ux, c0), w)
+        r0 = min(max(int(math.floor(frame[2] / cell_size)) - uy, 0), h)
+        r1 = min(max(int(math.ceil(frame[3] / cell_size)) - uy, r0), h)
+        mask, ux, uy = mask[r0:r1, c0:c1], ux + c0, uy + r0
     rows, cols = np.nonzero(mask)
     if not len(rows):
-        return []
+        return (
+            [Patch(facecolor=_UNSEEN, label=f"reachable, unseen ({area:.1f} m²)")] if area else []
+        )
     r0, r1, c0, c1 = rows.min(), rows.max() + 1, cols.min(), cols.max() + 1
-    rgba = np.zeros((r1 - r0, c1 - c0, 4), dtype=np.float32)
-    rgba[mask[r0:r1, c0:c1]] = to_rgba(_UNSEEN, 0.85)
+    part = mask[r0:r1, c0:c1]
     extent = ((ux + c0) * cell_size, (ux + c1) * cell_size, (uy + r0) * cell_size,
               (uy + r1) * cell_size)  # fmt: skip
+    k = _reduce_factor(part.shape)
+    if k > 1:
+        extent = _padded_extent(extent, part.shape, k)
+        part = _block_reduce(part.astype(np.uint8), k, 0).astype(bool)
+    rgba = np.zeros((*part.shape, 4), dtype=np.float32)
+    rgba[part] = to_rgba(_UNSEEN, 0.85)
     ax.imshow(rgba, origin="lower", extent=extent, interpolation="nearest", zorder=2)
     bounds.add_box(*extent)
-    area = len(rows) * cell_size * cell_size
     return [Patch(facecolor=_UNSEEN, label=f"reachable, unseen ({area:.1f} m²)")]
 
 
