@@ -139,8 +139,11 @@ LaserSimulator::LaserSimulator(const LaserParams& params) : params_(params), rng
                           " is invalid; accepted: a probability in [0, 1]");
   }
   angles_.resize(static_cast<std::size_t>(params.n_beams));
-  const double step = params.fov / static_cast<double>(params.n_beams - 1);
-  for (int i = 0; i < params.n_beams; ++i) angles_[static_cast<std::size_t>(i)] = -0.5 * params.fov + i * step;
+  // The first angle and the step are float32 values, as sensor_msgs/LaserScan keeps them, so a
+  // reader of a recorded bag (angle_min + i * angle_increment) gets exactly these angles.
+  const double first = static_cast<float>(-0.5 * params.fov);
+  const double step = static_cast<float>(params.fov / static_cast<double>(params.n_beams - 1));
+  for (int i = 0; i < params.n_beams; ++i) angles_[static_cast<std::size_t>(i)] = first + i * step;
   beam_cos_.resize(angles_.size());
   beam_sin_.resize(angles_.size());
   for (std::size_t i = 0; i < angles_.size(); ++i) {
@@ -163,6 +166,18 @@ double LaserSimulator::cast_pixelwise(const WorldRaster& world, double x, double
   check_ray(x, y, angle, max_range);
   return trace_pixels(world, x, y, std::cos(angle), std::sin(angle), max_range);
 }
+
+namespace {
+
+/// A hit's range as the float32 a LaserScan stores (so a recorded run maps identically),
+/// kept below the cap so that it still reads as a hit.
+double as_float32_below(double r, double cap) {
+  float f = static_cast<float>(r);
+  while (static_cast<double>(f) >= cap) f = std::nextafter(f, 0.0f);
+  return static_cast<double>(f);
+}
+
+}  // namespace
 
 void LaserSimulator::scan_into(const WorldRaster& world, const Pose2D& pose, double* out) {
   if (!(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.theta))) {
@@ -189,7 +204,7 @@ void LaserSimulator::scan_into(const WorldRaster& world, const Pose2D& pose, dou
       r += noise(rng_);
       r = r < 0.0 ? 0.0 : (r > below_cap ? below_cap : r);
     }
-    out[i] = r;
+    out[i] = hit ? as_float32_below(r, R) : R;
   }
 }
 

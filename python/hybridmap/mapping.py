@@ -33,9 +33,12 @@ MAP_FILE = "map.hmap"
 
 
 def beam_angles(laser: LaserConfig) -> np.ndarray:
-    """Beam angles relative to the heading: -fov/2 + i * fov / (n - 1)."""
+    """Beam angles relative to the heading: -fov/2 + i * fov / (n - 1), with the first angle and
+    the step rounded to float32 as a LaserScan keeps them (the C++ laser simulator's angles)."""
     fov = math.radians(laser.fov_deg)
-    return -fov / 2 + np.arange(laser.beams, dtype=np.float64) * (fov / (laser.beams - 1))
+    first = float(np.float32(-fov / 2))
+    step = float(np.float32(fov / (laser.beams - 1)))
+    return first + np.arange(laser.beams, dtype=np.float64) * step
 
 
 def sensor_model(cfg: MapConfig) -> Any:

@@ -126,5 +126,7 @@ def test_progress_reports_sim_time_coverage_grids_and_nodes() -> None:
     assert len(seen) >= 2
     assert all({"sim_time", "coverage", "grids", "nodes"} <= set(s) for s in seen)
     times = [s["sim_time"] for s in seen]
-    assert times == sorted(times) and times[-1] <= r.stats["sim_time_s"] + 1e-6  # stats round to 1 µs
+    assert (
+        times == sorted(times) and times[-1] <= r.stats["sim_time_s"] + 1e-6
+    )  # stats round to 1 µs
     assert 0.0 < seen[-1]["coverage"] <= r.stats["coverage"] + 1e-9

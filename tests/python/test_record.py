@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 import pytest
-from test_bags import same_grids, states_agreement
+from test_bags import same_grids
 
 from hybridmap.cli import main
 from hybridmap.config import ExplorationConfig
@@ -126,13 +126,9 @@ def test_round_trip_map_bag_of_the_recording_is_the_runs_map(
     for pose, (r, _) in zip(scans.poses, (scans.scan(i) for i in range(len(scans)))):
         replay.integrate(r, tuple(pose), angles=angles, drop_invalid=True)
     assert same_grids(res.map, replay)
-    # The run integrated float64 ranges and angles: all but a few cells alike.
-    sa, oa = run.states()
-    sb, ob = res.map.states()
-    assert oa == ob and sa.shape == sb.shape
-    differing = int((sa != sb).sum())
-    print(f"round trip: {differing} of {int((sa > 0).sum())} observed cells differ in state")
-    assert states_agreement(run, res.map) >= 0.9999
+    # The laser simulator's ranges and angles are float32 values (LaserScan's): the map-bag map
+    # equals the run's own map cell for cell, log-odds included.
+    assert same_grids(res.map, run)
 
 
 def test_recording_changes_nothing_in_the_run(tmp_path: Path) -> None:

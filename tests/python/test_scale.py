@@ -64,7 +64,10 @@ def test_laser_ranges_are_those_cast_before_the_streamed_transform() -> None:
     world = World.load(AUTOLAB, size=(25, 20))
     laser = _core.LaserSimulator(181, math.pi, 4.0, 0.0, 0.0, 0)
     got = np.array([np.asarray(laser.scan(world.raster, tuple(p))) for p in ref["poses"]])
-    np.testing.assert_allclose(got, ref["ranges"], rtol=0, atol=1e-12)
+    # Ranges and beam angles are float32 values now (as a LaserScan keeps them): equal to the
+    # float64 casts of before within float32 precision (a few ulps at 4 m, 1e-8 rad of angle).
+    assert np.array_equal(got, got.astype(np.float32).astype(np.float64))
+    np.testing.assert_allclose(got, ref["ranges"], rtol=0, atol=5e-6)
 
 
 @pytest.mark.parametrize("radius", [0.0, 0.05, 0.25, 0.3])

@@ -421,9 +421,10 @@ def test_laser_scan_in_a_world_is_a_reproducible_float64_array() -> None:
     assert not np.array_equal(
         ranges, _core.LaserSimulator(seed=8).scan(world.raster, (x, y, theta))
     )
-    np.testing.assert_allclose(
-        laser.angles, np.linspace(-math.pi / 2, math.pi / 2, 181), atol=1e-12
-    )
+    # float32 first angle and step, as a LaserScan keeps them: 1e-7 rad of the exact spacing
+    np.testing.assert_allclose(laser.angles, np.linspace(-math.pi / 2, math.pi / 2, 181), atol=1e-6)
+    first, step = np.float32(-math.pi / 2), np.float32(math.pi / 180)
+    np.testing.assert_array_equal(laser.angles, float(first) + np.arange(181) * float(step))
     with pytest.raises(ValueError, match="n_beams = 1 is invalid"):
         _core.LaserSimulator(n_beams=1)
 
