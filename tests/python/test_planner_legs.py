@@ -9,6 +9,7 @@ import time
 import networkx as nx
 import numpy as np
 import pytest
+from test_explorer_decisions import centre, gw  # the ring-of-grids helpers, shared
 
 from hybridmap import hierarchy as H
 from hybridmap.config import ExplorationConfig
@@ -16,27 +17,11 @@ from hybridmap.exploration import HybridExplorer, State
 from hybridmap.exploration.machine import Moves
 from hybridmap.mapping import HybridMap
 from hybridmap.planning import HierarchicalPlanner
-from hybridmap.topology import GatewayInfo
 from hybridmap.world import World
 
 CFG = ExplorationConfig()
 N = CFG.map.grid_cells
 CS = CFG.map.cell_size
-
-
-def gw(key: tuple[int, int], edge: str, first: int, last: int) -> GatewayInfo:
-    """A gateway as the detector reports it: its centre on the edge line of grid `key`."""
-    ix, iy = key
-    along = (first + last + 1) / 2.0
-    if edge in ("N", "S"):
-        xy = ((ix * N + along) * CS, (iy + (1 if edge == "N" else 0)) * N * CS)
-    else:
-        xy = ((ix + (1 if edge == "E" else 0)) * N * CS, (iy * N + along) * CS)
-    return GatewayInfo(key, edge, first, last, xy, (last - first + 1) * CS)
-
-
-def centre(key: tuple[int, int]) -> tuple[float, float]:
-    return ((key[0] + 0.5) * N * CS, (key[1] + 0.5) * N * CS)
 
 
 class OffsetPlanner:
