@@ -41,9 +41,12 @@ TEST(LaserSimulator, BeamAnglesSpanTheFieldOfViewEvenly) {
   const LaserSimulator laser;
   const auto& a = laser.angles();
   ASSERT_EQ(a.size(), 181u);
-  EXPECT_DOUBLE_EQ(a.front(), -kPi / 2);
-  EXPECT_NEAR(a.back(), kPi / 2, 1e-12);
-  for (std::size_t i = 1; i < a.size(); ++i) EXPECT_NEAR(a[i] - a[i - 1], kPi / 180.0, 1e-12);
+  // The first angle and the step are float32 values (a LaserScan's angle_min, angle_increment):
+  // a reader computing angle_min + i * angle_increment gets exactly these angles.
+  const double first = static_cast<float>(-kPi / 2), step = static_cast<float>(kPi / 180.0);
+  for (std::size_t i = 0; i < a.size(); ++i) EXPECT_EQ(a[i], first + static_cast<double>(i) * step);
+  EXPECT_NEAR(a.front(), -kPi / 2, 1e-7);
+  EXPECT_NEAR(a.back(), kPi / 2, 1e-6);
   EXPECT_EQ(laser.n_beams(), 181);
   EXPECT_DOUBLE_EQ(laser.max_range(), 4.0);
   EXPECT_DOUBLE_EQ(laser.noise_sigma(), 0.01);
@@ -94,7 +97,7 @@ TEST(LaserSimulator, RangeToAWallIsDistanceOverCosineOfTheBeamOffset) {
       const double offset = heading + laser.angles()[i];  // angle to the wall normal
       const double expected = std::cos(offset) > 0.0 ? 2.0 / std::cos(offset) : 1e9;
       if (expected < 4.0 - 1e-9) {
-        EXPECT_NEAR(ranges[i], expected, 1e-9) << "beam " << i << " heading " << heading;
+        EXPECT_NEAR(ranges[i], expected, 1e-6) << "beam " << i << " heading " << heading;  // float32
         ++hits;
       } else if (expected > 4.0 + 1e-9 && 1.0 + 4.0 * std::cos(offset) > 0.01 &&
                  std::abs(std::sin(offset)) * 4.0 < 4.99) {
@@ -114,7 +117,7 @@ TEST(LaserSimulator, AnisotropicPixelsGiveTheMetricRange) {
     const double offset = 0.2 + laser.angles()[i];
     const double expected = (3.2 - 1.03) / std::cos(offset);
     if (std::cos(offset) > 0.0 && expected < 3.99) {
-      EXPECT_NEAR(ranges[i], expected, 1e-9) << "beam " << i;
+      EXPECT_NEAR(ranges[i], expected, 1e-6) << "beam " << i;  // a float32 range
     }
   }
   // Horizontal wall: the floor of a room whose lowest rows are solid, seen looking down.
@@ -261,10 +264,12 @@ TEST(LaserSimulator, NoiselessScanEqualsCastPerBeam) {
   LaserSimulator laser(noiseless());
   const Pose2D pose{1.2, 3.1, 2.0};
   const auto r = laser.scan(world, pose);
-  // A scan rotates precomputed beam directions by the heading: the same rays to rounding.
+  // A scan rotates precomputed beam directions by the heading: the same rays to rounding, and
+  // its hits are float32 values (as a LaserScan keeps them).
   for (std::size_t i = 0; i < r.size(); ++i) {
     const double one = LaserSimulator::cast(world, pose.x, pose.y, pose.theta + laser.angles()[i], 4.0);
-    EXPECT_NEAR(r[i], one, 1e-9) << "beam " << i;
+    EXPECT_NEAR(r[i], one, 1e-6) << "beam " << i;
+    EXPECT_EQ(r[i], static_cast<double>(static_cast<float>(r[i]))) << "beam " << i;
     EXPECT_EQ(r[i] == 4.0, one == 4.0) << "beam " << i;
   }
 }
