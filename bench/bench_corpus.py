@@ -248,13 +248,24 @@ def markdown(records: list[dict[str, Any]], meta: dict[str, Any]) -> str:
     )
 
 
-def picture_sheet(records: list[dict[str, Any]], n: int, out: Path) -> list[dict[str, Any]]:
-    """Re-runs the ``n`` worst runs, saving their outputs, and puts their map.png side by side."""
+def picture_sheet(
+    records: list[dict[str, Any]], n: int, out: Path, wide_only: bool = False
+) -> list[dict[str, Any]]:
+    """The map.png of the ``n`` worst runs side by side (a run without saved outputs is re-run).
+    ``wide_only``: only runs that fell short by more than 0.1 of what wide passages reach (the
+    failures a narrow door does not explain), one per world."""
     from PIL import Image
 
-    ok = sorted((r for r in records if r["status"] == "ok"), key=lambda r: r["coverage_reachable"])[
-        :n
-    ]
+    ok = sorted((r for r in records if r["status"] == "ok"), key=lambda r: r["coverage_reachable"])
+    if wide_only:
+        seen: set[str] = set()
+        picked = []
+        for r in ok:
+            if r["world"] not in seen and wide_share(r["world"]) - r["coverage_reachable"] > 0.1:
+                seen.add(r["world"])
+                picked.append(r)
+        ok = picked
+    ok = ok[:n]
     if not ok:
         return []
     tiles = []
@@ -397,6 +408,18 @@ def main(argv: list[str] | None = None) -> int:
                 f"{r['world']} {r['mapper']} s{r['seed']} ({r['coverage_reachable']:.3f}, "
                 f"{r['termination']})"
                 for r in worst
+            )
+        )
+    wide_sheet = args.out.with_name(args.out.stem + "_worst_wide.png")
+    wide = picture_sheet(records, args.sheet_runs, wide_sheet, wide_only=True)
+    if wide:
+        md += (
+            f"\n\nSecond sheet (`{wide_sheet.name}`): the worst runs, one per world, that fell "
+            "short by more than 0.1 of the wide-passage share (not explained by a narrow door): "
+            + ", ".join(
+                f"{r['world']} {r['mapper']} s{r['seed']} ({r['coverage_reachable']:.3f} of "
+                f"{wide_share(r['world']):.3f}, {r['termination']})"
+                for r in wide
             )
         )
     md_path = args.out.with_suffix(".md")
