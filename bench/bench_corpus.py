@@ -43,7 +43,8 @@ RUNS = RESULTS / "tmp" / "corpus_runs"
 
 
 def _run_dir(r: dict[str, Any]) -> str:
-    return f"{r['world']}_{r['mapper']}_s{r['seed']}"
+    variant = f"_sd{r['safety_distance']:g}" if "safety_distance" in r else ""
+    return f"{r['world']}_{r['mapper']}_s{r['seed']}{variant}"
 
 
 def run_one(task: dict[str, Any]) -> dict[str, Any]:
@@ -55,7 +56,8 @@ def run_one(task: dict[str, Any]) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
         world = corpus.load(task["world"])
-        cfg = ExplorationConfig(mapper=task["mapper"], max_sim_time=task["max_sim_time"])
+        extra = {"safety_distance": task["safety_distance"]} if "safety_distance" in task else {}
+        cfg = ExplorationConfig(mapper=task["mapper"], max_sim_time=task["max_sim_time"], **extra)
         result = explore(world, cfg, seed=task["seed"])
         if task.get("save"):
             result.save(task["save"])
@@ -274,8 +276,8 @@ def picture_sheet(
         if (d / "map.png").is_file():  # saved by the run itself
             tiles.append(Image.open(d / "map.png").convert("RGB"))
             continue
-        again = run_one({**{k: r[k] for k in ("world", "family", "mapper", "seed",
-                                                "max_sim_time")}, "save": str(d)})  # fmt: skip
+        keys = ("world", "family", "mapper", "seed", "max_sim_time", "safety_distance")
+        again = run_one({**{k: r[k] for k in keys if k in r}, "save": str(d)})
         if again.get("coverage_reachable") != r["coverage_reachable"]:
             print(f"  note: re-run of {d.name} gave {again.get('coverage_reachable')}", flush=True)
         tiles.append(Image.open(d / "map.png").convert("RGB"))
@@ -289,7 +291,7 @@ def picture_sheet(
     from hybridmap.io import atomic_write
 
     with atomic_write(out, "wb") as f:
-        sheet.save(f, format="PNG", optimize=True)
+        sheet.quantize(colors=128).save(f, format="PNG", optimize=True)  # small to keep in git
     return ok
 
 
@@ -334,6 +336,7 @@ def main(argv: list[str] | None = None) -> int:
                    choices=("hybrid", "global"))  # fmt: skip
     p.add_argument("--max-sim-time", type=float, default=7200.0)
     p.add_argument("--workers", type=int, default=2)
+    p.add_argument("--safety-distance", type=float, help="override the config's (0.05 m)")
     p.add_argument("--resume", action="store_true", help="skip runs already in --out")
     p.add_argument("--report-only", action="store_true",
                    help="run nothing: write the tables and the sheet from --out")  # fmt: skip
@@ -355,12 +358,17 @@ def main(argv: list[str] | None = None) -> int:
          "max_sim_time": args.max_sim_time}
         for s in args.seeds for m in args.mappers for e in entries
     ]  # fmt: skip
+    if args.safety_distance is not None:  # a variant: recorded in every task and record
+        for t in tasks:
+            t["safety_distance"] = args.safety_distance
     if not args.no_save:
         for t in tasks:
             t["save"] = str(RUNS / _run_dir(t))
     records: list[dict[str, Any]] = []
+    kept_meta: dict[str, Any] = {}
     if (args.resume or args.report_only) and args.out.is_file():
-        records = json.loads(args.out.read_text())["runs"]
+        kept = json.loads(args.out.read_text())
+        records, kept_meta = kept["runs"], kept.get("meta", {})
         done = {_key(r) for r in records if r["status"] == "ok"}
         records = [r for r in records if r["status"] == "ok"]
         tasks = [t for t in tasks if _key(t) not in done]
@@ -373,6 +381,8 @@ def main(argv: list[str] | None = None) -> int:
         "max_sim_time": args.max_sim_time,
         "date": time.strftime("%Y-%m-%d %H:%M UTC", time.gmtime()),
     }
+    if args.report_only:  # the report says how the runs it reads were made
+        meta.update({k: kept_meta[k] for k in ("command", "date") if k in kept_meta})
     args.out.parent.mkdir(parents=True, exist_ok=True)
     total, t0 = len(tasks), time.perf_counter()
     print(f"{total} runs on {args.workers} workers ({len(records)} kept)", flush=True)
