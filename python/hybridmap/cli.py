@@ -164,7 +164,8 @@ def cmd_explore(a: argparse.Namespace) -> int:
             cfg,
             seed=a.seed,
             start=tuple(a.start) if a.start else None,
-            progress=progress,
+            # No bar (--no-progress, or not a terminal): no coverage computed for one.
+            progress=progress if bar is not None else None,
             record_scans=True,  # scans.npz in the run folder: `hybridmap animate` replays it
             recorder=recorder,
         )
