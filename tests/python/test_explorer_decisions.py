@@ -44,11 +44,10 @@ class StubPlanner:
         return (np.array([goal], dtype=np.float64) + 0.5) * CS
 
 
-@pytest.fixture
-def ring():
-    """Four grids in a ring: (0,0) -E- (1,0) -N- (1,1) -W- (0,1) -S- (0,0); the target is the
-    unexplored east gateway of (1,0). The robot is in (0,0): the short way is through its east
-    gateway, the long way round through its north gateway."""
+def build_ring() -> tuple[HybridMap, HybridExplorer, str, dict[tuple[tuple[int, int], str], str]]:
+    """Four grids in a ring: (0,0) -E- (1,0) -N- (1,1) -W- (0,1) -S- (0,0), each entered once;
+    the explorer's robot is in (0,0). Returns (map, explorer, current area, gateway by (grid,
+    edge))."""
     hmap = HybridMap(CFG.map, CFG.laser)
     tm = hmap.graph
     a, b, c, d = (0, 0), (1, 0), (1, 1), (0, 1)
@@ -67,8 +66,15 @@ def ring():
     area = tm.enter_grid(a, centre(a), None, [on[a, "E"], on[a, "N"]])
     ex = HybridExplorer(hmap, CFG, time.thread_time)
     ex.key = a
-    pose = (*centre(a), 0.0)
-    return ex, tm, area, on, pose
+    return hmap, ex, area, on
+
+
+@pytest.fixture
+def ring():
+    """The ring of build_ring; the target is the unexplored east gateway of (1,0). The short
+    way is through (0,0)'s east gateway, the long way round through its north gateway."""
+    hmap, ex, area, on = build_ring()
+    return ex, hmap.graph, area, on, (*centre((0, 0)), 0.0)
 
 
 def test_the_short_way_crosses_the_east_gateway(ring):

@@ -4,16 +4,15 @@ with the explorer's weights follow a shortest route of the map graph and are leg
 from __future__ import annotations
 
 import math
-import time
 
 import networkx as nx
 import numpy as np
 import pytest
-from test_explorer_decisions import centre, gw  # the ring-of-grids helpers, shared
+from test_explorer_decisions import build_ring, centre  # the ring of grids, shared
 
 from hybridmap import hierarchy as H
 from hybridmap.config import ExplorationConfig
-from hybridmap.exploration import HybridExplorer, State
+from hybridmap.exploration import State
 from hybridmap.exploration.machine import Moves
 from hybridmap.mapping import HybridMap
 from hybridmap.planning import HierarchicalPlanner
@@ -38,25 +37,7 @@ class OffsetPlanner:
 @pytest.fixture
 def ring():  # type: ignore[no-untyped-def]
     """Four grids in a ring (0,0) -E- (1,0) -N- (1,1) -W- (0,1) -S- (0,0); the robot in (0,0)."""
-    hmap = HybridMap(CFG.map, CFG.laser)
-    tm = hmap.graph
-    a, b, c, d = (0, 0), (1, 0), (1, 1), (0, 1)
-    tm.update_gateways(b, [gw(b, "W", 20, 28), gw(b, "N", 20, 28), gw(b, "E", 20, 28)])
-    tm.update_gateways(c, [gw(c, "S", 20, 28), gw(c, "W", 20, 28)])
-    tm.update_gateways(d, [gw(d, "E", 20, 28), gw(d, "S", 20, 28)])
-    tm.update_gateways(a, [gw(a, "E", 20, 28), gw(a, "N", 20, 28)])
-    on = {
-        (k, e): next(g for g in tm.gateways_in(k) if tm.graph.nodes[g]["edge"] == e)
-        for k, edges in ((a, "EN"), (b, "WNE"), (c, "SW"), (d, "ES"))
-        for e in edges
-    }
-    tm.enter_grid(b, centre(b), None, [on[b, "W"], on[b, "N"], on[b, "E"]])
-    tm.enter_grid(c, centre(c), None, [on[c, "S"], on[c, "W"]])
-    tm.enter_grid(d, centre(d), None, [on[d, "E"], on[d, "S"]])
-    area = tm.enter_grid(a, centre(a), None, [on[a, "E"], on[a, "N"]])
-    ex = HybridExplorer(hmap, CFG, time.thread_time)
-    ex.key = a
-    return hmap, ex, area, on
+    return build_ring()
 
 
 @pytest.mark.parametrize("failed", [(), ((0, 0), "E")])
