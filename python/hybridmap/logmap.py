@@ -42,6 +42,7 @@ from .config import (
     MapConfig,
     check_above,
 )
+from .edges import edge_between, opposite_edge
 from .logs import NO_RETURN_RANGE, LaserLog, read_carmen
 from .mapping import HybridMap
 from .planning import TopologyUpdater
@@ -128,10 +129,6 @@ def _progress(enabled: bool, total: int, desc: str = "map-log") -> Any:
     return tqdm(total=total, unit="scan", dynamic_ncols=True, file=sys.stderr, desc=desc)
 
 
-_STEP_EDGE = {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}
-_FACING = {"N": "S", "S": "N", "E": "W", "W": "E"}
-
-
 def _passage_between(g: Any, ours: list[str], theirs: list[str]) -> bool:
     return any(
         g.graph.has_edge(a, b) and g.graph.edges[a, b]["kind"] == "passage"
@@ -164,9 +161,9 @@ def _crossed_passages(
     used: set[str] = set()
     pairs: list[tuple[str, str]] = []
     for old, new, at in crossings:
-        edge = _STEP_EDGE[(new[0] - old[0], new[1] - old[1])]
+        edge = edge_between(old, new)
         ours = g.gateways_by_edge(old)[edge]
-        theirs = g.gateways_by_edge(new)[_FACING[edge]]
+        theirs = g.gateways_by_edge(new)[opposite_edge(edge)]
         if _passage_between(g, ours, theirs) or any(
             (a, b) in pairs or (b, a) in pairs for a in ours for b in theirs
         ):

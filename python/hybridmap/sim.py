@@ -205,14 +205,12 @@ def explore(
     chunk = max(1, int(round(progress_every / cfg.dt))) if progress is not None else steps_max
     if recorder is not None:  # hand control back often enough for its snapshots
         chunk = min(chunk, max(1, int(round(recorder.period_s / cfg.dt))))
-    event = "idle"
     last_event_time, same_time_events = -1.0, 0
     while True:
         left = steps_max - loop.steps
         if left <= 0:
             break
         ev = loop.run(min(left, chunk))
-        event = ev.name.lower()
         if recorder is not None:
             recorder.on_map(int(loop.scans), hmap, cfg.dt)
         if progress is not None and loop.time >= next_progress:
@@ -249,7 +247,8 @@ def explore(
         t0 = time.perf_counter()
         explorer.t = loop.time
         before = explorer.goal
-        explorer.react(Event.of(ev), loop.pose, tuple(loop.key) if cfg.mapper == "hybrid" else None)
+        event = Event.of(ev)
+        explorer.react(event, loop.pose, tuple(loop.key) if cfg.mapper == "hybrid" else None)
         if explorer.state == State.DONE:
             termination = "stuck" if explorer.stuck else explorer.outcome
             explorer_time += time.perf_counter() - t0
@@ -260,7 +259,7 @@ def explore(
             loop.clear_path()
             if recorder is not None:
                 recorder.on_path(int(loop.scans), None)
-        elif explorer.goal is not before or event == "replan_due":
+        elif explorer.goal is not before or event is Event.REPLAN_DUE:
             g = explorer.goal
             loop.set_path(
                 g.path if len(g.path) else np.array([g.xy]),

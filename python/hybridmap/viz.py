@@ -535,18 +535,6 @@ def _counts(g: nx.Graph) -> dict[str, int]:
     return {"area": kinds.count("area"), "gateway": kinds.count("gateway")}
 
 
-def _map_rgb(lo: np.ndarray, p_free: float, p_occupied: float) -> np.ndarray:
-    """Cell classes to colours, vectorised: unknown / free / occupied / uncertain."""
-    l_free = math.log(p_free / (1.0 - p_free))
-    l_occ = math.log(p_occupied / (1.0 - p_occupied))
-    cls = np.full(lo.shape, 3, dtype=np.uint8)  # uncertain
-    cls[lo < l_free] = 1
-    cls[lo > l_occ] = 2
-    cls[lo == 0.0] = 0
-    palette = np.array([_UNKNOWN, _FREE, _OCCUPIED, _UNCERTAIN], dtype=np.float32)
-    return palette[cls]
-
-
 _PALETTE = np.array([_UNKNOWN, _FREE, _OCCUPIED, _UNCERTAIN], dtype=np.float32)
 _PRIORITY = np.array([0, 2, 3, 1], dtype=np.uint8)
 _CLASS_OF_PRIORITY = np.array([0, 3, 1, 2], dtype=np.uint8)

@@ -10,9 +10,9 @@ from typing import Any
 import numpy as np
 
 from ..config import ExplorationConfig
+from ..edges import EDGES, neighbour_key, opposite_edge
 from ..mapping import HybridMap
 from ..planning import HierarchicalPlanner, PatchPlanner, TopologyUpdater
-from ..topology import neighbour_key
 from .explorer import Explorer, Pose
 from .frontiers import frontier_groups
 from .goals import Goal, GoalKind
@@ -317,16 +317,12 @@ class HybridExplorer(Explorer):
             areas = [a for a in g.areas_in(key) if a not in self.set_aside.nodes]
             for a in areas:
                 g.set_frontiers(a, True)
+            # The gateways of the four neighbours on the edge facing this grid.
             into = [
                 gw
-                for nb_edge, nb in (
-                    ("S", (key[0], key[1] + 1)),
-                    ("N", (key[0], key[1] - 1)),
-                    ("W", (key[0] + 1, key[1])),
-                    ("E", (key[0] - 1, key[1])),
-                )
-                for gw in g.gateways_in(nb)
-                if g.graph.nodes[gw]["edge"] == nb_edge
+                for e in EDGES
+                for gw in g.gateways_in(neighbour_key(key, e))
+                if g.graph.nodes[gw]["edge"] == opposite_edge(e)
             ]
             for gw in into:
                 self.visited_gateways.discard(gw)

@@ -9,15 +9,14 @@ from typing import Any
 import numpy as np
 
 from ..config import ExplorationConfig
+from ..edges import edge_between, edge_step
 from .patch import PatchPlanner
-
-_OUTWARD = {"N": (0, 1), "S": (0, -1), "E": (1, 0), "W": (-1, 0)}
 
 
 def gateway_cell(hmap: Any, node: str, outward: float) -> tuple[int, int]:
     """The cell at gateway `node`'s centre, `outward` metres across its edge (negative: inside)."""
     d = hmap.graph.graph.nodes[node]
-    ox, oy = _OUTWARD[d["edge"]]
+    ox, oy = edge_step(d["edge"])
     c = hmap.supergrid.world_to_cell(d["x"] + ox * outward, d["y"] + oy * outward)
     return int(c[0]), int(c[1])
 
@@ -87,9 +86,7 @@ class TopologyUpdater:
         entrance = left = None
         if old is not None and abs(old[0] - new[0]) + abs(old[1] - new[1]) == 1:
             entrance = g.entrance_for(new, old, (pose[0], pose[1]))
-            edge = {(0, 1): "N", (0, -1): "S", (1, 0): "E", (-1, 0): "W"}[
-                (new[0] - old[0], new[1] - old[1])
-            ]
+            edge = edge_between(old, new)
             left = g.nearest(
                 g.gateways_by_edge(old)[edge],
                 (pose[0], pose[1]),
