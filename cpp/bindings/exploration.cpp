@@ -37,12 +37,6 @@ Rect to_region(const py::object& region, const PatchArray& a) {
   return Rect{seq[0].cast<CellIndex>(), seq[1].cast<CellIndex>(), seq[2].cast<CellIndex>(), seq[3].cast<CellIndex>()};
 }
 
-/// The default sensor model with the given classification thresholds (only p_free matters here).
-SensorModel model_of(double p_free, double p_occupied) {
-  const SensorModel d;
-  return SensorModel(d.p_hit(), d.p_miss(), d.p_min(), d.p_max(), p_free, p_occupied);
-}
-
 /// Cells as an (n, 2) int64 array of global (x, y).
 py::array_t<std::int64_t> cell_array(const std::vector<Cell>& cells) {
   py::array_t<std::int64_t> out({static_cast<py::ssize_t>(cells.size()), static_cast<py::ssize_t>(2)});
@@ -92,8 +86,8 @@ Args:
     origin: global cell (gx, gy) of patch[0, 0].
     region: (x0, y0, width, height) in patch columns/rows, or None for the whole patch.
     min_size, k, kmeans_iterations: see FrontierParams (or pass params=FrontierParams(...)).
-    p_free, p_occupied: classification thresholds (SensorModel's); a cell is free when its
-        probability is below p_free.
+    model: the SensorModel that classifies cells; a cell is free when its probability is below
+        model.p_free.
 
 Returns:
     list of FrontierGroup ordered by their first cell in row-major order.
@@ -138,37 +132,37 @@ void register_exploration(py::module_& m) {
 
   m.def(
       "frontier_mask",
-      [](const PatchArray& patch, const py::object& region, double p_free, double p_occupied) {
+      [](const PatchArray& patch, const py::object& region, const SensorModel& model) {
         const auto data = view_of(patch);
-        const StateArray mask = frontier_mask(data, model_of(p_free, p_occupied), to_region(region, patch));
+        const StateArray mask = frontier_mask(data, model, to_region(region, patch));
         py::array_t<std::uint8_t> out({static_cast<py::ssize_t>(mask.rows()), static_cast<py::ssize_t>(mask.cols())});
         if (mask.size() > 0) std::copy(mask.data(), mask.data() + mask.size(), out.mutable_data());
         return out;
       },
-      py::arg("patch"), py::arg("region") = py::none(), py::arg("p_free") = 0.45, py::arg("p_occupied") = 0.55,
+      py::arg("patch"), py::arg("region") = py::none(), py::arg("model") = SensorModel(),
       "uint8 mask (region height x width) of frontier cells: 1 where a free cell of the region touches an\n"
       "unknown 8-neighbour inside the patch. See extract_frontiers.");
 
   m.def(
       "extract_frontiers",
       [](const PatchArray& patch, const py::handle& origin, const py::object& region, const FrontierParams& params,
-         double p_free, double p_occupied) {
+         const SensorModel& model) {
         const auto data = view_of(patch);
-        return extract_frontiers(data, to_cell(origin), model_of(p_free, p_occupied), to_region(region, patch), params);
+        return extract_frontiers(data, to_cell(origin), model, to_region(region, patch), params);
       },
-      py::arg("patch"), py::arg("origin"), py::arg("region"), py::arg("params"), py::arg("p_free") = 0.45,
-      py::arg("p_occupied") = 0.55, kExtractDoc);
+      py::arg("patch"), py::arg("origin"), py::arg("region"), py::arg("params"), py::arg("model") = SensorModel(),
+      kExtractDoc);
   m.def(
       "extract_frontiers",
       [](const PatchArray& patch, const py::handle& origin, const py::object& region, int min_size, int k,
-         double p_free, double p_occupied, int kmeans_iterations) {
+         const SensorModel& model, int kmeans_iterations) {
         const auto data = view_of(patch);
-        return extract_frontiers(data, to_cell(origin), model_of(p_free, p_occupied), to_region(region, patch),
+        return extract_frontiers(data, to_cell(origin), model, to_region(region, patch),
                                  make_frontier_params(min_size, k, kmeans_iterations));
       },
       py::arg("patch"), py::arg("origin") = py::make_tuple(0, 0), py::arg("region") = py::none(),
-      py::arg("min_size") = 3, py::arg("k") = 1, py::arg("p_free") = 0.45, py::arg("p_occupied") = 0.55,
-      py::arg("kmeans_iterations") = 20, kExtractDoc);
+      py::arg("min_size") = 3, py::arg("k") = 1, py::arg("model") = SensorModel(), py::arg("kmeans_iterations") = 20,
+      kExtractDoc);
 
   m.def(
       "extract_grid_frontiers",

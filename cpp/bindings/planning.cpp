@@ -1,4 +1,5 @@
-// Bindings of planning: distance transform, gateway detection (paper §II-C), local planner.
+// Bindings of planning: distance transform, gateway detection (paper §II-C), local planner, the
+// route graph of hierarchical plans.
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -14,6 +15,7 @@
 #include "hybridmap/DistanceTransform.hpp"
 #include "hybridmap/GatewayDetector.hpp"
 #include "hybridmap/LocalPlanner.hpp"
+#include "hybridmap/RouteGraph.hpp"
 #include "hybridmap/SuperGrid.hpp"
 #include "register.hpp"
 
@@ -97,12 +99,6 @@ GatewayParams gateway_params(int lookahead_cells, int min_width_cells) {
   p.lookahead_cells = lookahead_cells;
   p.min_width_cells = min_width_cells;
   return p;
-}
-
-/// A sensor model with default update probabilities and the given free / occupied thresholds.
-SensorModel threshold_model(double p_free, double p_occupied) {
-  const SensorModel d;
-  return SensorModel(d.p_hit(), d.p_miss(), d.p_min(), d.p_max(), p_free, p_occupied);
 }
 
 py::list gateway_list(const std::vector<Gateway>& gs) {
@@ -191,16 +187,15 @@ void register_planning(py::module_& m) {
   m.def(
       "detect_gateways_patch",
       [](const FloatArray2& patch, const py::handle& origin, const py::handle& key, int grid_cells, double cell_size,
-         int lookahead_cells, int min_width_cells, double p_free, double p_occupied) {
+         int lookahead_cells, int min_width_cells, const SensorModel& model) {
         const Patch p = to_patch(patch, origin);
-        return gateway_list(detect_gateways(p, to_key(key), grid_cells, cell_size, threshold_model(p_free, p_occupied),
+        return gateway_list(detect_gateways(p, to_key(key), grid_cells, cell_size, model,
                                             gateway_params(lookahead_cells, min_width_cells)));
       },
       py::arg("patch"), py::arg("origin"), py::arg("key"), py::arg("grid_cells") = 49, py::arg("cell_size") = 0.07,
-      py::arg("lookahead_cells") = 5, py::arg("min_width_cells") = 8, py::arg("p_free") = SensorModel().p_free(),
-      py::arg("p_occupied") = SensorModel().p_occupied(),
+      py::arg("lookahead_cells") = 5, py::arg("min_width_cells") = 8, py::arg("model") = SensorModel(),
       "detect_gateways on a dense float32 log-odds array whose element [r, c] is global cell origin + (c, r);\n"
-      "it must cover the grid plus lookahead_cells beyond each edge.");
+      "it must cover the grid plus lookahead_cells beyond each edge. model: the SensorModel that classifies cells.");
 
   // ---------------------------------------------------------------- local planner
   py::class_<PlannerParams>(m, "PlannerParams",
@@ -258,16 +253,15 @@ void register_planning(py::module_& m) {
                            "Traversable: free (or unknown if allowed) with clearance > robot_radius, plus the\n"
                            "non-occupied cells within start_escape_radius of the start. Cells are global (gx, gy).")
       .def(py::init([](const FloatArray2& patch, const py::handle& origin, double cell_size,
-                       const PlannerParams& params, const py::object& grid_rect, double p_free, double p_occupied) {
+                       const PlannerParams& params, const py::object& grid_rect, const SensorModel& model) {
              const Patch p = to_patch(patch, origin);
-             return LocalPlanner(p, threshold_model(p_free, p_occupied), cell_size, params, to_rect(grid_rect));
+             return LocalPlanner(p, model, cell_size, params, to_rect(grid_rect));
            }),
            py::arg("patch"), py::arg("origin"), py::arg("cell_size") = 0.07, py::arg("params") = PlannerParams(),
-           py::arg("grid_rect") = py::none(), py::arg("p_free") = SensorModel().p_free(),
-           py::arg("p_occupied") = SensorModel().p_occupied(),
+           py::arg("grid_rect") = py::none(), py::arg("model") = SensorModel(),
            "patch: float32 log-odds, element [r, c] = global cell origin + (c, r).\n"
            "grid_rect: (x0, y0, width, height) of the grid in patch columns/rows for the edge penalty, or None.\n"
-           "p_free / p_occupied: a cell is free below p_free, occupied above p_occupied (unknown = log-odds 0).")
+           "model: the SensorModel that classifies cells (free below p_free, occupied above p_occupied).")
       .def(
           "search",
           [](LocalPlanner& pl, const py::handle& start, const py::object& targets) {
@@ -282,6 +276,15 @@ void register_planning(py::module_& m) {
           "targets: (k, 2) global cells or None; if given, the search stops once their costs are final\n"
           "(exact for them and for every cell no dearer than the dearest reachable one; other cells may read\n"
           "inf or more), with the same costs and paths for them as a whole search.")
+      .def(
+          "search_best",
+          [](LocalPlanner& pl, const py::handle& start, const py::handle& targets, const std::vector<double>& offsets) {
+            return pl.search_best(to_cell(start), to_cells(targets), offsets);
+          },
+          py::arg("start"), py::arg("targets"), py::arg("offsets"),
+          "Dijkstra from start that stops once the target of least cost + offset is known; returns its first\n"
+          "index (-1 if no target is reachable). cost / path are exact for it (and for every target tied with\n"
+          "it); other cells may read more or inf. offsets: one finite value >= 0 per target.")
       .def(
           "cost", [](const LocalPlanner& pl, const py::handle& goal) { return pl.cost(to_cell(goal)); },
           py::arg("goal"), "least cost from the last search's start (inf if unreachable)")
@@ -387,6 +390,37 @@ void register_planning(py::module_& m) {
       "float64 (len(sources), len(targets)): least planner cost from each source to each target (inf if\n"
       "unreachable or outside the patch); one search per source, stopped once every target is final.\n"
       "Overwrites the planner's last search.");
+
+  // ---------------------------------------------------------------- route graph
+  using I64Array = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;
+  using F64Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+  py::class_<RouteGraph>(m, "RouteGraph",
+                         "Directed graph over gateways (and area hubs) in compressed-row form: node u's out-edges are\n"
+                         "targets[offsets[u]:offsets[u + 1]] with their weights. Searched by astar.")
+      .def(py::init([](const I64Array& offsets, const I64Array& targets, const F64Array& weights) {
+             auto vec = [](const auto& a) { return std::vector(a.data(), a.data() + a.size()); };
+             return RouteGraph(vec(offsets), vec(targets), vec(weights));
+           }),
+           py::arg("offsets"), py::arg("targets"), py::arg("weights"))
+      .def_property_readonly("node_count", &RouteGraph::node_count)
+      .def_property_readonly("edge_count", &RouteGraph::edge_count)
+      .def(
+          "astar",
+          [](const RouteGraph& g, const std::vector<std::pair<std::int64_t, double>>& start_edges,
+             const std::vector<std::pair<std::int64_t, double>>& goal_edges, double direct, const F64Array& heuristic) {
+            const std::vector<double> h(heuristic.data(), heuristic.data() + heuristic.size());
+            Route r;
+            {
+              py::gil_scoped_release release;
+              r = g.astar(start_edges, goal_edges, direct, h);
+            }
+            return py::make_tuple(r.nodes, r.cost, r.expanded);
+          },
+          py::arg("start_edges"), py::arg("goal_edges"), py::arg("direct"), py::arg("heuristic"),
+          "(nodes, cost, expanded): A* from a virtual start linked to each (node, weight) of start_edges to a\n"
+          "virtual goal linked from each (node, weight) of goal_edges; `direct` is the start-goal link's cost\n"
+          "(inf: none). nodes = the route without the virtual ends ([] when the direct link is best, and\n"
+          "cost inf when the goal is unreachable). Queue order (f, g, node): deterministic.");
 }
 
 }  // namespace hybridmap::bindings

@@ -32,16 +32,9 @@ Scans are inserted with ``insertPointCloud`` (one update per voxel per scan, an 
 over a pass-through), sensor origin and end points at z = 0. Voxel key floor(x / res) + 2**15
 makes the voxel of the z-layer [0, res) over global cell (gx, gy) coincide with that cell.
 )doc")
-      .def(py::init([](double resolution, double p_hit, double p_miss, double p_min, double p_max, double p_free,
-                       double p_occupied) {
-             return new OctomapReference(resolution, SensorModel(p_hit, p_miss, p_min, p_max, p_free, p_occupied));
-           }),
-           py::arg("resolution") = 0.07, py::arg("p_hit") = 0.7, py::arg("p_miss") = 0.4, py::arg("p_min") = 0.12,
-           py::arg("p_max") = 0.97, py::arg("p_free") = 0.45, py::arg("p_occupied") = 0.55,
-           "resolution: voxel edge in metres (= the cell size); probabilities as for SensorModel. "
-           "Raises ValueError naming a bad value.")
-      .def(py::init<double, const SensorModel&>(), py::arg("resolution"), py::arg("model"),
-           "Same, with the probabilities taken from a SensorModel.")
+      .def(py::init<double, const SensorModel&>(), py::arg("resolution") = 0.07, py::arg("model") = SensorModel(),
+           "resolution: voxel edge in metres (= the cell size); model: the SensorModel whose probabilities "
+           "configure the tree. Raises ValueError naming a bad value.")
       .def_property_readonly("resolution", &OctomapReference::resolution, "voxel edge in metres")
       .def_property_readonly("model", &OctomapReference::model, "the SensorModel that configures the tree")
       .def(

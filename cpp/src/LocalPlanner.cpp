@@ -190,7 +190,8 @@ bool LocalPlanner::move_allowed(Index u, int d) const {
 
 template <bool Directional, bool AStar>
 void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::vector<Index>& parent,
-                       std::vector<std::uint32_t>* stamp, std::uint32_t gen, const std::vector<Index>* targets) {
+                       std::vector<std::uint32_t>* stamp, std::uint32_t gen, const std::vector<Index>* targets,
+                       const std::vector<double>* offsets) {
   const std::size_t nstates = enter_.size() * (Directional ? 8 : 1);
   if (!AStar) {
     dist.assign(nstates, kInf);
@@ -259,6 +260,21 @@ void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::
   // length). Checked when the bound reaches the dearest target seen last time.
   double check_at = (!use_heap && targets && !targets->empty()) ? 0.0 : kInf;
   auto targets_final = [&]() {
+    if (offsets != nullptr) {
+      // The least cost + offset is known once no target still open (costing at least the queue's
+      // lower bound) can beat it: best < lower + the least offset of the open targets.
+      const double lower = buckets_.lower_bound();
+      double best = kInf, open_offset = kInf;
+      for (std::size_t k = 0; k < targets->size(); ++k) {
+        const double c = cheapest<Directional>(D, static_cast<std::size_t>((*targets)[k]));
+        best = std::min(best, c + (*offsets)[k]);
+        if (!(c < lower)) open_offset = std::min(open_offset, (*offsets)[k]);
+      }
+      if (best < lower + open_offset) return true;
+      // Checked again at the next bucket, or when the bound may first pass best - open_offset.
+      check_at = std::max(std::nextafter(lower, kInf), best < kInf ? best - open_offset : lower + 8.0 * cell_);
+      return false;
+    }
     double dearest = 0.0;
     for (const Index t : *targets) dearest = std::max(dearest, cheapest<Directional>(D, static_cast<std::size_t>(t)));
     const double lower = buckets_.lower_bound();
@@ -325,25 +341,70 @@ void LocalPlanner::run(Index start, Index goal, std::vector<double>& dist, std::
 
 void LocalPlanner::search(Cell start) { search(start, {}); }
 
-void LocalPlanner::search(Cell start, const std::vector<Cell>& targets) {
+std::vector<LocalPlanner::Index> LocalPlanner::begin_search(Cell start, const std::vector<Cell>& targets,
+                                                            const std::vector<double>* offsets,
+                                                            std::vector<double>* kept) {
   check_inside("start", start);
   for (const Cell& c : targets) check_inside("target", c);
+  if (offsets != nullptr) {
+    if (offsets->size() != targets.size()) {
+      throw InvalidArgument("offsets size = " + std::to_string(offsets->size()) +
+                            " is invalid; accepted: one offset per target (" + std::to_string(targets.size()) + ")");
+    }
+    for (const double o : *offsets) require(std::isfinite(o) && o >= 0.0, "offset", o, "a finite value >= 0");
+  }
   set_escape_zone(start);
   start_ = start;
   start_index_ = padded(start);
   // Targets no step can enter (blocked now) keep +inf whatever the search does: left out.
   std::vector<Index> stops;
   stops.reserve(targets.size());
-  for (const Cell& c : targets) {
-    const Index i = padded(c);
-    if (i == start_index_ || enter_[static_cast<std::size_t>(i)] < kInf) stops.push_back(i);
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const Index i = padded(targets[k]);
+    if (i == start_index_ || enter_[static_cast<std::size_t>(i)] < kInf) {
+      stops.push_back(i);
+      if (kept != nullptr) kept->push_back((*offsets)[k]);
+    }
   }
-  if (stops.empty() && !targets.empty()) stops.push_back(start_index_);
+  if (stops.empty() && !targets.empty()) {
+    stops.push_back(start_index_);
+    if (kept != nullptr) kept->push_back(0.0);
+  }
+  return stops;
+}
+
+void LocalPlanner::search(Cell start, const std::vector<Cell>& targets) {
+  const std::vector<Index> stops = begin_search(start, targets, nullptr, nullptr);
   if (directional_) {
     run<true, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops);
   } else {
     run<false, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops);
   }
+  finish_search();
+}
+
+int LocalPlanner::search_best(Cell start, const std::vector<Cell>& targets, const std::vector<double>& offsets) {
+  std::vector<double> kept;
+  const std::vector<Index> stops = begin_search(start, targets, &offsets, &kept);
+  if (directional_) {
+    run<true, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops, &kept);
+  } else {
+    run<false, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops, &kept);
+  }
+  finish_search();
+  int best = -1;
+  double best_score = kInf;
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const double score = cost(targets[k]) + offsets[k];
+    if (score < best_score) {
+      best_score = score;
+      best = static_cast<int>(k);
+    }
+  }
+  return best;
+}
+
+void LocalPlanner::finish_search() {
   cell_cost_.resize(static_cast<std::size_t>(width_ * height_));
   for (CellIndex r = 0; r < height_; ++r) {
     for (CellIndex c = 0; c < width_; ++c) {

@@ -24,6 +24,7 @@ __all__: list[str] = [
     "PlannerParams",
     "Pose2D",
     "Robot",
+    "RouteGraph",
     "SensorModel",
     "SimEvent",
     "Simulation",
@@ -860,13 +861,12 @@ class LocalPlanner:
         cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07,
         params: PlannerParams = ...,
         grid_rect: typing.Any = None,
-        p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
-        p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+        model: SensorModel = ...,
     ) -> None:
         """
         patch: float32 log-odds, element [r, c] = global cell origin + (c, r).
         grid_rect: (x0, y0, width, height) of the grid in patch columns/rows for the edge penalty, or None.
-        p_free / p_occupied: a cell is free below p_free, occupied above p_occupied (unknown = log-odds 0).
+        model: the SensorModel that classifies cells (free below p_free, occupied above p_occupied).
         """
     def best_near(
         self,
@@ -910,6 +910,17 @@ class LocalPlanner:
         (exact for them and for every cell no dearer than the dearest reachable one; other cells may read
         inf or more), with the same costs and paths for them as a whole search.
         """
+    def search_best(
+        self,
+        start: typing.Any,
+        targets: typing.Any,
+        offsets: collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex],
+    ) -> int:
+        """
+        Dijkstra from start that stops once the target of least cost + offset is known; returns its first
+        index (-1 if no target is reachable). cost / path are exact for it (and for every target tied with
+        it); other cells may read more or inf. offsets: one finite value >= 0 per target.
+        """
     @property
     def cell_size(self) -> float: ...
     @property
@@ -944,6 +955,45 @@ class LocalPlanner:
         """
     @property
     def width(self) -> int: ...
+
+class RouteGraph:
+    """
+    Directed graph over gateways (and area hubs) in compressed-row form: node u's out-edges are
+    targets[offsets[u]:offsets[u + 1]] with their weights. Searched by astar.
+    """
+    def __init__(
+        self,
+        offsets: typing.Annotated[numpy.typing.ArrayLike, numpy.int64],
+        targets: typing.Annotated[numpy.typing.ArrayLike, numpy.int64],
+        weights: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    ) -> None: ...
+    def astar(
+        self,
+        start_edges: collections.abc.Sequence[
+            tuple[
+                typing.SupportsInt | typing.SupportsIndex,
+                typing.SupportsFloat | typing.SupportsIndex,
+            ]
+        ],
+        goal_edges: collections.abc.Sequence[
+            tuple[
+                typing.SupportsInt | typing.SupportsIndex,
+                typing.SupportsFloat | typing.SupportsIndex,
+            ]
+        ],
+        direct: typing.SupportsFloat | typing.SupportsIndex,
+        heuristic: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
+    ) -> tuple[list[int], float, int]:
+        """
+        (nodes, cost, expanded): A* from a virtual start linked to each (node, weight) of start_edges to a
+        virtual goal linked from each (node, weight) of goal_edges; `direct` is the start-goal link's cost
+        (inf: none). nodes = the route without the virtual ends ([] when the direct link is best, and
+        cost inf when the goal is unreachable). Queue order (f, g, node): deterministic.
+        """
+    @property
+    def edge_count(self) -> int: ...
+    @property
+    def node_count(self) -> int: ...
 
 class FrontierParams:
     """
@@ -1352,26 +1402,13 @@ class OctomapReference:
     over a pass-through), sensor origin and end points at z = 0. Voxel key floor(x / res) + 2**15
     makes the voxel of the z-layer [0, res) over global cell (gx, gy) coincide with that cell.
     """
-    @typing.overload
     def __init__(
         self,
         resolution: typing.SupportsFloat | typing.SupportsIndex = 0.07,
-        p_hit: typing.SupportsFloat | typing.SupportsIndex = 0.7,
-        p_miss: typing.SupportsFloat | typing.SupportsIndex = 0.4,
-        p_min: typing.SupportsFloat | typing.SupportsIndex = 0.12,
-        p_max: typing.SupportsFloat | typing.SupportsIndex = 0.97,
-        p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
-        p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+        model: SensorModel = ...,
     ) -> None:
         """
-        resolution: voxel edge in metres (= the cell size); probabilities as for SensorModel. Raises ValueError naming a bad value.
-        """
-    @typing.overload
-    def __init__(
-        self, resolution: typing.SupportsFloat | typing.SupportsIndex, model: SensorModel
-    ) -> None:
-        """
-        Same, with the probabilities taken from a SensorModel.
+        resolution: voxel edge in metres (= the cell size); model: the SensorModel whose probabilities configure the tree. Raises ValueError naming a bad value.
         """
     def __repr__(self) -> str: ...
     def bounds(self) -> typing.Any:
@@ -1656,12 +1693,11 @@ def detect_gateways_patch(
     cell_size: typing.SupportsFloat | typing.SupportsIndex = 0.07,
     lookahead_cells: typing.SupportsInt | typing.SupportsIndex = 5,
     min_width_cells: typing.SupportsInt | typing.SupportsIndex = 8,
-    p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
-    p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+    model: SensorModel = ...,
 ) -> list:
     """
     detect_gateways on a dense float32 log-odds array whose element [r, c] is global cell origin + (c, r);
-    it must cover the grid plus lookahead_cells beyond each edge.
+    it must cover the grid plus lookahead_cells beyond each edge. model: the SensorModel that classifies cells.
     """
 
 def distance_transform(
@@ -1684,8 +1720,7 @@ def extract_frontiers(
     origin: typing.Any,
     region: typing.Any,
     params: FrontierParams,
-    p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
-    p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+    model: SensorModel = ...,
 ) -> list[FrontierGroup]:
     """
     Frontiers of a region of a log-odds patch (paper §II-E).
@@ -1703,8 +1738,8 @@ def extract_frontiers(
         origin: global cell (gx, gy) of patch[0, 0].
         region: (x0, y0, width, height) in patch columns/rows, or None for the whole patch.
         min_size, k, kmeans_iterations: see FrontierParams (or pass params=FrontierParams(...)).
-        p_free, p_occupied: classification thresholds (SensorModel's); a cell is free when its
-            probability is below p_free.
+        model: the SensorModel that classifies cells; a cell is free when its probability is below
+            model.p_free.
 
     Returns:
         list of FrontierGroup ordered by their first cell in row-major order.
@@ -1717,8 +1752,7 @@ def extract_frontiers(
     region: typing.Any = None,
     min_size: typing.SupportsInt | typing.SupportsIndex = 3,
     k: typing.SupportsInt | typing.SupportsIndex = 1,
-    p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
-    p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+    model: SensorModel = ...,
     kmeans_iterations: typing.SupportsInt | typing.SupportsIndex = 20,
 ) -> list[FrontierGroup]:
     """
@@ -1737,8 +1771,8 @@ def extract_frontiers(
         origin: global cell (gx, gy) of patch[0, 0].
         region: (x0, y0, width, height) in patch columns/rows, or None for the whole patch.
         min_size, k, kmeans_iterations: see FrontierParams (or pass params=FrontierParams(...)).
-        p_free, p_occupied: classification thresholds (SensorModel's); a cell is free when its
-            probability is below p_free.
+        model: the SensorModel that classifies cells; a cell is free when its probability is below
+            model.p_free.
 
     Returns:
         list of FrontierGroup ordered by their first cell in row-major order.
@@ -1769,8 +1803,7 @@ def extract_grid_frontiers(
 def frontier_mask(
     patch: typing.Annotated[numpy.typing.ArrayLike, numpy.float32],
     region: typing.Any = None,
-    p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
-    p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+    model: SensorModel = ...,
 ) -> numpy.typing.NDArray[numpy.uint8]:
     """
     uint8 mask (region height x width) of frontier cells: 1 where a free cell of the region touches an

@@ -90,8 +90,8 @@ class _Canvas:
         self.size = size
 
     def rgb(self) -> np.ndarray:
-        self.canvas.draw()
-        buf = np.asarray(self.canvas.buffer_rgba())
+        self.canvas.draw()  # type: ignore[no-untyped-call]
+        buf = np.asarray(self.canvas.buffer_rgba())  # type: ignore[no-untyped-call]
         return np.ascontiguousarray(buf[: self.size[1], : self.size[0], :3])
 
 

@@ -128,7 +128,8 @@ class CostCache:
         robot_costs: np.ndarray | None,
     ) -> np.ndarray:
         if robot_costs is None:
-            return pairwise_costs(planner, np.asarray([robot_cell]), cells)[0]
+            row: np.ndarray = pairwise_costs(planner, np.asarray([robot_cell]), cells)[0]
+            return row
         ox, oy = planner.origin
         cx, cy = cells[:, 0] - ox, cells[:, 1] - oy
         h, w = robot_costs.shape

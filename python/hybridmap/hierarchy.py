@@ -327,9 +327,7 @@ class GlobalGridPlanner:
         self.origin = (int(origin[0]), int(origin[1]))
         self.cell = float(hmap.config.cell_size)
         m = hmap.model
-        self.planner = _core.LocalPlanner(
-            arr, self.origin, self.cell, self.params, None, m.p_free, m.p_occupied
-        )
+        self.planner = _core.LocalPlanner(arr, self.origin, self.cell, self.params, None, m)
         self.construct_time = time.perf_counter() - t0
         self.search_time = 0.0
 

@@ -371,7 +371,7 @@ def check_parameters(
         raise ConfigError(
             f"reevaluate_every = {reevaluate_every!r} is invalid; accepted: an integer >= 1"
         )
-    return max_range
+    return float(max_range)
 
 
 def scans_result(
@@ -412,7 +412,7 @@ def scans_result(
     run_stats.extra.update(extra or {})
     stats = run_stats.to_dict()
     result = LogResult(
-        stats=stats, map=hmap, trajectory=poses, world=None,  # type: ignore[arg-type]
+        stats=stats, map=hmap, trajectory=poses, world=None,
         config=cfg, scans=run.scans,
     )  # fmt: skip
     if reference == "octomap":

@@ -56,7 +56,7 @@ def write_outputs(result: Result, out: Path) -> Path:
     grid_cells = m.config.grid_cells if hasattr(m, "supergrid") else None
     viz.plot_map(
         out / "map.png", arr, origin, cell, grid_cells,
-        graph=graph, trajectory=traj, p_free=m.config.p_free, p_occupied=m.config.p_occupied,
+        graph=graph, trajectory=traj, model=m.model,
         title=f"{name}: {result.stats.get('mapper', 'hybrid')} map", world_occupancy=occ,
         frontiers_left=(result.stats.get("abandoned_frontiers", []),
                         result.stats.get("unreachable_frontiers", [])),

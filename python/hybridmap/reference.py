@@ -47,39 +47,24 @@ FREE, OCCUPIED, UNKNOWN = 0, 1, 2
 #: State labels in the order of the confusion matrix's rows and columns.
 LABELS = ("free", "occupied", "unknown")
 
-_DEFAULT_P_FREE = MapConfig.p_free
-_DEFAULT_P_OCCUPIED = MapConfig.p_occupied
 
+def _model_of(model: Any) -> Any:
+    """The SensorModel to classify with: `model`, or the map's default one."""
+    from . import _core
+    from .mapping import sensor_model
 
-def thresholds(
-    p_free: float = _DEFAULT_P_FREE, p_occupied: float = _DEFAULT_P_OCCUPIED
-) -> tuple[np.float32, np.float32]:
-    """The float32 log-odds thresholds (free below, occupied above), as SensorModel stores them.
-
-    Raises:
-        ValueError: p_free not in (0, 0.5], or p_occupied not in [max(0.5, p_free), 1).
-    """
-    if not (isinstance(p_free, (int, float)) and math.isfinite(p_free) and 0.0 < p_free <= 0.5):
-        raise ValueError(f"p_free = {p_free!r} is invalid; accepted: a probability in (0, 0.5]")
-    if not (
-        isinstance(p_occupied, (int, float))
-        and math.isfinite(p_occupied)
-        and max(0.5, p_free) <= p_occupied < 1.0
-    ):
-        raise ValueError(
-            f"p_occupied = {p_occupied!r} is invalid; "
-            "accepted: a probability in [max(0.5, p_free), 1)"
-        )
-    return (
-        np.float32(math.log(p_free / (1.0 - p_free))),
-        np.float32(math.log(p_occupied / (1.0 - p_occupied))),
-    )
-
-
-def _model_probabilities(model: Any, p_free: float, p_occupied: float) -> tuple[float, float]:
     if model is None:
-        return p_free, p_occupied
-    return float(model.p_free), float(model.p_occupied)
+        return sensor_model(MapConfig())
+    if not isinstance(model, _core.SensorModel):
+        raise ValueError(f"model = {model!r} is invalid; accepted: a hybridmap SensorModel or None")
+    return model
+
+
+def thresholds(model: Any = None) -> tuple[np.float32, np.float32]:
+    """The float32 log-odds thresholds (free below, occupied above) of `model` (default: the
+    map's SensorModel), exactly as SensorModel::classify compares them."""
+    m = _model_of(model)
+    return np.float32(m.free_threshold), np.float32(m.occupied_threshold)
 
 
 def _as_log_odds(name: str, a: Any) -> np.ndarray:
@@ -102,24 +87,17 @@ def _four_states(log_odds: np.ndarray, free: np.float32, occupied: np.float32) -
     return out
 
 
-def classify(
-    log_odds: Any,
-    p_free: float = _DEFAULT_P_FREE,
-    p_occupied: float = _DEFAULT_P_OCCUPIED,
-    *,
-    model: Any = None,
-) -> np.ndarray:
+def classify(log_odds: Any, model: Any = None) -> np.ndarray:
     """Three-state classification (FREE, OCCUPIED, UNKNOWN; uncertain counts as UNKNOWN).
 
     Args:
         log_odds: 2-D array of log-odds (converted to float32).
-        p_free, p_occupied: state thresholds as probabilities.
-        model: optional SensorModel (or anything with p_free and p_occupied); overrides both.
+        model: the SensorModel whose thresholds classify (default: the map's).
 
     Returns:
         uint8 array of the same shape.
     """
-    free, occ = thresholds(*_model_probabilities(model, p_free, p_occupied))
+    free, occ = thresholds(model)
     states = _four_states(_as_log_odds("log_odds", log_odds), free, occ)
     states[states == 3] = UNKNOWN
     return states
@@ -135,21 +113,13 @@ def _counts(states4: np.ndarray) -> dict[str, int]:
     }
 
 
-def compare_maps(
-    hybrid: Any,
-    octomap: Any,
-    p_free: float = _DEFAULT_P_FREE,
-    p_occupied: float = _DEFAULT_P_OCCUPIED,
-    *,
-    model: Any = None,
-) -> dict[str, Any]:
+def compare_maps(hybrid: Any, octomap: Any, model: Any = None) -> dict[str, Any]:
     """Compares two log-odds maps over the same rectangle, over the cells either observed.
 
     Args:
         hybrid: 2-D log-odds of the hybrid map (rows = y).
         octomap: 2-D log-odds of the reference, same shape.
-        p_free, p_occupied: state thresholds as probabilities (SensorModel's defaults).
-        model: optional SensorModel (or anything with p_free and p_occupied); overrides both.
+        model: the SensorModel whose thresholds classify both maps (default: the map's).
 
     Returns:
         A JSON-serialisable dict:
@@ -162,10 +132,12 @@ def compare_maps(
         and ``uncertain_policy``.
 
     Raises:
-        ValueError: arrays not 2-D, of different shapes, or not finite; bad thresholds.
+        ValueError: arrays not 2-D, of different shapes, or not finite; a model that is not a
+        SensorModel.
     """
-    pf, po = _model_probabilities(model, p_free, p_occupied)
-    free, occ = thresholds(pf, po)
+    m = _model_of(model)
+    pf, po = float(m.p_free), float(m.p_occupied)
+    free, occ = thresholds(m)
     h = _as_log_odds("hybrid", hybrid)
     o = _as_log_odds("octomap", octomap)
     if h.shape != o.shape:
@@ -233,10 +205,8 @@ def plot_difference(
     octomap: Any,
     origin: tuple[int, int],
     cell: float,
-    p_free: float = _DEFAULT_P_FREE,
-    p_occupied: float = _DEFAULT_P_OCCUPIED,
-    *,
     model: Any = None,
+    *,
     title: str | None = None,
     dpi: int = 150,
 ) -> Path:
@@ -247,7 +217,7 @@ def plot_difference(
         hybrid, octomap: 2-D log-odds over the same rectangle (rows = y).
         origin: global cell (gx, gy) of element [0, 0].
         cell: cell size in metres (axes are in metres, y up).
-        p_free, p_occupied, model: thresholds, as for compare_maps.
+        model: the SensorModel that classifies, as for compare_maps.
         title: figure title; by default the agreement rate.
 
     Returns:
@@ -262,8 +232,8 @@ def plot_difference(
         raise ValueError(f"cell = {cell!r} is invalid; accepted: a cell size in metres > 0")
     if len(origin) != 2:
         raise ValueError(f"origin = {origin!r} is invalid; accepted: a global cell (gx, gy)")
-    result = compare_maps(hybrid, octomap, p_free, p_occupied, model=model)
-    free, occ = thresholds(result["thresholds"]["p_free"], result["thresholds"]["p_occupied"])
+    result = compare_maps(hybrid, octomap, model)
+    free, occ = thresholds(model)
     image, categories = _difference_image(hybrid, octomap, free, occ)
     colours = ["#ffffff"] + [c for _, (c, _) in categories]
 

@@ -144,166 +144,217 @@ def explore(
     (:class:`hybridmap.record.RunRecorder`) sees the map at least every `recorder.period_s`
     simulated seconds and every path set; it changes nothing in the run."""
     cfg = config or ExplorationConfig()
+    pose0 = _checked_start(world, cfg, seed, start)
+    wall0 = time.perf_counter()
+    run = _Run(world, cfg, seed, pose0, progress, progress_every, recorder)
+    run.loop.recording = record_scans
+    termination = run.drive()
+    if isinstance(run.explorer, HybridExplorer):
+        # Gateways detected while the grid across was unknown never matched their counterparts:
+        # every grid's gateways re-detected on the final map (as map-log does).
+        t0 = time.perf_counter()
+        run.explorer.topo.consolidate()
+        run.explorer.topology_time += time.perf_counter() - t0
+    return run.result(termination, time.perf_counter() - wall0, record_scans)
+
+
+def _checked_start(
+    world: World, cfg: ExplorationConfig, seed: int, start: tuple[float, float, float] | None
+) -> tuple[float, float, float]:
+    """The start pose, checked with the seed and the world's size before anything is allocated."""
     if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
         raise ConfigError(f"seed = {seed!r} is invalid; accepted: an integer >= 0")
     if start is None:
         start = world.default_start()
-    start = (float(start[0]), float(start[1]), float(start[2]))
-    if not all(math.isfinite(v) for v in start):
-        raise ConfigError(f"start = {start} is invalid; accepted: finite x, y, theta")
+    pose = (float(start[0]), float(start[1]), float(start[2]))
+    if not all(math.isfinite(v) for v in pose):
+        raise ConfigError(f"start = {pose} is invalid; accepted: finite x, y, theta")
     x0, y0 = world.origin
-    if not (x0 <= start[0] <= x0 + world.width_m and y0 <= start[1] <= y0 + world.height_m):
+    if not (x0 <= pose[0] <= x0 + world.width_m and y0 <= pose[1] <= y0 + world.height_m):
         raise ConfigError(
-            f"start = ({start[0]:g}, {start[1]:g}) is outside the world; accepted: x in "
+            f"start = ({pose[0]:g}, {pose[1]:g}) is outside the world; accepted: x in "
             f"[{x0:g}, {x0 + world.width_m:g}], y in [{y0:g}, {y0 + world.height_m:g}]"
         )
     # Before anything is allocated: a world whose map would not fit in memory is refused.
     limits.check_world_cells(world.width_m, world.height_m, cfg.map.cell_size)
-    raster = world.raster
-    if not raster.disc_free(start[0], start[1], cfg.robot.radius):
+    if not world.raster.disc_free(pose[0], pose[1], cfg.robot.radius):
         raise ConfigError(
-            f"start = ({start[0]:g}, {start[1]:g}) is inside an obstacle for a robot of radius "
+            f"start = ({pose[0]:g}, {pose[1]:g}) is inside an obstacle for a robot of radius "
             f"{cfg.robot.radius} m; accepted: a point with at least that clearance"
         )
-    wall0 = time.perf_counter()
-    cpu = time.thread_time  # CPU time of this thread: cheap to read (process_time is not)
-    laser = _core.LaserSimulator(
-        cfg.laser.beams, math.radians(cfg.laser.fov_deg), cfg.laser.max_range,
-        cfg.laser.noise_sigma, cfg.laser.dropout, seed,
-    )  # fmt: skip
-    robot = _core.Robot(start, cfg.robot.radius, cfg.robot.v_max, math.radians(cfg.robot.w_max_deg))
-    vfh = _core.VfhPlus(vfh_params(cfg))
-    loop = _core.Simulation(raster, laser, robot, vfh, cfg.dt)
-    if cfg.mapper == "hybrid":
-        hmap: Any = HybridMap(cfg.map, cfg.laser)
-        explorer: Any = HybridExplorer(hmap, cfg, cpu)
-        loop.attach_supergrid(hmap.supergrid, hmap.window)
-    else:
-        hmap = GlobalGridMap(cfg)
-        explorer = GlobalExplorer(hmap.grid, hmap.model, cfg, cpu)
-        loop.attach_dense(hmap.grid)
-    # Re-planning periods: a frontier goal every replan_period; a fallback goal (planned over
-    # the whole map, tens of ms) less often; a gateway leg never (followed lazily, §II-F).
+    return pose
+
+
+def _follow_params(cfg: ExplorationConfig) -> dict[GoalKind, Any]:
+    """How each kind of goal is followed. Re-planning periods: a frontier goal every
+    replan_period; a fallback goal (planned over the whole map, tens of ms) less often; a
+    gateway leg never (followed lazily, §II-F)."""
     tu = cfg.tuning
     replan = {
         GoalKind.FRONTIER: tu.replan_period,
         GoalKind.FALLBACK: tu.fallback_replan_period,
         GoalKind.GATEWAY: 0.0,
     }
-    follow = {
+    return {
         kind: _core.FollowParams(
             cfg.goal_tolerance, tu.follow_lookahead, period, cfg.stuck_time, cfg.goal_timeout
         )
         for kind, period in replan.items()
     }
-    steps_max = int(math.ceil(cfg.max_sim_time / cfg.dt - 1e-9))
-    termination = "time_limit"
-    explorer_time = 0.0
-    next_progress = progress_every
-    shown_cov, shown_at = 0.0, -1e9
-    loop.recording = record_scans
-    chunk = max(1, int(round(progress_every / cfg.dt))) if progress is not None else steps_max
-    if recorder is not None:  # hand control back often enough for its snapshots
-        chunk = min(chunk, max(1, int(round(recorder.period_s / cfg.dt))))
-    last_event_time, same_time_events = -1.0, 0
-    while True:
-        left = steps_max - loop.steps
-        if left <= 0:
-            break
-        ev = loop.run(min(left, chunk))
-        if recorder is not None:
-            recorder.on_map(int(loop.scans), hmap, cfg.dt)
-        if progress is not None and loop.time >= next_progress:
-            next_progress += progress_every
-            if loop.time - shown_at >= 30.0:  # a dense copy of the map: not at every update
-                states, sorigin = hmap.states()
-                shown_cov = coverage_of(world, cfg, start, states, sorigin)
-                shown_at = loop.time
-            progress(
-                {
-                    "sim_time": loop.time,
-                    "coverage": shown_cov,
-                    "grids": _grids(hmap),
-                    "nodes": _nodes(hmap),
-                }
-            )
-        if ev == _core.SimEvent.STEP_LIMIT:
-            continue
-        # Decisions that never let time advance (a goal reached as soon as it is set, again
-        # and again) would spin forever: give the goal up, and end a run that keeps spinning.
-        if loop.time == last_event_time:
-            same_time_events += 1
+
+
+class _Run:
+    """One exploration run: the C++ step loop, the map it feeds and the explorer that reacts to
+    the loop's events. :meth:`drive` runs it to its end; :meth:`result` gathers what it made."""
+
+    def __init__(
+        self,
+        world: World,
+        cfg: ExplorationConfig,
+        seed: int,
+        start: tuple[float, float, float],
+        progress: Callable[[dict[str, Any]], None] | None,
+        progress_every: float,
+        recorder: Any,
+    ) -> None:
+        self.world, self.cfg, self.seed, self.start = world, cfg, seed, start
+        self.progress, self.progress_every, self.recorder = progress, progress_every, recorder
+        self.cpu = time.thread_time  # CPU time of this thread: cheap to read (process_time is not)
+        laser = _core.LaserSimulator(
+            cfg.laser.beams, math.radians(cfg.laser.fov_deg), cfg.laser.max_range,
+            cfg.laser.noise_sigma, cfg.laser.dropout, seed,
+        )  # fmt: skip
+        robot = _core.Robot(
+            start, cfg.robot.radius, cfg.robot.v_max, math.radians(cfg.robot.w_max_deg)
+        )
+        vfh = _core.VfhPlus(vfh_params(cfg))
+        self.loop = _core.Simulation(world.raster, laser, robot, vfh, cfg.dt)
+        self.hmap: Any
+        self.explorer: Any
+        if cfg.mapper == "hybrid":
+            self.hmap = HybridMap(cfg.map, cfg.laser)
+            self.explorer = HybridExplorer(self.hmap, cfg, self.cpu)
+            self.loop.attach_supergrid(self.hmap.supergrid, self.hmap.window)
         else:
-            last_event_time, same_time_events = loop.time, 0
-        if same_time_events > tu.spin_events:
-            termination = "stuck"
-            break
-        if (
-            same_time_events
-            and same_time_events % tu.spin_give_up == 0
-            and explorer.goal is not None
-        ):
-            explorer.give_up("no_progress")
-        t0 = time.perf_counter()
+            self.hmap = GlobalGridMap(cfg)
+            self.explorer = GlobalExplorer(self.hmap.grid, self.hmap.model, cfg, self.cpu)
+            self.loop.attach_dense(self.hmap.grid)
+        self.follow = _follow_params(cfg)
+        self.explorer_time = 0.0
+        self.next_progress = progress_every
+        self.shown_cov, self.shown_at = 0.0, -1e9
+
+    def drive(self) -> str:
+        """Step the loop and let the explorer react to each event; returns the termination."""
+        cfg, loop = self.cfg, self.loop
+        steps_max = int(math.ceil(cfg.max_sim_time / cfg.dt - 1e-9))
+        chunk = steps_max
+        if self.progress is not None:
+            chunk = max(1, int(round(self.progress_every / cfg.dt)))
+        if self.recorder is not None:  # hand control back often enough for its snapshots
+            chunk = min(chunk, max(1, int(round(self.recorder.period_s / cfg.dt))))
+        last_event_time, same_time_events = -1.0, 0
+        while True:
+            left = steps_max - loop.steps
+            if left <= 0:
+                return "time_limit"
+            ev = loop.run(min(left, chunk))
+            if self.recorder is not None:
+                self.recorder.on_map(int(loop.scans), self.hmap, cfg.dt)
+            self._report_progress()
+            if ev == _core.SimEvent.STEP_LIMIT:
+                continue
+            # Decisions that never let time advance (a goal reached as soon as it is set, again
+            # and again) would spin forever: give the goal up, and end a run that keeps spinning.
+            if loop.time == last_event_time:
+                same_time_events += 1
+            else:
+                last_event_time, same_time_events = loop.time, 0
+            if same_time_events > cfg.tuning.spin_events:
+                return "stuck"
+            if (
+                same_time_events
+                and same_time_events % cfg.tuning.spin_give_up == 0
+                and self.explorer.goal is not None
+            ):
+                self.explorer.give_up("no_progress")
+            t0 = time.perf_counter()
+            ended = self._react(Event.of(ev))
+            self.explorer_time += time.perf_counter() - t0
+            if ended is not None:
+                return ended
+
+    def _react(self, event: Event) -> str | None:
+        """The explorer's answer to one event, passed on to the loop; the termination if the
+        explorer is done."""
+        explorer, loop = self.explorer, self.loop
         explorer.t = loop.time
         before = explorer.goal
-        event = Event.of(ev)
-        explorer.react(event, loop.pose, tuple(loop.key) if cfg.mapper == "hybrid" else None)
+        explorer.react(event, loop.pose, tuple(loop.key) if self.cfg.mapper == "hybrid" else None)
         if explorer.state == State.DONE:
-            termination = "stuck" if explorer.stuck else explorer.outcome
-            explorer_time += time.perf_counter() - t0
-            break
+            return "stuck" if explorer.stuck else str(explorer.outcome)
         if explorer.command is not None:
             loop.set_command(*explorer.command)
         elif explorer.goal is None:
             loop.clear_path()
-            if recorder is not None:
-                recorder.on_path(int(loop.scans), None)
+            if self.recorder is not None:
+                self.recorder.on_path(int(loop.scans), None)
         elif explorer.goal is not before or event is Event.REPLAN_DUE:
             g = explorer.goal
-            loop.set_path(
-                g.path if len(g.path) else np.array([g.xy]),
-                follow[g.kind],
-                explorer.keep_progress,
-            )
-            if recorder is not None:
-                recorder.on_path(int(loop.scans), g.path if len(g.path) else np.array([g.xy]))
-        explorer_time += time.perf_counter() - t0
-    if isinstance(explorer, HybridExplorer):
-        # Gateways detected while the grid across was unknown never matched their counterparts:
-        # every grid's gateways re-detected on the final map (as map-log does).
-        t0 = time.perf_counter()
-        explorer.topo.consolidate()
-        explorer.topology_time += time.perf_counter() - t0
-    wall = time.perf_counter() - wall0
-    trajectory = np.asarray(loop.trajectory(), dtype=np.float64)
-    scans = None
-    if record_scans:
-        poses, ranges = loop.recorded_scans()
-        scans = [(tuple(float(v) for v in p), r) for p, r in zip(poses, ranges)]
-    timings = dict(loop.timings())
-    timings["explorer"] = explorer_time
-    timings["topology"] = getattr(explorer, "topology_time", 0.0)
-    timings["planning"] = explorer.planning_time
-    states, sorigin = hmap.states()
-    # The reachable free space (C++, computed once per world and start): the ground truth of
-    # both coverage numbers ("coverage" is kept for older readers of stats.json).
-    cov = coverage_of(world, cfg, start, states, sorigin)
-    run_stats = exploration_run_stats(
-        world_name=world.name, cfg=cfg, start=start, seed=seed, termination=termination,
-        loop=loop, explorer=explorer, hmap=hmap, wall=wall,
-        coverage=cov, coverage_reachable=cov, timings=timings,
-    )  # fmt: skip
-    stats = run_stats.to_dict()
-    return Result(
-        stats=stats,
-        map=hmap,
-        trajectory=trajectory,
-        world=world,
-        config=cfg,
-        log=list(explorer.log),
-        scans=scans,
-    )
+            path = g.path if len(g.path) else np.array([g.xy])
+            loop.set_path(path, self.follow[g.kind], explorer.keep_progress)
+            if self.recorder is not None:
+                self.recorder.on_path(int(loop.scans), path)
+        return None
+
+    def _report_progress(self) -> None:
+        loop = self.loop
+        if self.progress is None or loop.time < self.next_progress:
+            return
+        self.next_progress += self.progress_every
+        if loop.time - self.shown_at >= 30.0:  # a dense copy of the map: not at every update
+            states, sorigin = self.hmap.states()
+            self.shown_cov = coverage_of(self.world, self.cfg, self.start, states, sorigin)
+            self.shown_at = loop.time
+        self.progress(
+            {
+                "sim_time": loop.time,
+                "coverage": self.shown_cov,
+                "grids": _grids(self.hmap),
+                "nodes": _nodes(self.hmap),
+            }
+        )
+
+    def result(self, termination: str, wall: float, record_scans: bool) -> Result:
+        """The run's stats (coverage against the reachable free space), map and trajectory."""
+        loop, explorer, hmap, cfg = self.loop, self.explorer, self.hmap, self.cfg
+        trajectory = np.asarray(loop.trajectory(), dtype=np.float64)
+        scans = None
+        if record_scans:
+            poses, ranges = loop.recorded_scans()
+            scans = [(tuple(float(v) for v in p), r) for p, r in zip(poses, ranges)]
+        timings = dict(loop.timings())
+        timings["explorer"] = self.explorer_time
+        timings["topology"] = getattr(explorer, "topology_time", 0.0)
+        timings["planning"] = explorer.planning_time
+        states, sorigin = hmap.states()
+        # The reachable free space (C++, computed once per world and start): the ground truth
+        # of both coverage numbers ("coverage" is kept for older readers of stats.json).
+        cov = coverage_of(self.world, cfg, self.start, states, sorigin)
+        run_stats = exploration_run_stats(
+            world_name=self.world.name, cfg=cfg, start=self.start, seed=self.seed,
+            termination=termination, loop=loop, explorer=explorer, hmap=hmap, wall=wall,
+            coverage=cov, coverage_reachable=cov, timings=timings,
+        )  # fmt: skip
+        return Result(
+            stats=run_stats.to_dict(),
+            map=hmap,
+            trajectory=trajectory,
+            world=self.world,
+            config=cfg,
+            log=list(explorer.log),
+            scans=scans,
+        )
 
 
 def _grids(hmap: Any) -> int:

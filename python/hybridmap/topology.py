@@ -177,7 +177,7 @@ class TopologicalMap:
         if update_tolerance is None:
             update_tolerance = match_tolerance
         update_tolerance = self._check_tolerance("update_tolerance", update_tolerance)
-        self.graph: nx.Graph = nx.Graph()
+        self.graph: nx.Graph[str] = nx.Graph()
         self.graph.graph.update(
             format_version=_FORMAT_VERSION,
             match_tolerance=match_tolerance,
@@ -220,7 +220,8 @@ class TopologicalMap:
         return node in self.graph and self.graph.nodes[node]["kind"] == GATEWAY
 
     def grid_of(self, node: str) -> tuple[int, int]:
-        return tuple(self.graph.nodes[node]["grid"])  # type: ignore[return-value]
+        gx, gy = self.graph.nodes[node]["grid"]
+        return (int(gx), int(gy))
 
     def position(self, node: str) -> tuple[float, float]:
         data = self.graph.nodes[node]
@@ -277,7 +278,7 @@ class TopologicalMap:
         self._require(gateway, GATEWAY)
         for nbr, data in self.graph[gateway].items():
             if data["kind"] == PASSAGE:
-                return nbr
+                return str(nbr)
         return None
 
     def linked_areas(self, gateway: str) -> list[str]:
@@ -300,9 +301,10 @@ class TopologicalMap:
 
     def unexplored_gateways(self) -> list[str]:
         """Gateway nodes with no passage edge to a counterpart: they may lead somewhere new."""
-        crossed = {n for u, v, k in self.graph.edges(data="kind") if k == PASSAGE for n in (u, v)}
+        g = self.graph
+        crossed = {n for u, v, d in g.edges(data=True) if d["kind"] == PASSAGE for n in (u, v)}
         return self._sorted(
-            n for n, kind in self.graph.nodes(data="kind") if kind == GATEWAY and n not in crossed
+            n for n, d in g.nodes(data=True) if d["kind"] == GATEWAY and n not in crossed
         )
 
     def entrance_for(self, key: Any, from_key: Any, xy: Any) -> str | None:
@@ -364,6 +366,7 @@ class TopologicalMap:
         """One Dijkstra from ``source``: (distance, path) to every reachable node."""
         self._require(source)
         dist, paths = nx.single_source_dijkstra(self.graph, source, weight="weight")
+        assert isinstance(dist, dict) and isinstance(paths, dict)  # a dict without a target
         return dict(dist), {k: list(v) for k, v in paths.items()}
 
     def path_length(self, path: Sequence[str]) -> float:
@@ -600,7 +603,7 @@ class TopologicalMap:
         ``grid_iy`` carry it and :meth:`from_graphml` rebuilds it.  Graph attributes (tolerances,
         id counters) are written too.  The event log is not (see :meth:`to_dict`).
         """
-        out = nx.Graph()
+        out: nx.Graph[str] = nx.Graph()
         out.graph.update(self.graph.graph)
         for n, d in self.graph.nodes(data=True):
             out.add_node(n, **{k: v for k, v in d.items() if k != "grid"})
@@ -689,7 +692,8 @@ class TopologicalMap:
         self._by_grid = {}
         self._current = None
         for n, d in self.graph.nodes(data=True):
-            self._by_grid.setdefault(tuple(d["grid"]), set()).add(n)  # type: ignore[arg-type]
+            gx, gy = d["grid"]
+            self._by_grid.setdefault((int(gx), int(gy)), set()).add(n)
             if d["kind"] == AREA and d.get("current"):
                 self._current = n
 

@@ -29,6 +29,7 @@ from matplotlib.patches import Patch
 
 from .config import MapConfig
 from .edges import EDGES, along_axis, edge_step
+from .mapping import classify
 
 __all__ = ["plot_map", "plot_topology", "FIGSIZE", "DPI"]
 
@@ -76,8 +77,7 @@ def plot_map(
     grid_cells: int | None,
     graph: Any = None,
     trajectory: Any = None,
-    p_free: float = MapConfig.p_free,
-    p_occupied: float = MapConfig.p_occupied,
+    model: Any = None,
     title: str | None = None,
     world_occupancy: Any = None,
     *,
@@ -101,8 +101,9 @@ def plot_map(
             grid baseline): no grid outlines are drawn.
         graph: the topological graph (TopologicalMap, networkx.Graph) or None.
         trajectory: (K, 2) array of robot positions in metres, or None.
-        p_free, p_occupied: the sensor model's thresholds: free p < p_free, occupied
-            p > p_occupied, unknown log-odds exactly 0, anything else "uncertain".
+        model: the map's SensorModel (default: MapConfig's), whose thresholds classify cells:
+            free below p_free, occupied above p_occupied, unknown log-odds exactly 0, anything
+            else "uncertain".
         title: figure title; a summary by default.
         world_occupancy: the ground truth, drawn as thin wall outlines: a 2D bool array aligned
             with ``logodds`` (same shape and origin), or a pair (array, (xmin, xmax, ymin, ymax))
@@ -115,7 +116,7 @@ def plot_map(
             own colour.
     """
     lo, (gx0, gy0), cell_size, grid_cells = _map_arguments(
-        logodds, origin_cell, cell_size, grid_cells, p_free, p_occupied
+        logodds, origin_cell, cell_size, grid_cells
     )
     traj = _trajectory(trajectory)
     g = _as_graph(graph)
@@ -128,7 +129,7 @@ def plot_map(
     scale = _extent_scale(explored)
     lw, mk = max(scale, _MIN_LINE_SCALE), max(scale, _MIN_MARKER_SCALE)
     bounds = _Bounds()
-    handles = _draw_cells(ax, lo, map_extent, p_free, p_occupied, bounds)
+    handles = _draw_cells(ax, lo, map_extent, _sensor_model(model), bounds)
     world = _world(world_occupancy, lo.shape, map_extent) if world_occupancy is not None else None
     # A world much larger than the nominal span is drawn cropped to what was explored.
     frame = explored if world is not None and _extent_scale(world[1]) < 0.25 else None
@@ -155,8 +156,6 @@ def _map_arguments(
     origin_cell: Sequence[int],
     cell_size: float,
     grid_cells: int | None,
-    p_free: float,
-    p_occupied: float,
 ) -> tuple[np.ndarray, tuple[int, int], float, int | None]:
     """plot_map's map arguments checked (ValueError naming a bad one): (float32 log-odds,
     origin cell, cell size, grid cells)."""
@@ -173,21 +172,26 @@ def _map_arguments(
         raise ValueError(
             f"grid_cells = {grid_cells!r} is invalid; accepted: an integer >= 3 (or None: no grids)"
         )
-    if not (0.0 < p_free <= 0.5 <= p_occupied < 1.0):
-        raise ValueError(
-            f"p_free = {p_free!r}, p_occupied = {p_occupied!r} is invalid; accepted: "
-            "0 < p_free <= 0.5 <= p_occupied < 1"
-        )
     return lo, origin, cell, None if grid_cells is None else int(grid_cells)
 
 
-def _draw_cells(
-    ax: Any, lo: np.ndarray, map_extent: Any, p_free: float, p_occupied: float, bounds: _Bounds
-) -> list[Any]:
+def _sensor_model(model: Any) -> Any:
+    """`model`, checked, or the default map's SensorModel."""
+    from . import _core
+    from .mapping import sensor_model
+
+    if model is None:
+        return sensor_model(MapConfig())
+    if not isinstance(model, _core.SensorModel):
+        raise ValueError(f"model = {model!r} is invalid; accepted: a hybridmap SensorModel or None")
+    return model
+
+
+def _draw_cells(ax: Any, lo: np.ndarray, map_extent: Any, model: Any, bounds: _Bounds) -> list[Any]:
     """The map's cells as an image (reduced by blocks beyond MAX_RASTER_SIDE, walls kept;
     nothing for an empty map); returns the legend handles."""
     if lo.size:
-        cls, shown_extent = _reduce_classes(_map_classes(lo, p_free, p_occupied), map_extent)
+        cls, shown_extent = _reduce_classes(classify(lo, model), map_extent)
         ax.imshow(
             _PALETTE[cls], origin="lower", extent=shown_extent, interpolation="nearest", zorder=1
         )
@@ -216,7 +220,7 @@ def _grid_keys(
     origin: tuple[int, int],
     grid_cells: int | None,
     grid_keys: Iterable[Sequence[int]] | None,
-    g: nx.Graph,
+    g: nx.Graph[Any],
 ) -> set[tuple[int, int]]:
     """The grids to outline: ``grid_keys``, by default those holding an observed cell or a
     node; none for a map without grids (``grid_cells`` None)."""
@@ -280,7 +284,7 @@ def _draw_trajectory(ax: Any, traj: np.ndarray, bounds: _Bounds, lw: float = 1.0
 
 
 def _draw_map_graph(
-    ax: Any, g: nx.Graph, grid_m: float, scales: tuple[float, float], bounds: _Bounds
+    ax: Any, g: nx.Graph[Any], grid_m: float, scales: tuple[float, float], bounds: _Bounds
 ) -> list[Any]:
     """The graph over the map (line and marker scales ``(lw, mk)``); returns the legend
     handles."""
@@ -316,7 +320,7 @@ def _finish_map_axes(
     handles: list[Any],
     observed: bool,
     grids: int | None,
-    g: nx.Graph,
+    g: nx.Graph[Any],
 ) -> None:
     """Axis labels, equal aspect, the background, the title (by default a summary of the
     ``grids`` outlined, None for a map without grids, and the graph's nodes) and the legend
@@ -411,7 +415,7 @@ def plot_topology(
 
 
 def _annotate_nodes(
-    ax: Any, g: nx.Graph, pos: dict[Any, tuple[float, float]], label_gateways: bool
+    ax: Any, g: nx.Graph[Any], pos: dict[Any, tuple[float, float]], label_gateways: bool
 ) -> None:
     """Area nodes labelled "[ix, iy]" with their grid; gateways with their id if asked."""
     for n, d in g.nodes(data=True):
@@ -516,7 +520,7 @@ def _trajectory(trajectory: Any) -> np.ndarray:
     return traj[:, :2]
 
 
-def _as_graph(graph: Any) -> nx.Graph:
+def _as_graph(graph: Any) -> nx.Graph[Any]:
     if graph is None:
         return nx.Graph()
     if isinstance(graph, nx.Graph):
@@ -530,7 +534,7 @@ def _as_graph(graph: Any) -> nx.Graph:
     )
 
 
-def _counts(g: nx.Graph) -> dict[str, int]:
+def _counts(g: nx.Graph[Any]) -> dict[str, int]:
     kinds = [d.get("kind") for _, d in g.nodes(data=True)]
     return {"area": kinds.count("area"), "gateway": kinds.count("gateway")}
 
@@ -540,24 +544,14 @@ _PRIORITY = np.array([0, 2, 3, 1], dtype=np.uint8)
 _CLASS_OF_PRIORITY = np.array([0, 3, 1, 2], dtype=np.uint8)
 
 
-def _map_classes(lo: np.ndarray, p_free: float, p_occupied: float) -> np.ndarray:
-    """Cell classes, vectorised: 0 unknown / 1 free / 2 occupied / 3 uncertain."""
-    l_free = math.log(p_free / (1.0 - p_free))
-    l_occ = math.log(p_occupied / (1.0 - p_occupied))
-    cls = np.full(lo.shape, 3, dtype=np.uint8)  # uncertain
-    cls[lo < l_free] = 1
-    cls[lo > l_occ] = 2
-    cls[lo == 0.0] = 0
-    return cls
-
-
 def _block_reduce(a: np.ndarray, k: int, fill: int) -> np.ndarray:
     """Maximum over k x k blocks (the array padded with ``fill`` to whole blocks)."""
     h, w = a.shape
     bh, bw = -(-h // k), -(-w // k)
     padded = np.full((bh * k, bw * k), fill, dtype=a.dtype)
     padded[:h, :w] = a
-    return padded.reshape(bh, k, bw, k).max(axis=(1, 3))
+    out: np.ndarray = padded.reshape(bh, k, bw, k).max(axis=(1, 3))
+    return out
 
 
 def _reduce_factor(shape: tuple[int, ...]) -> int:
@@ -590,7 +584,7 @@ def _explored_box(
     keys: set[tuple[int, int]],
     grid_m: float,
     traj: np.ndarray,
-    g: nx.Graph,
+    g: nx.Graph[Any],
 ) -> tuple[float, float, float, float] | None:
     """(x0, x1, y0, y1) around everything explored: the map, its grids, the trajectory and the
     graph's nodes; None when there is nothing."""
@@ -702,7 +696,7 @@ def _draw_grids(
             )
 
 
-def _node_positions(g: nx.Graph, offset: float) -> dict[Any, tuple[float, float]]:
+def _node_positions(g: nx.Graph[Any], offset: float) -> dict[Any, tuple[float, float]]:
     """World positions; gateways moved ``offset`` metres into their own grid."""
     pos = {}
     for n, d in g.nodes(data=True):
@@ -714,13 +708,13 @@ def _node_positions(g: nx.Graph, offset: float) -> dict[Any, tuple[float, float]
     return pos
 
 
-def _is_explored(g: nx.Graph, n: Any) -> bool:
+def _is_explored(g: nx.Graph[Any], n: Any) -> bool:
     return any(d.get("kind") == "passage" for d in g[n].values())
 
 
 def _draw_graph(
     ax: Any,
-    g: nx.Graph,
+    g: nx.Graph[Any],
     offset: float,
     area_size: float,
     gateway_size: float,
@@ -761,7 +755,7 @@ def _draw_graph(
     return pos
 
 
-def _draw_gateway_spans(ax: Any, g: nx.Graph, lw: float = 1.0) -> None:
+def _draw_gateway_spans(ax: Any, g: nx.Graph[Any], lw: float = 1.0) -> None:
     """The metric gateways as thick strokes along the grid edges."""
     segs = []
     for _, d in g.nodes(data=True):
@@ -779,7 +773,7 @@ def _draw_gateway_spans(ax: Any, g: nx.Graph, lw: float = 1.0) -> None:
         )  # fmt: skip
 
 
-def _graph_handles(g: nx.Graph, sizes: tuple[float, float] = (8, 6)) -> list[Any]:
+def _graph_handles(g: nx.Graph[Any], sizes: tuple[float, float] = (8, 6)) -> list[Any]:
     area_ms, gw_ms = sizes
     kinds = {d.get("kind") for _, d in g.nodes(data=True)}
     handles: list[Any] = []
@@ -870,4 +864,4 @@ def _world(
             f"world_occupancy shape = {world.shape} is invalid; accepted: the map's shape "
             f"{map_shape}, or a pair (2D array, extent)"
         )
-    return world, extent  # type: ignore[return-value]
+    return world, extent

@@ -583,7 +583,8 @@ def _read_map_values(path: Path) -> np.ndarray:
     im = _open_image(path)
     try:
         if im.mode in ("RGB", "RGBA", "RGBX", "RGBa", "P", "PA", "CMYK", "YCbCr", "LAB", "HSV"):
-            return np.asarray(im.convert("RGB"), dtype=np.float64).mean(axis=2)
+            grey: np.ndarray = np.asarray(im.convert("RGB"), dtype=np.float64).mean(axis=2)
+            return grey
         return _grey_of(im).astype(np.float64)
     finally:
         im.close()

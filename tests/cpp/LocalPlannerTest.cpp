@@ -466,6 +466,65 @@ TEST(LocalPlanner, BucketQueueAndBinaryHeapGiveTheSameCosts) {
   }
 }
 
+TEST(LocalPlanner, SearchBestFindsTheLeastCostPlusOffsetAsAWholeSearchDoes) {
+  // A line of targets across the patch (a gateway's span) with distance-like offsets: the index
+  // returned is the first argmin of whole-search cost + offset, with that search's cost and path;
+  // the search usually stops long before the patch is done.
+  std::mt19937 rng(11);
+  int stopped_early = 0, found = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    const int w = 40 + static_cast<int>(rng() % 20), h = 40 + static_cast<int>(rng() % 20);
+    const Cell origin{-5, 7};
+    const Patch p = trial % 4 == 0 ? make_patch(w, h, origin) : random_patch(rng, w, h, origin);
+    PlannerParams prm;
+    prm.w_turn = trial % 2 ? 0.0 : 0.05;
+    prm.robot_radius = 0.05;  // a small robot: the random obstacles leave the patch connected
+    LocalPlanner whole(p, kModel, 0.07, prm), part(p, kModel, 0.07, prm);
+    const Cell start{origin.x + w / 2, origin.y + 3};
+    std::vector<Cell> targets;
+    std::vector<double> offsets;
+    for (int c = 0; c < w; ++c) {
+      targets.push_back(Cell{origin.x + c, origin.y + h / 2});
+      offsets.push_back(0.07 * std::abs(c - static_cast<int>(rng() % w)) + (trial % 3 == 0 ? 0.0 : 0.5));
+    }
+    whole.search(start);
+    const int k = part.search_best(start, targets, offsets);
+    int want = -1;
+    double best = kInf;
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      const double s = whole.cost(targets[j]) + offsets[j];
+      if (s < best) {
+        best = s;
+        want = static_cast<int>(j);
+      }
+    }
+    SCOPED_TRACE(testing::Message() << "trial " << trial);
+    ASSERT_EQ(k, want);
+    if (k < 0) continue;
+    ++found;
+    EXPECT_EQ(part.cost(targets[static_cast<std::size_t>(k)]), whole.cost(targets[static_cast<std::size_t>(k)]));
+    EXPECT_EQ(part.path(targets[static_cast<std::size_t>(k)]), whole.path(targets[static_cast<std::size_t>(k)]));
+    const DoubleArray cw = whole.costs(), cp = part.costs();
+    bool unfinished = false;
+    for (int r = 0; r < h; ++r)
+      for (int c = 0; c < w; ++c)
+        if (cw(r, c) < kInf && cp(r, c) == kInf) unfinished = true;
+    if (unfinished) ++stopped_early;
+  }
+  EXPECT_GT(found, 20);
+  EXPECT_GT(stopped_early, 10);
+}
+
+TEST(LocalPlanner, SearchBestRefusesBadOffsets) {
+  const Patch p = make_patch(10, 10, Cell{0, 0});
+  LocalPlanner planner(p, kModel, 0.07);
+  const std::vector<Cell> targets{{5, 5}, {6, 6}};
+  EXPECT_THROW(planner.search_best(Cell{1, 1}, targets, {0.0}), InvalidArgument);
+  EXPECT_THROW(planner.search_best(Cell{1, 1}, targets, {0.0, -1.0}), InvalidArgument);
+  EXPECT_THROW(planner.search_best(Cell{1, 1}, targets, {0.0, std::nan("")}), InvalidArgument);
+  EXPECT_EQ(planner.search_best(Cell{1, 1}, targets, {1.0, 0.0}), 1);
+}
+
 TEST(LocalPlanner, SearchWithTargetsStopsEarlyWithTheTargetsCostsAndPaths) {
   // The targets' costs and paths equal a whole search's; so does every cell no dearer than the
   // dearest reachable target; the search stops before the patch is done (some cell left at inf).

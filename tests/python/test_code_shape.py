@@ -13,9 +13,7 @@ PACKAGE = Path(__file__).resolve().parents[2] / "python" / "hybridmap"
 MAX_LINES = 80
 
 #: (file, qualified function name) over MAX_LINES today, in files under refactoring.
-ALLOWED: set[tuple[str, str]] = {
-    ("sim.py", "explore"),
-}
+ALLOWED: set[tuple[str, str]] = set()
 
 
 def _functions(tree: ast.AST, prefix: str = "") -> list[tuple[str, ast.AST]]:

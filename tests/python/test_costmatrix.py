@@ -27,7 +27,7 @@ def rooms(seed: int = 0) -> np.ndarray:
 def planner(patch: np.ndarray, origin=(10, -5)) -> _core.LocalPlanner:
     params = _core.PlannerParams()
     params.robot_radius = 0.1
-    return _core.LocalPlanner(patch, origin, CELL, params, None, 0.45, 0.55)
+    return _core.LocalPlanner(patch, origin, CELL, params, None, _core.SensorModel())
 
 
 def exact_row(patch, source, targets) -> np.ndarray:

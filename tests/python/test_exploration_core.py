@@ -51,12 +51,17 @@ def test_single_representative_is_the_group_cell_nearest_its_mean():
     assert tuple(g.representatives[0]) == tuple(g.cells[int(np.argmin(d))])
 
 
-def test_explorer_call_signature_with_thresholds():
-    # (patch, origin, region, min_size, k, p_free, p_occupied), as explore.py calls it.
+def test_the_sensor_model_decides_which_cells_are_free():
+    # (patch, origin, region, min_size, k, model), as the explorer calls it.
     p = np.zeros((12, 12), np.float32)
     p[3:9, 3:9] = -0.3  # p = 0.43: free below p_free = 0.45, not below 0.40
-    assert len(_core.extract_frontiers(p, (0, 0), None, 3, 1, 0.45, 0.55)) == 1
-    assert _core.extract_frontiers(p, (0, 0), None, 3, 1, 0.40, 0.55) == []
+    default, strict = _core.SensorModel(), _core.SensorModel(p_free=0.40)
+    assert len(_core.extract_frontiers(p, (0, 0), None, 3, 1, default)) == 1
+    assert _core.extract_frontiers(p, (0, 0), None, 3, 1, strict) == []
+    assert _core.frontier_mask(p, None, strict).sum() == 0
+    assert _core.frontier_mask(p, None, default).sum() > 0
+    with pytest.raises(TypeError):  # a threshold float is no sensor model
+        _core.extract_frontiers(p, (0, 0), None, 3, 1, 0.45)
 
 
 def test_small_groups_are_dropped_and_separate_blobs_are_separate_groups():
@@ -128,7 +133,6 @@ def test_grid_frontiers_see_unobserved_neighbour_grids():
         dict(k=0),
         dict(kmeans_iterations=-1),
         dict(region=(5, 0, 30, 5)),
-        dict(p_free=0.7),
     ],
 )
 def test_invalid_frontier_arguments_raise_value_error(kwargs):

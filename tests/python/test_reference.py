@@ -132,12 +132,12 @@ def test_bad_arrays_are_rejected(hybrid: np.ndarray, octo: np.ndarray, message: 
         compare_maps(hybrid, octo)
 
 
-def test_bad_thresholds_are_rejected() -> None:
+def test_only_a_sensor_model_sets_the_thresholds() -> None:
     z = np.zeros((2, 2), np.float32)
-    with pytest.raises(ValueError, match="p_free = 0.6"):
-        compare_maps(z, z, p_free=0.6)
+    with pytest.raises(ValueError, match="model = 0.6 is invalid"):
+        compare_maps(z, z, 0.6)
     with pytest.raises(ValueError, match="p_occupied = 0.4"):
-        compare_maps(z, z, p_occupied=0.4)
+        _core.SensorModel(p_occupied=0.4)
 
 
 def test_plot_difference_writes_an_image_of_the_rectangle(tmp_path: Path) -> None:
@@ -206,7 +206,7 @@ def test_binding_rejects_bad_arguments() -> None:
     with pytest.raises(ValueError, match="resolution = 0"):
         _core.OctomapReference(0.0)
     with pytest.raises(ValueError, match="p_hit"):
-        _core.OctomapReference(CELL, p_hit=0.3)
+        _core.OctomapReference(CELL, _core.SensorModel(p_hit=0.3))
     ref = _core.OctomapReference(CELL)
     with pytest.raises(ValueError):
         ref.insert_scan((0.0, 0.0, 0.0), np.ones(3), np.zeros(4), 4.0)

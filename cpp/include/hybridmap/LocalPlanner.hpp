@@ -83,6 +83,17 @@ class LocalPlanner {
   /// (PlannerParams::bucket_queue false), searches the whole patch.
   /// @throws InvalidArgument if start or a target is outside the patch.
   void search(Cell start, const std::vector<Cell>& targets);
+  /// Dijkstra from `start` that stops as soon as the target of least cost + offset is known: once
+  /// the best cost(targets[k]) + offsets[k] found is below the queue's lower bound plus the least
+  /// offset of the targets whose cost is not final yet (none of them can beat it). cost() and
+  /// path() are then exact for every target whose cost + offset is that least value, so the first
+  /// index of the minimum of cost(targets[k]) + offsets[k] is what a whole search gives; any other
+  /// target may read more than its cost or +inf. With the binary-heap queue the whole patch is
+  /// searched.
+  /// @return the first index k of least cost + offset, or -1 if no target is reachable.
+  /// @throws InvalidArgument if start or a target is outside the patch, or offsets is not one
+  ///         finite value >= 0 per target.
+  int search_best(Cell start, const std::vector<Cell>& targets, const std::vector<double>& offsets);
   bool searched() const { return searched_; }
   /// Start of the last search().
   Cell start() const { return start_; }
@@ -145,7 +156,13 @@ class LocalPlanner {
 
   template <bool Directional, bool AStar>
   void run(Index start, Index goal, std::vector<double>& dist, std::vector<Index>& parent,
-           std::vector<std::uint32_t>* stamp, std::uint32_t gen, const std::vector<Index>* targets = nullptr);
+           std::vector<std::uint32_t>* stamp, std::uint32_t gen, const std::vector<Index>* targets = nullptr,
+           const std::vector<double>* offsets = nullptr);
+  /// The search's start and the padded indices of `targets` a step can enter (or the start itself);
+  /// with `offsets`, `kept` receives the offsets of the targets kept.
+  std::vector<Index> begin_search(Cell start, const std::vector<Cell>& targets, const std::vector<double>* offsets,
+                                  std::vector<double>* kept);
+  void finish_search();
 
   Cell origin_;
   CellIndex width_ = 0, height_ = 0;

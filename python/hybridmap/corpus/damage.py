@@ -27,7 +27,8 @@ def _boundary(occ: np.ndarray) -> np.ndarray:
     near[:-1, :] |= occ[1:, :]
     near[:, 1:] |= occ[:, :-1]
     near[:, :-1] |= occ[:, 1:]
-    return near & ~occ
+    out: np.ndarray = near & ~occ
+    return out
 
 
 def speckle(

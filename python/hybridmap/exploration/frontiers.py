@@ -42,8 +42,7 @@ def frontier_groups(
             region,
             cfg.frontier_min_size,
             cfg.frontier_k if k is None else k,
-            model.p_free,
-            model.p_occupied,
+            model,
         )
     )
 

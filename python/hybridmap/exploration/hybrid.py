@@ -247,7 +247,8 @@ class HybridExplorer(Explorer):
         if not reps:
             return np.zeros((0, 2))
         centres = (np.concatenate(reps) + 0.5) * self.cell
-        return centres[~self.set_aside.near(centres)]
+        kept: np.ndarray = centres[~self.set_aside.near(centres)]
+        return kept
 
     def fallback_frontier(self, moves: Moves, pose: Pose, replan: bool = False) -> bool:
         """The graph offers no candidate but frontiers remain (a gap in the topology): plan once

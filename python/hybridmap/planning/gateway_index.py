@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 
+from .. import _core
 from ..mapping import HybridMap
 from .patches import PatchSource, gateway_lines
 
@@ -55,6 +56,7 @@ class GatewayIndex:
             if self.point[i] >= 0:
                 self.point_xy[i] = self.points(i)[0]
         self.adj = [list(a.items()) for a in adj]
+        self.route_graph = _route_graph(self.adj)
 
     def _lines(self) -> None:
         g = self.g
@@ -167,3 +169,12 @@ class GatewayIndex:
         """World (x, y) of gateway i's crossing point (inner) and of the cell across the edge."""
         k = int(self.point[i])
         return self.xy(self.inner[i][k]), self.xy(self.outer[i][k])
+
+
+def _route_graph(adj: list[list[tuple[int, float]]]) -> _core.RouteGraph:
+    """The adjacency lists in compressed-row form, for the C++ A* (edge order kept)."""
+    counts = np.fromiter((len(a) for a in adj), dtype=np.int64, count=len(adj))
+    offsets = np.concatenate([[0], np.cumsum(counts)]).astype(np.int64)
+    targets = np.fromiter((v for a in adj for v, _ in a), dtype=np.int64, count=int(offsets[-1]))
+    weights = np.fromiter((w for a in adj for _, w in a), dtype=np.float64, count=int(offsets[-1]))
+    return _core.RouteGraph(offsets, targets, weights)

@@ -10,7 +10,6 @@ from one local search per grid (what the planning benchmark measures).
 
 from __future__ import annotations
 
-import heapq
 import math
 import time
 from collections.abc import Callable, Collection, Sequence
@@ -319,40 +318,10 @@ class HierarchicalPlanner:
             d_goal = np.hypot(ix.node_xy[:, 0] - gx, ix.node_xy[:, 1] - gy)
         else:
             d_goal = np.hypot(ix.point_xy[:, 0] - gx, ix.point_xy[:, 1] - gy) - self.cell
-        h = np.nan_to_num(np.maximum(0.0, d_goal), nan=0.0).tolist()
-        dist: dict[int, float] = {}
-        parent: dict[int, int] = {}
-        heap: list[tuple[float, float, int]] = []
-        for i, w in start_edges:
-            if w < dist.get(i, math.inf):
-                dist[i] = w
-                parent[i] = -1
-                heapq.heappush(heap, (w + h[i], w, i))
-        best, best_last = direct, -1
-        adj = ix.adj
-        while heap:
-            f, d, u = heapq.heappop(heap)
-            if f >= best:
-                break
-            if d > dist[u]:
-                continue
-            gw = goal_edges.get(u)
-            if gw is not None and d + gw < best:
-                best, best_last = d + gw, u
-            for v, w in adj[u]:
-                nd = d + w
-                if nd < dist.get(v, math.inf):
-                    dist[v] = nd
-                    parent[v] = u
-                    heapq.heappush(heap, (nd + h[v], nd, v))
+        h = np.nan_to_num(np.maximum(0.0, d_goal), nan=0.0)
+        route, best, _ = ix.route_graph.astar(start_edges, list(goal_edges.items()), direct, h)
         if not math.isfinite(best):
             return None
-        route: list[int] = []
-        u = best_last
-        while u != -1:
-            route.append(u)
-            u = parent[u]
-        route.reverse()
         return [i for i in route if i < len(ix.ids)]  # gateways only, no area hubs
 
     def _compose(
@@ -421,11 +390,13 @@ class HierarchicalPlanner:
             trav = np.asarray(pl.traversable)[cand[:, 1] - org[1], cand[:, 0] - org[0]] != 0
             ex = ix.xy(np.array(entry))
             score = np.where(trav, np.hypot(cxy[:, 0] - ex[0], cxy[:, 1] - ex[1]) + to_aim, np.inf)
+        elif not first:  # stopped as soon as the best crossing (cost + distance on) is known
+            k = pl.search_best(entry, cand, to_aim)
+            if k < 0:
+                return None
+            exit_cell = (int(cand[k, 0]), int(cand[k, 1]))
+            return exit_cell, float(pl.cost(exit_cell)), np.asarray(pl.path(exit_cell)), 1
         else:
-            if not first:
-                pl.search(entry, cand)
-                ran = 1
-                costs = np.asarray(pl.costs())
             c = costs[cand[:, 1] - org[1], cand[:, 0] - org[0]]
             score = c + to_aim
         k = int(np.argmin(score))

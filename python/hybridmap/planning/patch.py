@@ -46,9 +46,7 @@ class PatchPlanner:
         self.cell = cell
         self.patch = patch
         self.shape = patch.shape
-        self.planner = _core.LocalPlanner(
-            patch, origin, cell, params, grid_rect, model.p_free, model.p_occupied
-        )
+        self.planner = _core.LocalPlanner(patch, origin, cell, params, grid_rect, model)
         self.start = start_cell
         self.inside = self._inside(start_cell)
         if self.inside:
@@ -59,7 +57,7 @@ class PatchPlanner:
 
     def _inside(self, c: tuple[int, int]) -> bool:
         x, y = c[0] - self.origin[0], c[1] - self.origin[1]
-        return 0 <= x < self.shape[1] and 0 <= y < self.shape[0]
+        return bool(0 <= x < self.shape[1] and 0 <= y < self.shape[0])
 
     def cost_at(self, cells: np.ndarray) -> np.ndarray:
         """Costs of global cells (k, 2); inf outside the patch or unreachable."""

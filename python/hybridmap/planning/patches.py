@@ -88,9 +88,7 @@ class PatchSource:
     ) -> tuple[Any, tuple[int, int]]:
         arr, origin = self.patch(key)
         rect = self.rect if edge_penalty else None
-        pl = _core.LocalPlanner(
-            arr, origin, self.cell, params, rect, self.model.p_free, self.model.p_occupied
-        )
+        pl = _core.LocalPlanner(arr, origin, self.cell, params, rect, self.model)
         return pl, origin
 
 

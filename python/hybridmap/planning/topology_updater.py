@@ -4,13 +4,16 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..config import ExplorationConfig
 from ..edges import edge_between, edge_step
 from .patch import PatchPlanner
+
+if TYPE_CHECKING:
+    from ..mapping import HybridMap
 
 
 def gateway_cell(hmap: Any, node: str, outward: float) -> tuple[int, int]:
@@ -26,7 +29,7 @@ class TopologyUpdater:
     old and new grid on every grid change, a new current area linked to the entrance and to every
     reachable gateway (merging areas that share one), and reachability on re-evaluation."""
 
-    def __init__(self, hmap: Any, cfg: ExplorationConfig) -> None:
+    def __init__(self, hmap: HybridMap, cfg: ExplorationConfig) -> None:
         self.hmap = hmap
         self.cfg = cfg
         self.cell = cfg.map.cell_size
@@ -48,7 +51,8 @@ class TopologyUpdater:
         start = (int(start[0]), int(start[1]))
         stamp = (key, start, self.map_version())
         if self._cache is not None and self._cache[0] == stamp:
-            return self._cache[1]
+            cached: tuple[PatchPlanner, np.ndarray, tuple[int, int]] = self._cache[1]
+            return cached
         patch, origin = self.hmap.supergrid.grid_patch(key, self.halo)
         origin = (int(origin[0]), int(origin[1]))
         pl = PatchPlanner(patch, origin, self.cell, self.cfg, self.hmap.model, self.region, start)
