@@ -405,6 +405,12 @@ int LocalPlanner::search_best(Cell start, const std::vector<Cell>& targets, cons
 }
 
 void LocalPlanner::finish_search() {
+  searched_ = true;
+  cell_cost_ready_ = false;  // filled on first use: a leg of a plan reads one or two cells only
+}
+
+const std::vector<double>& LocalPlanner::cell_costs() const {
+  if (cell_cost_ready_) return cell_cost_;
   cell_cost_.resize(static_cast<std::size_t>(width_ * height_));
   for (CellIndex r = 0; r < height_; ++r) {
     for (CellIndex c = 0; c < width_; ++c) {
@@ -413,13 +419,15 @@ void LocalPlanner::finish_search() {
           directional_ ? cheapest<true>(dist_.data(), i) : cheapest<false>(dist_.data(), i);
     }
   }
-  searched_ = true;
+  cell_cost_ready_ = true;
+  return cell_cost_;
 }
 
 double LocalPlanner::cost(Cell goal) const {
   if (!searched_) throw std::logic_error("LocalPlanner::cost called before search()");
   check_inside("goal", goal);
-  return cell_cost_[static_cast<std::size_t>((goal.y - origin_.y) * width_ + (goal.x - origin_.x))];
+  const std::size_t i = static_cast<std::size_t>(padded(goal));
+  return directional_ ? cheapest<true>(dist_.data(), i) : cheapest<false>(dist_.data(), i);
 }
 
 std::vector<Cell> LocalPlanner::path(Cell goal) const {
@@ -449,7 +457,8 @@ std::vector<Cell> LocalPlanner::path(Cell goal) const {
 DoubleArray LocalPlanner::costs() const {
   if (!searched_) throw std::logic_error("LocalPlanner::costs called before search()");
   DoubleArray out(height_, width_);
-  std::copy(cell_cost_.begin(), cell_cost_.end(), out.data());
+  const std::vector<double>& all = cell_costs();
+  std::copy(all.begin(), all.end(), out.data());
   return out;
 }
 
@@ -465,6 +474,7 @@ double LocalPlanner::best_near(Cell center, int radius, const std::optional<Rect
     bx1 = std::min<CellIndex>(bx1, region->x0 + region->width);
     by1 = std::min<CellIndex>(by1, region->y0 + region->height);
   }
+  const std::vector<double>& all = cell_costs();
   const CellIndex cx = center.x - origin_.x, cy = center.y - origin_.y;
   const CellIndex r = radius;
   double best_score = kInf;
@@ -474,7 +484,7 @@ double LocalPlanner::best_near(Cell center, int radius, const std::optional<Rect
     for (CellIndex dx = -r; dx <= r; ++dx) {
       const CellIndex x = cx + dx;
       if (x < bx0 || x >= bx1 || dx * dx + dy * dy > r * r) continue;  // == hypot(dx, dy) > r for integers
-      const double c = cell_cost_[static_cast<std::size_t>(y * width_ + x)];
+      const double c = all[static_cast<std::size_t>(y * width_ + x)];
       if (!(c < best_score)) continue;  // the distance term only adds
       const double score = c + 2.0 * std::hypot(static_cast<double>(dx), static_cast<double>(dy)) * cell_;
       if (score < best_score) {

@@ -189,7 +189,10 @@ class LocalPlanner {
   Index start_index_ = -1;
   std::vector<double> dist_;
   std::vector<Index> parent_;
-  std::vector<double> cell_cost_;  // cost() of every cell, row-major (rows = y)
+  mutable std::vector<double> cell_cost_;  // cost() of every cell, row-major (rows = y), once asked for
+  mutable bool cell_cost_ready_ = false;
+  /// cost() of every cell of the last search (computed on the first call after it).
+  const std::vector<double>& cell_costs() const;
 
   struct HeapEntry {
     double key;
