@@ -420,7 +420,20 @@ void register_planning(py::module_& m) {
           "(nodes, cost, expanded): A* from a virtual start linked to each (node, weight) of start_edges to a\n"
           "virtual goal linked from each (node, weight) of goal_edges; `direct` is the start-goal link's cost\n"
           "(inf: none). nodes = the route without the virtual ends ([] when the direct link is best, and\n"
-          "cost inf when the goal is unreachable). Queue order (f, g, node): deterministic.");
+          "cost inf when the goal is unreachable). Queue order (f, g, node): deterministic.")
+      .def(
+          "distances",
+          [](const RouteGraph& g, const std::vector<std::int64_t>& sources, const std::vector<std::int64_t>& targets) {
+            DoubleArray out;
+            {
+              py::gil_scoped_release release;
+              out = g.distances(sources, targets);
+            }
+            return owned_array(std::move(out));
+          },
+          py::arg("sources"), py::arg("targets"),
+          "float64 (len(sources), len(targets)): least cost from each source node to each target node (inf if\n"
+          "unreachable); one Dijkstra per source, stopped once every target is settled.");
 }
 
 }  // namespace hybridmap::bindings

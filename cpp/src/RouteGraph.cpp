@@ -101,4 +101,50 @@ Route RouteGraph::astar(const std::vector<std::pair<std::int64_t, double>>& star
   return route;
 }
 
+DoubleArray RouteGraph::distances(const std::vector<std::int64_t>& sources,
+                                  const std::vector<std::int64_t>& targets) const {
+  const std::int64_t n = node_count();
+  for (const auto s : sources) require_node(s, n, "source");
+  for (const auto t : targets) require_node(t, n, "target");
+  DoubleArray out =
+      DoubleArray::Constant(static_cast<Eigen::Index>(sources.size()), static_cast<Eigen::Index>(targets.size()), kInf);
+  std::vector<double> dist(static_cast<std::size_t>(n), kInf);
+  std::vector<std::uint8_t> is_target(static_cast<std::size_t>(n), 0), done(static_cast<std::size_t>(n), 0);
+  std::size_t distinct = 0;
+  for (const auto t : targets) {
+    if (!is_target[static_cast<std::size_t>(t)]) ++distinct;
+    is_target[static_cast<std::size_t>(t)] = 1;
+  }
+  using Entry = std::pair<double, std::int64_t>;
+  for (std::size_t i = 0; i < sources.size(); ++i) {
+    std::fill(dist.begin(), dist.end(), kInf);
+    std::fill(done.begin(), done.end(), 0);
+    std::priority_queue<Entry, std::vector<Entry>, std::greater<>> queue;
+    dist[static_cast<std::size_t>(sources[i])] = 0.0;
+    queue.emplace(0.0, sources[i]);
+    std::size_t left = distinct;
+    while (!queue.empty() && left > 0) {
+      const auto [d, u] = queue.top();
+      queue.pop();
+      const auto ui = static_cast<std::size_t>(u);
+      if (done[ui]) continue;
+      done[ui] = 1;
+      if (is_target[ui]) --left;
+      for (std::int64_t e = offsets_[ui]; e < offsets_[ui + 1]; ++e) {
+        const auto ei = static_cast<std::size_t>(e);
+        const auto vi = static_cast<std::size_t>(targets_[ei]);
+        const double nd = d + weights_[ei];
+        if (nd < dist[vi]) {
+          dist[vi] = nd;
+          queue.emplace(nd, targets_[ei]);
+        }
+      }
+    }
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      out(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = dist[static_cast<std::size_t>(targets[j])];
+    }
+  }
+  return out;
+}
+
 }  // namespace hybridmap

@@ -990,6 +990,15 @@ class RouteGraph:
         (inf: none). nodes = the route without the virtual ends ([] when the direct link is best, and
         cost inf when the goal is unreachable). Queue order (f, g, node): deterministic.
         """
+    def distances(
+        self,
+        sources: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex],
+        targets: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex],
+    ) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        float64 (len(sources), len(targets)): least cost from each source node to each target node (inf if
+        unreachable); one Dijkstra per source, stopped once every target is settled.
+        """
     @property
     def edge_count(self) -> int: ...
     @property

@@ -141,6 +141,43 @@ TEST(RouteGraph, TiesAreBrokenByTheLowerNodeIndex) {
   EXPECT_EQ(r.nodes, (std::vector<std::int64_t>{0, 1, 3}));
 }
 
+TEST(RouteGraph, DistancesEqualTheRouteCostsBetweenEveryPair) {
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> weight(0.0, 5.0);
+  const int n = 40;
+  Edges e;
+  e.out.resize(n);
+  std::uniform_int_distribution<int> node(0, n - 1);
+  for (int k = 0; k < 90; ++k) {
+    const int a = node(rng), b = node(rng);
+    const double w = weight(rng);
+    e.out[static_cast<std::size_t>(a)].emplace_back(b, w);
+    e.out[static_cast<std::size_t>(b)].emplace_back(a, w);
+  }
+  const auto g = e.graph();
+  const std::vector<std::int64_t> sources{0, 5, 9, 5}, targets{1, 2, 3, 0, 5, 39, 2};
+  const DoubleArray d = g.distances(sources, targets);
+  ASSERT_EQ(d.rows(), 4);
+  ASSERT_EQ(d.cols(), 7);
+  const std::vector<double> zero(n, 0.0);
+  int finite = 0;
+  for (std::size_t i = 0; i < sources.size(); ++i)
+    for (std::size_t j = 0; j < targets.size(); ++j) {
+      const double want =
+          sources[i] == targets[j] ? 0.0 : g.astar({{sources[i], 0.0}}, {{targets[j], 0.0}}, kInf, zero).cost;
+      const double got = d(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j));
+      if (std::isfinite(want)) {
+        EXPECT_NEAR(got, want, 1e-12);
+        ++finite;
+      } else {
+        EXPECT_FALSE(std::isfinite(got));
+      }
+    }
+  EXPECT_GT(finite, 10);
+  EXPECT_THROW(g.distances({n}, {0}), InvalidArgument);
+  EXPECT_THROW(g.distances({0}, {-1}), InvalidArgument);
+}
+
 TEST(RouteGraph, BadInputIsRefused) {
   EXPECT_THROW(RouteGraph({}, {}, {}), InvalidArgument);
   EXPECT_THROW(RouteGraph({1, 1}, {0}, {1.0}), InvalidArgument);

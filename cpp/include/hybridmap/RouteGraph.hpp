@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include "hybridmap/types.hpp"
+
 namespace hybridmap {
 
 /// A route found by RouteGraph::astar: the nodes from the first one after the virtual start to the
@@ -43,6 +45,11 @@ class RouteGraph {
   Route astar(const std::vector<std::pair<std::int64_t, double>>& start_edges,
               const std::vector<std::pair<std::int64_t, double>>& goal_edges, double direct,
               const std::vector<double>& heuristic) const;
+
+  /// out(i, j) = the least cost from sources[i] to targets[j] (+inf if unreachable): one Dijkstra
+  /// per source, stopped once every target is settled. Travel costs among tour candidates.
+  /// @throws InvalidArgument for a node index out of range.
+  DoubleArray distances(const std::vector<std::int64_t>& sources, const std::vector<std::int64_t>& targets) const;
 
  private:
   std::vector<std::int64_t> offsets_;
