@@ -35,9 +35,10 @@ class ConfigError(ValueError):
 
 #: Strategies per mapper, the default first.
 STRATEGIES: dict[str, tuple[str, ...]] = {
-    "hybrid": ("paper",),
-    "global": ("nearest", "explore_lite"),
+    "hybrid": ("paper", "tour"),
+    "global": ("nearest", "explore_lite", "tour"),
 }
+TOUR_BACKENDS = ("ortools", "lkh")
 
 
 def option(
@@ -314,6 +315,40 @@ class ExplorerTuning:
 
 
 @dataclass(frozen=True)
+class TourConfig:
+    """The tour strategy's constants (``--strategy tour``, DESIGN §7): how candidates keep their
+    ids between decisions, how long their travel costs are trusted, and when a new order
+    replaces the kept one."""
+
+    improve_factor: float = option(
+        0.9, "a fresh tour replaces the kept one only if shorter than this times it", metavar="F"
+    )
+    backend: str = option(
+        "ortools", "travelling-salesman solver (lkh needs elkai)", choices=TOUR_BACKENDS
+    )
+    track_cells: int = option(
+        10, "a frontier goal within this many cells of last time's keeps its id", metavar="N"
+    )
+    max_age: int = option(
+        20, "decisions after which a candidate's travel costs are measured again", metavar="N"
+    )
+    horizon_grids: int = option(
+        2, "hybrid map: frontiers this many grids round the current one are local", metavar="N"
+    )
+
+    def __post_init__(self) -> None:
+        v = check_number("improve_factor", self.improve_factor)
+        if not 0.0 < v <= 1.0:
+            raise ConfigError(
+                f"improve_factor = {self.improve_factor!r} is invalid; accepted: 0 < f <= 1"
+            )
+        check_choice("backend", self.backend, TOUR_BACKENDS)
+        _int_at_least("track_cells", self.track_cells, 0)
+        _int_at_least("max_age", self.max_age, 1)
+        _int_at_least("horizon_grids", self.horizon_grids, 0)
+
+
+@dataclass(frozen=True)
 class ExplorationConfig:
     """Everything one exploration run uses."""
 
@@ -322,6 +357,7 @@ class ExplorationConfig:
     robot: RobotConfig = section(RobotConfig, flags="flat")
     planner: PlannerConfig = section(PlannerConfig, flags="flat")
     tuning: ExplorerTuning = section(ExplorerTuning)
+    tour: TourConfig = section(TourConfig)
     mapper: str = option("hybrid", "hybrid map or the global-grid baseline", choices=MAPPERS)
     dt: float = option(0.1, "simulation step in seconds", metavar="S")
     max_sim_time: float = option(7200.0, "simulated seconds before giving up", metavar="S")
@@ -372,7 +408,8 @@ class ExplorationConfig:
     # global: nearest frontier); see STRATEGIES.
     strategy: str = option(
         "default",
-        "how goals are chosen: paper (hybrid), nearest or explore_lite (global); default: the mapper's own",
+        "how goals are chosen: paper or tour (hybrid), nearest, explore_lite or tour (global); "
+        "default: the mapper's own",
         choices=("default", *dict.fromkeys(n for names in STRATEGIES.values() for n in names)),
     )
 

@@ -56,15 +56,22 @@ class CostCache:
 
     ``snap_radius``: cells within which a candidate moves to a traversable cell (0 = as given).
     ``max_age``: a row is searched again after this many updates (None = only when it changes).
+    ``tolerance``: a candidate counts as moved when its cell is more than this many cells (in x
+    or y) from the one its row was searched at.
     ``searches`` counts the Dijkstra searches run from candidates (the robot's not included)."""
 
-    def __init__(self, snap_radius: int = 3, max_age: int | None = None) -> None:
+    def __init__(
+        self, snap_radius: int = 3, max_age: int | None = None, tolerance: int = 0
+    ) -> None:
         if snap_radius < 0:
             raise ValueError(f"snap_radius = {snap_radius!r} is invalid; accepted: >= 0 cells")
         if max_age is not None and max_age < 1:
             raise ValueError(f"max_age = {max_age!r} is invalid; accepted: None or >= 1")
+        if tolerance < 0:
+            raise ValueError(f"tolerance = {tolerance!r} is invalid; accepted: >= 0 cells")
         self.snap_radius = snap_radius
         self.max_age = max_age
+        self.tolerance = tolerance
         self.rows: dict[Hashable, _Row] = {}
         self.tick = 0
         self.searches = 0
@@ -82,7 +89,10 @@ class CostCache:
                 and row is not None
                 and self.tick - row.tick >= self.max_age
             )
-            if row is None or row.cell != cell or v in changed or old:
+            moved = row is not None and (
+                max(abs(row.cell[0] - cell[0]), abs(row.cell[1] - cell[1])) > self.tolerance
+            )
+            if row is None or moved or v in changed or old:
                 out.append(i)
             elif found[i] and not row.costs:
                 out.append(i)

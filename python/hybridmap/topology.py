@@ -22,6 +22,7 @@ from dataclasses import dataclass
 from typing import Any
 
 import networkx as nx
+import numpy as np
 
 from .edges import EDGES, edge_letter, neighbour_key, opposite_edge
 from .edges import as_grid_key as _as_key
@@ -361,6 +362,29 @@ class TopologicalMap:
         """One Dijkstra from ``source``: the distance to every reachable node (no paths)."""
         self._require(source)
         return dict(nx.single_source_dijkstra_path_length(self.graph, source, weight="weight"))
+
+    def pairwise_distances(self, nodes: Sequence[str]) -> np.ndarray:
+        """(k, k) graph distances among `nodes` (edge weights; inf where not connected): one C++
+        Dijkstra per node (``RouteGraph.distances``), each stopped once the others are settled."""
+        from . import _core
+
+        for n in nodes:
+            self._require(n)
+        index = {n: i for i, n in enumerate(self.graph.nodes)}
+        adj = self.graph.adj
+        offsets = np.zeros(len(index) + 1, dtype=np.int64)
+        targets: list[int] = []
+        weights: list[float] = []
+        for i, n in enumerate(self.graph.nodes):
+            for m, d in adj[n].items():
+                targets.append(index[m])
+                weights.append(float(d.get("weight", 1.0)))
+            offsets[i + 1] = len(targets)
+        rg = _core.RouteGraph(
+            offsets, np.asarray(targets, dtype=np.int64), np.asarray(weights, dtype=np.float64)
+        )
+        ids = [index[n] for n in nodes]
+        return np.asarray(rg.distances(ids, ids), dtype=np.float64)
 
     def shortest_paths_from(self, source: str) -> tuple[dict[str, float], dict[str, list[str]]]:
         """One Dijkstra from ``source``: (distance, path) to every reachable node."""

@@ -206,8 +206,22 @@ class Explorer:
         options, _ = frontier_options(
             planner, patch, origin, region, self.cfg, model, self.set_aside, retry
         )
-        best = self.strategy.pick_frontier(options, pose)
+        best = self.strategy.pick_frontier(options, pose, planner)
         return None if best is None else (best.cell, best.look)
+
+    def has_frontier(
+        self,
+        planner: PatchPlanner,
+        patch: np.ndarray,
+        origin: tuple[int, int],
+        region: Region | None,
+        model: Any,
+    ) -> bool:
+        """Whether any reachable frontier not set aside is left (the strategy is not asked)."""
+        options, _ = frontier_options(
+            planner, patch, origin, region, self.cfg, model, self.set_aside, False
+        )
+        return bool(options)
 
     # -- the end of a run -------------------------------------------------------------------
 

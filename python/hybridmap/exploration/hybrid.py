@@ -41,6 +41,8 @@ class HybridExplorer(Explorer):
         self.failed_crossings: set[str] = set()
         self.fallbacks = 0
         self.topology_time = 0.0
+        self.horizon = cfg.tour.horizon_grids if cfg.strategy_name == "tour" else 0
+        self.horizon_key: tuple[int, int] | None = None  # the grid the horizon is centred on
 
     # -- topology ---------------------------------------------------------------------------
 
@@ -90,10 +92,10 @@ class HybridExplorer(Explorer):
         area, entrance, left, planner = self.topo.on_grid_change(old, new, pose)
         g = self.hmap.graph
         # Whether the new area has frontiers is known at once: its reachable frontiers.
-        found = self.frontier_goal(
-            planner, planner.patch, planner.origin, self.region, self.hmap.model, pose
+        found = self.has_frontier(
+            planner, planner.patch, planner.origin, self.region, self.hmap.model
         )
-        g.set_frontiers(area, found is not None)
+        g.set_frontiers(area, found)
         for n in (entrance, left):
             if n is not None:
                 self.visited_gateways.add(n)
@@ -116,10 +118,11 @@ class HybridExplorer(Explorer):
         planner, patch, origin = self.grid_planner(self.key, pose)
         g = self.hmap.graph
         if local_first:
-            choice = self.frontier_goal(planner, patch, origin, self.region, self.hmap.model, pose)
+            local, lpatch, lorigin, lregion = self.local_horizon(planner, patch, origin, pose)
+            choice = self.frontier_goal(local, lpatch, lorigin, lregion, self.hmap.model, pose)
             if choice is not None:
                 cell, look = choice
-                path = planner.path_world(cell)
+                path = local.path_world(cell)
                 self.goal = Goal.along(GoalKind.FRONTIER, path, look_at=look)
                 moves.to(State.MOVING_LOCAL, "frontier")
                 return
@@ -129,6 +132,42 @@ class HybridExplorer(Explorer):
             self.topo.reevaluate(self.key, pose, planner)
             moves.to(State.GLOBAL_EXPLORATION, "area explored")
         self.explore_globally(moves, pose, planner)
+
+    def local_horizon(
+        self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], pose: Pose
+    ) -> tuple[PatchPlanner, np.ndarray, tuple[int, int], tuple[int, int, int, int] | None]:
+        """Where local frontiers are looked for: the current grid (the paper's rule), or with the
+        tour strategy the grids round it too (``tour.horizon_grids`` each side: a bounded local
+        level, as TARE's local horizon), searched without the zigzag term."""
+        n = self.cfg.map.grid_cells
+        h = self.horizon * n
+        if h == 0 or self.key is None:
+            return planner, patch, origin, self.region
+        # The horizon follows the robot with hysteresis: it is centred again on the robot's grid
+        # only once the robot is half a grid beyond the grid it is centred on (a robot on a grid
+        # edge would otherwise see two horizons by turns, and turn back and forth).
+        cx, cy = (int(v) for v in self.hmap.supergrid.world_to_cell(pose[0], pose[1]))
+        if self.horizon_key is None or self.horizon_key == self.key:
+            self.horizon_key = self.key
+        else:
+            ax, ay = self.horizon_key
+            beyond = max(ax * n - cx, cx - (ax + 1) * n + 1, ay * n - cy, cy - (ay + 1) * n + 1)
+            if beyond > n // 2:
+                self.horizon_key = self.key
+        big, big_origin = self.hmap.supergrid.grid_patch(self.horizon_key, h)
+        big_origin = (int(big_origin[0]), int(big_origin[1]))
+        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
+        wide = PatchPlanner(
+            big,
+            big_origin,
+            self.cell,
+            self.cfg,
+            self.hmap.model,
+            None,
+            (int(start[0]), int(start[1])),
+            turn_penalty=False,
+        )
+        return wide, big, big_origin, None
 
     def explore_globally(self, moves: Moves, pose: Pose, planner: PatchPlanner) -> None:
         """Keep the candidate chosen until it is reached or fails (the global path is followed
@@ -221,20 +260,42 @@ class HybridExplorer(Explorer):
         gws = [
             n
             for n in g.unexplored_gateways()
-            if n in dist and n not in bad and self.leads_somewhere(n)
+            if n in dist
+            and n not in bad
+            and not self.in_horizon(neighbour_key(g.grid_of(n), g.graph.nodes[n]["edge"]))
+            and self.leads_somewhere(n)
         ]
         cands = [Candidate(n, True, g.position(n), dist[n]) for n in gws]
-        if not gws:
-            cands = [
-                Candidate(a, False, g.position(a), dist[a])
-                for a in g.areas_with_frontiers()
-                if a in dist
-                and a != cur
-                and a not in self.set_aside.nodes
-                and self.chosen[f"grid{g.grid_of(a)}"] <= self.tuning.candidate_budget
-            ]
-        best = self.strategy.pick_candidate(cands, pose)
+        cands += [
+            Candidate(a, False, g.position(a), dist[a])
+            for a in g.areas_with_frontiers()
+            if a in dist
+            and a != cur
+            and a not in self.set_aside.nodes
+            and self.chosen[f"grid{g.grid_of(a)}"] <= self.tuning.candidate_budget
+            and not self.in_horizon(g.grid_of(a))
+            and (self.horizon == 0 or self.still_has_frontiers(a))
+        ]
+        best = self.strategy.pick_candidate(cands, pose, g.pairwise_distances)
         return None if best is None else best.node
+
+    def in_horizon(self, key: tuple[int, int]) -> bool:
+        """Whether grid `key` lies in the local horizon round the current grid (tour strategy):
+        the local level has just found no reachable frontier there, so no global candidate
+        leads into it."""
+        if self.horizon == 0 or self.key is None:
+            return False
+        return max(abs(key[0] - self.key[0]), abs(key[1] - self.key[1])) <= self.horizon
+
+    def still_has_frontiers(self, area: str) -> bool:
+        """Whether the grid of an area flagged with frontiers still holds some (the tour's local
+        horizon resolves the frontiers of grids round the robot without entering them, so the
+        flag goes stale); clears the flag when not."""
+        g = self.hmap.graph
+        has = bool(len(self.grid_frontier_reps(g.grid_of(area))))
+        if not has:
+            g.set_frontiers(area, False)
+        return has
 
     def grid_frontier_reps(self, key: tuple[int, int]) -> np.ndarray:
         """World centres (k, 2) of a grid's frontier representatives that are not set aside."""

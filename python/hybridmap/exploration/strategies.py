@@ -7,11 +7,14 @@ A new strategy plugs in here without touching the machine."""
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from typing import Protocol
 
+import numpy as np
+
 from ..config import ExplorationConfig
+from ..planning import PatchPlanner
 from .frontiers import FrontierOption
 
 Pose = tuple[float, float, float]
@@ -28,19 +31,35 @@ class Candidate:
     graph_distance: float
 
 
+#: Travel costs among graph candidates by node id: a (k, k) matrix for k ids.
+PairwiseCosts = Callable[[list[str]], np.ndarray]
+
+
 class Strategy(Protocol):
-    """Chooses goals. Both methods return one of the options given, or None for none."""
+    """Chooses goals. Both methods return one of the options given, or None for none.
+
+    `planner` is the search from the robot the options' costs come from (a strategy may search
+    from the options too, but must leave the robot's search as the planner's last one);
+    `pairwise` gives travel costs among candidates for a strategy that needs them."""
 
     name: str
 
     def pick_frontier(
-        self, options: Sequence[FrontierOption], pose: Pose
+        self,
+        options: Sequence[FrontierOption],
+        pose: Pose,
+        planner: PatchPlanner | None = None,
     ) -> FrontierOption | None: ...
 
-    def pick_candidate(self, candidates: Sequence[Candidate], pose: Pose) -> Candidate | None: ...
+    def pick_candidate(
+        self,
+        candidates: Sequence[Candidate],
+        pose: Pose,
+        pairwise: PairwiseCosts | None = None,
+    ) -> Candidate | None: ...
 
 
-def _cheapest(options: Sequence[FrontierOption]) -> FrontierOption | None:
+def cheapest(options: Sequence[FrontierOption]) -> FrontierOption | None:
     """The option of least path cost, the first one on ties."""
     return min(options, key=lambda o: o.cost) if options else None
 
@@ -55,10 +74,20 @@ class PaperStrategy:
     def __init__(self, cfg: ExplorationConfig) -> None:
         self.along_graph = cfg.candidate_distance == "graph"
 
-    def pick_frontier(self, options: Sequence[FrontierOption], pose: Pose) -> FrontierOption | None:
-        return _cheapest(options)
+    def pick_frontier(
+        self,
+        options: Sequence[FrontierOption],
+        pose: Pose,
+        planner: PatchPlanner | None = None,
+    ) -> FrontierOption | None:
+        return cheapest(options)
 
-    def pick_candidate(self, candidates: Sequence[Candidate], pose: Pose) -> Candidate | None:
+    def pick_candidate(
+        self,
+        candidates: Sequence[Candidate],
+        pose: Pose,
+        pairwise: PairwiseCosts | None = None,
+    ) -> Candidate | None:
         gateways = [c for c in candidates if c.gateway]
         pool = gateways or [c for c in candidates if not c.gateway]
         if not pool:
@@ -97,7 +126,12 @@ class ExploreLite(PaperStrategy):
         self.gain_scale = gain_scale
         self.min_cells = min_frontier_m / self.cell
 
-    def pick_frontier(self, options: Sequence[FrontierOption], pose: Pose) -> FrontierOption | None:
+    def pick_frontier(
+        self,
+        options: Sequence[FrontierOption],
+        pose: Pose,
+        planner: PatchPlanner | None = None,
+    ) -> FrontierOption | None:
         big = [o for o in options if o.size >= self.min_cells]
         if not big:
             return None
@@ -109,6 +143,10 @@ class ExploreLite(PaperStrategy):
 
 def make_strategy(cfg: ExplorationConfig) -> Strategy:
     """The strategy the config names (its mapper's default for "default")."""
+    if cfg.strategy_name == "tour":
+        from .tour_strategy import TourStrategy
+
+        return TourStrategy(cfg)
     kinds: dict[str, type[PaperStrategy]] = {
         "paper": PaperStrategy,
         "nearest": NearestFrontier,
