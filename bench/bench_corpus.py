@@ -44,6 +44,7 @@ RUNS = RESULTS / "tmp" / "corpus_runs"
 
 def _run_dir(r: dict[str, Any]) -> str:
     variant = f"_sd{r['safety_distance']:g}" if "safety_distance" in r else ""
+    variant += f"_{r['strategy']}" if "strategy" in r else ""
     return f"{r['world']}_{r['mapper']}_s{r['seed']}{variant}"
 
 
@@ -56,7 +57,7 @@ def run_one(task: dict[str, Any]) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
         world = corpus.load(task["world"])
-        extra = {"safety_distance": task["safety_distance"]} if "safety_distance" in task else {}
+        extra = {k: task[k] for k in ("safety_distance", "strategy") if k in task}
         cfg = ExplorationConfig(mapper=task["mapper"], max_sim_time=task["max_sim_time"], **extra)
         result = explore(world, cfg, seed=task["seed"])
         if task.get("save"):
@@ -76,6 +77,8 @@ def run_one(task: dict[str, Any]) -> dict[str, Any]:
             blacklist_reasons=dict(sorted(reasons.items())),
             fallback_plans=s.get("fallback_plans", 0),
             recoveries=s.get("recoveries", 0),
+            planning_cpu_s=s["planning_cpu_s"],
+            strategy=s["strategy"],
         )
     except Exception as e:  # a failed run is data, not the end of the benchmark
         rec.update(status="failed", error=f"{type(e).__name__}: {e}"[:500])
@@ -337,6 +340,7 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--max-sim-time", type=float, default=7200.0)
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--safety-distance", type=float, help="override the config's (0.05 m)")
+    p.add_argument("--strategy", help="every mapper's strategy instead of its default (e.g. tour)")
     p.add_argument("--resume", action="store_true", help="skip runs already in --out")
     p.add_argument("--report-only", action="store_true",
                    help="run nothing: write the tables and the sheet from --out")  # fmt: skip
@@ -361,6 +365,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.safety_distance is not None:  # a variant: recorded in every task and record
         for t in tasks:
             t["safety_distance"] = args.safety_distance
+    if args.strategy is not None:
+        for t in tasks:
+            t["strategy"] = args.strategy
     if not args.no_save:
         for t in tasks:
             t["save"] = str(RUNS / _run_dir(t))

@@ -75,6 +75,7 @@ class Explorer:
         self.abandoned: list[dict[str, Any]] = []
         self.unreachable: list[dict[str, Any]] = []
         self.visits = Visits(self.cell, self.tuning.visit_block_cells)
+        self.sweep_visits = Visits(self.cell, self.tuning.visit_block_cells)  # sweep's choices
         self.progress = Progress(self.tuning.moved_m)
         self.t = 0.0
         self.stuck = False
@@ -249,6 +250,14 @@ class Explorer:
         for good becomes the goal; else the run is DONE, complete only when no reachable
         frontier is left."""
         choice = self.frontier_goal(planner, arr, origin, None, self.model_of(), pose, True)
+        for _ in range(self.tuning.spin_events):
+            if choice is None or self.sweep_visits.arrive(choice[1]) <= self.tuning.set_aside_tries:
+                break
+            # The sweep sent the robot to this frontier again and again and it stays: it cannot
+            # be resolved from where the planner takes the robot (two such places would
+            # otherwise take turns until the time limit).
+            self.set_aside.abandon(choice[1], "frontier", "retried by the final sweep")
+            choice = self.frontier_goal(planner, arr, origin, None, self.model_of(), pose, True)
         if choice is not None:
             cell, look = choice
             self.goal = Goal.along(GoalKind.FALLBACK, planner.path_world(cell), look_at=look)

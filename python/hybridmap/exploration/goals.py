@@ -89,6 +89,13 @@ class SetAside:
                 return
         self.places.append(SetAsidePlace(x, y, kind, reason, known=known))
 
+    def abandon(self, xy: tuple[float, float], kind: str, reason: str) -> None:
+        """Give up the goal at `xy` for good (its place counts `max_tries` times)."""
+        self.add_point(xy, kind, reason)
+        for p in self.places:
+            if p.kind == kind and (p.x - xy[0]) ** 2 + (p.y - xy[1]) ** 2 < self.radius**2:
+                p.count = max(p.count, self.max_tries)
+
     def exhausted(self, p: SetAsidePlace) -> bool:
         return p.count >= self.max_tries
 
