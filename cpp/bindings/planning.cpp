@@ -389,7 +389,7 @@ void register_planning(py::module_& m) {
       py::arg("planner"), py::arg("sources"), py::arg("targets"),
       "float64 (len(sources), len(targets)): least planner cost from each source to each target (inf if\n"
       "unreachable or outside the patch); one search per source, stopped once every target is final.\n"
-      "Overwrites the planner's last search.");
+      "Leaves the planner's last search as it was.");
 
   // ---------------------------------------------------------------- route graph
   using I64Array = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>;

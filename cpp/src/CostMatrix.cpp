@@ -65,8 +65,8 @@ DoubleArray cost_matrix(LocalPlanner& planner, const std::vector<Cell>& sources,
   for (Eigen::Index i = 0; i < n_src; ++i) {
     const Cell s = sources[static_cast<std::size_t>(i)];
     if (!planner.contains(s)) continue;
-    planner.search(s, inside);
-    for (std::size_t k = 0; k < inside.size(); ++k) costs(i, column[k]) = planner.cost(inside[k]);
+    const std::vector<double> row = planner.costs_from(s, inside);
+    for (std::size_t k = 0; k < inside.size(); ++k) costs(i, column[k]) = row[k];
   }
   return costs;
 }

@@ -404,6 +404,27 @@ int LocalPlanner::search_best(Cell start, const std::vector<Cell>& targets, cons
   return best;
 }
 
+std::vector<double> LocalPlanner::costs_from(Cell source, const std::vector<Cell>& targets) {
+  const Cell kept_start = start_;
+  const Index kept_index = start_index_;
+  const std::vector<Index> stops = begin_search(source, targets, nullptr, nullptr);
+  if (directional_) {
+    run<true, false>(start_index_, -1, m_dist_, m_parent_, nullptr, 0, &stops);
+  } else {
+    run<false, false>(start_index_, -1, m_dist_, m_parent_, nullptr, 0, &stops);
+  }
+  std::vector<double> out(targets.size());
+  for (std::size_t k = 0; k < targets.size(); ++k) {
+    const auto i = static_cast<std::size_t>(padded(targets[k]));
+    out[k] = directional_ ? cheapest<true>(m_dist_.data(), i) : cheapest<false>(m_dist_.data(), i);
+  }
+  // The last search's start and its escape zone back, as they were.
+  if (searched_) set_escape_zone(kept_start);
+  start_ = kept_start;
+  start_index_ = kept_index;
+  return out;
+}
+
 void LocalPlanner::finish_search() {
   searched_ = true;
   cell_cost_ready_ = false;  // filled on first use: a leg of a plan reads one or two cells only

@@ -27,7 +27,7 @@ def pairwise_costs(
 ) -> np.ndarray:
     """(len(sources), len(targets)) least costs from each source cell to each target cell (global
     cells (k, 2); targets default to the sources); inf where unreachable or outside the patch.
-    Overwrites the planner's last search."""
+    The planner's last search is left as it was."""
     src = np.asarray(sources, dtype=np.int64).reshape(-1, 2)
     tgt = src if targets is None else np.asarray(targets, dtype=np.int64).reshape(-1, 2)
     return np.asarray(_core.cost_matrix(planner, src, tgt), dtype=np.float64)
@@ -107,7 +107,7 @@ class CostCache:
         robot_costs: np.ndarray | None = None,
     ) -> CandidateCosts:
         """Costs for `candidates` (id -> global cell) on the planner's current map, searching
-        only from stale rows. Overwrites the planner's last search.
+        only from stale rows. The planner's last search is left as it was.
 
         robot_costs: the costs of a search from the robot over the same patch (e.g.
         ``PatchPlanner.costs``), read at the candidates instead of searching once more."""

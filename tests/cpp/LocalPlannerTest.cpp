@@ -515,6 +515,35 @@ TEST(LocalPlanner, SearchBestFindsTheLeastCostPlusOffsetAsAWholeSearchDoes) {
   EXPECT_GT(stopped_early, 10);
 }
 
+TEST(LocalPlanner, CostsFromEqualASearchAndLeaveTheLastSearchAsItWas) {
+  std::mt19937 rng(21);
+  for (int trial = 0; trial < 20; ++trial) {
+    const int w = 30 + static_cast<int>(rng() % 20), h = 30 + static_cast<int>(rng() % 20);
+    const Patch p = random_patch(rng, w, h, Cell{3, -4});
+    PlannerParams prm;
+    prm.w_turn = trial % 2 ? 0.0 : 0.05;
+    prm.robot_radius = 0.05;
+    LocalPlanner planner(p, kModel, 0.07, prm), fresh(p, kModel, 0.07, prm);
+    const Cell start{3 + w / 3, -4 + h / 3}, source{3 + 2 * w / 3, -4 + 2 * h / 3};
+    std::vector<Cell> targets;
+    for (int k = 0; k < 6; ++k)
+      targets.push_back(Cell{3 + static_cast<CellIndex>(rng() % w), -4 + static_cast<CellIndex>(rng() % h)});
+    planner.search(start);
+    const DoubleArray before = planner.costs();
+    const auto path_before = planner.path(targets[0]);
+    const std::vector<double> got = planner.costs_from(source, targets);
+    fresh.search(source);
+    for (std::size_t k = 0; k < targets.size(); ++k) EXPECT_EQ(got[k], fresh.cost(targets[k])) << "trial " << trial;
+    EXPECT_EQ(planner.start(), start);
+    const DoubleArray after = planner.costs();
+    EXPECT_TRUE((after == before).all()) << "trial " << trial;
+    EXPECT_EQ(planner.path(targets[0]), path_before);
+    // and a later search from the old start still sees its own escape zone
+    planner.search(start);
+    EXPECT_TRUE((planner.costs() == before).all());
+  }
+}
+
 TEST(LocalPlanner, SearchBestRefusesBadOffsets) {
   const Patch p = make_patch(10, 10, Cell{0, 0});
   LocalPlanner planner(p, kModel, 0.07);

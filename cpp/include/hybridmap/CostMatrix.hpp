@@ -34,7 +34,7 @@ std::vector<Cell> snap_to_traversable(const LocalPlanner& planner, const std::ve
 /// the dearest reachable target (a target that cannot be reached makes it cover the source's
 /// whole reachable region). Costs are not symmetric in general: a step is charged by the cell it
 /// enters, and the start of a search has no heading and its own escape zone.
-/// The planner's last search is left as that of the last source inside the patch.
+/// The planner's last search is left as it was (LocalPlanner::costs_from).
 /// @return a sources.size() x targets.size() array (rows = sources).
 DoubleArray cost_matrix(LocalPlanner& planner, const std::vector<Cell>& sources, const std::vector<Cell>& targets);
 

@@ -94,6 +94,11 @@ class LocalPlanner {
   /// @throws InvalidArgument if start or a target is outside the patch, or offsets is not one
   ///         finite value >= 0 per target.
   int search_best(Cell start, const std::vector<Cell>& targets, const std::vector<double>& offsets);
+  /// The least costs from `source` to each of `targets` (global cells of the patch; +inf where
+  /// unreachable): a search stopped once they are final, as search(source, targets) gives them,
+  /// run in buffers of its own. The last search() (its start, costs and paths) is left as it was.
+  /// @throws InvalidArgument if source or a target is outside the patch.
+  std::vector<double> costs_from(Cell source, const std::vector<Cell>& targets);
   bool searched() const { return searched_; }
   /// Start of the last search().
   Cell start() const { return start_; }
@@ -189,6 +194,8 @@ class LocalPlanner {
   Index start_index_ = -1;
   std::vector<double> dist_;
   std::vector<Index> parent_;
+  std::vector<double> m_dist_;  // costs_from's own search
+  std::vector<Index> m_parent_;
   mutable std::vector<double> cell_cost_;  // cost() of every cell, row-major (rows = y), once asked for
   mutable bool cell_cost_ready_ = false;
   /// cost() of every cell of the last search (computed on the first call after it).

@@ -116,9 +116,7 @@ class TourStrategy:
         cc = self.costs.update(
             planner.planner, planner.start, dict(zip(ids, cells)), robot_costs=planner.costs
         )
-        if self.costs.searches != before:  # the robot's search is the one paths are read from
-            self.searches += self.costs.searches - before
-            planner.planner.search(planner.start)
+        self.searches += self.costs.searches - before  # the robot's search is left as it was
         gains = np.asarray([by_cell[c].size for c in cells], dtype=np.float64)
         tour = self.frontier_tour.update(cc.ids, cc.start, cc.matrix, gains)
         if not tour.order:
