@@ -118,10 +118,7 @@ class HybridExplorer(Explorer):
         planner, patch, origin = self.grid_planner(self.key, pose)
         g = self.hmap.graph
         if local_first:
-            pursuing = moves.state is State.MOVING_LOCAL  # a frontier goal being re-decided
-            local, lpatch, lorigin, lregion = self.local_horizon(
-                planner, patch, origin, pose, pursuing
-            )
+            local, lpatch, lorigin, lregion = self.local_horizon(planner, patch, origin, pose)
             choice = self.frontier_goal(local, lpatch, lorigin, lregion, self.hmap.model, pose)
             if choice is not None:
                 cell, look = choice
@@ -137,22 +134,15 @@ class HybridExplorer(Explorer):
         self.explore_globally(moves, pose, planner)
 
     def local_horizon(
-        self,
-        planner: PatchPlanner,
-        patch: np.ndarray,
-        origin: tuple[int, int],
-        pose: Pose,
-        pursuing: bool = False,
+        self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], pose: Pose
     ) -> tuple[PatchPlanner, np.ndarray, tuple[int, int], tuple[int, int, int, int] | None]:
         """Where local frontiers are looked for: the current grid (the paper's rule), or with the
         tour strategy the grids round it too (``tour.horizon_grids`` each side: a bounded local
         level, as TARE's local horizon), searched without the zigzag term.
 
         The horizon is centred on a grid and moves with hysteresis: to the robot's grid once the
-        robot is half a grid beyond the one it is centred on, or, while a frontier goal is being
-        followed (`pursuing`), only once the robot comes within half a grid of its outer edge
-        (the goal was chosen in it: another horizon may not see it, and the robot would turn
-        back and forth between two horizons' choices)."""
+        robot is half a grid beyond the one it is centred on (a robot on a grid edge would
+        otherwise see two horizons by turns)."""
         n = self.cfg.map.grid_cells
         h = self.horizon * n
         if h == 0 or self.key is None:
@@ -163,7 +153,7 @@ class HybridExplorer(Explorer):
         else:
             ax, ay = self.horizon_key
             beyond = max(ax * n - cx, cx - (ax + 1) * n + 1, ay * n - cy, cy - (ay + 1) * n + 1)
-            if beyond > (h - n // 2 if pursuing else n // 2):
+            if beyond > n // 2:
                 self.horizon_key = self.key
         big, big_origin = self.hmap.supergrid.grid_patch(self.horizon_key, h)
         big_origin = (int(big_origin[0]), int(big_origin[1]))

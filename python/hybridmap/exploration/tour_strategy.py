@@ -102,8 +102,11 @@ class TourStrategy:
         pose: Pose,
         planner: PatchPlanner | None = None,
     ) -> FrontierOption | None:
-        if planner is None or not planner.inside or len(options) <= 1:
+        if planner is None or not planner.inside or not options:
             return cheapest(options)
+        if len(options) == 1:  # no tour to solve; the one frontier becomes the target
+            self.target = self.tracker.ids([options[0].cell])[0]
+            return options[0]
         self._same_patch(planner)
         # Two frontier groups may share their nearest reachable cell: one candidate each cell.
         by_cell: dict[tuple[int, int], FrontierOption] = {}
