@@ -35,7 +35,7 @@ class ConfigError(ValueError):
 
 #: Strategies per mapper, the default first.
 STRATEGIES: dict[str, tuple[str, ...]] = {
-    "hybrid": ("paper", "tour"),
+    "hybrid": ("tour", "paper"),
     "global": ("nearest", "explore_lite", "tour"),
 }
 TOUR_BACKENDS = ("ortools", "lkh")
@@ -404,12 +404,13 @@ class ExplorationConfig:
     candidate_distance: str = option(
         "graph", "distance that ranks candidates", choices=CANDIDATE_DISTANCES
     )
-    # How the next goal is chosen: "default" is the mapper's own (hybrid: the paper's rule,
-    # global: nearest frontier); see STRATEGIES.
+    # How the next goal is chosen: "default" is the mapper's own (hybrid: the tour, which the
+    # corpus shows shorter than the paper's rule at the same coverage; global: nearest
+    # frontier, the baseline); see STRATEGIES.
     strategy: str = option(
         "default",
-        "how goals are chosen: paper or tour (hybrid), nearest, explore_lite or tour (global); "
-        "default: the mapper's own",
+        "how goals are chosen: tour or paper (hybrid), nearest, explore_lite or tour (global); "
+        "default: the mapper's own (hybrid: tour, global: nearest)",
         choices=("default", *dict.fromkeys(n for names in STRATEGIES.values() for n in names)),
     )
 

@@ -48,7 +48,6 @@ from .mapping import HybridMap
 from .planning import TopologyUpdater
 from .sim import Result
 from .stats import LogSection, log_run_stats
-from .topology import as_gateway_info
 
 __all__ = ["LogResult", "Scan", "ScanMapping", "grid_steps", "map_log", "map_scans", "scans_result"]
 
@@ -205,29 +204,9 @@ def _finish_graph(
     (the public update rule). Gateways are derived from the grids: entering that grid again (e.g.
     exploring on from the loaded map) detects it again.
     """
-    import networkx as nx
-
     g = topo.hmap.graph
     pairs = _crossed_passages(topo, crossings)
-    joined = g.graph.copy()
-    joined.add_edges_from(pairs)
-    orphans: dict[tuple[int, int], set[tuple[str, int, int]]] = {}
-    for comp in nx.connected_components(joined):
-        if any(g.is_area(x) for x in comp):
-            continue
-        for x in comp:
-            d = g.graph.nodes[x]
-            orphans.setdefault(g.grid_of(x), set()).add((d["edge"], d["first"], d["last"]))
-    dropped = 0
-    for key, spans in sorted(orphans.items()):
-        kept = []
-        for det in topo.hmap.detect_gateways(key):
-            info = as_gateway_info(det)
-            if (info.edge, info.first, info.last) not in spans:
-                kept.append(det)
-        before = len(g.gateways_in(key))
-        g.update_gateways(key, kept)
-        dropped += before - len(g.gateways_in(key))
+    dropped = topo.drop_unreached(pairs)
     added = 0
     for a, b in pairs:
         if a in g.graph and b in g.graph and not g.graph.has_edge(a, b):

@@ -154,6 +154,7 @@ def explore(
         # every grid's gateways re-detected on the final map (as map-log does).
         t0 = time.perf_counter()
         run.explorer.topo.consolidate()
+        run.explorer.topo.drop_unreached()
         run.explorer.topology_time += time.perf_counter() - t0
     return run.result(termination, time.perf_counter() - wall0, record_scans)
 

@@ -27,7 +27,8 @@ def two_rooms() -> hm.World:
 
 @pytest.fixture(scope="module")
 def run() -> hm.Result:
-    return hm.explore(two_rooms(), hm.ExplorationConfig(max_sim_time=600), seed=1)
+    # the paper's rule: its local level ends in the global one even in two rooms
+    return hm.explore(two_rooms(), hm.ExplorationConfig(max_sim_time=600, strategy="paper"), seed=1)
 
 
 def test_two_rooms_are_explored_completely_without_collisions(run: hm.Result) -> None:

@@ -4,12 +4,14 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from ..config import ExplorationConfig
 from ..edges import edge_between, edge_step
+from ..topology import as_gateway_info
 from .patch import PatchPlanner
 
 if TYPE_CHECKING:
@@ -148,3 +150,37 @@ class TopologyUpdater:
                 g.set_reachability(area, self.reachable_gateways(key, planner), merge=True)
                 areas += 1
         return {"grids": len(keys), "areas": areas}
+
+    def drop_unreached(self, extra_edges: Iterable[tuple[str, str]] = ()) -> int:
+        """Drop the gateways no area reaches: those in a component of the graph (with
+        `extra_edges` added, e.g. passages a log crossed) that holds no area node.
+
+        Such a gateway, on the final map, is reached by local path-finding from no area of its
+        grid and tied by no passage to one that is (space seen from afar that no path of the run
+        connects to: the sparse fan of long beams through a doorway, or a part of a grid the
+        tour's local horizon explored without entering). It cannot be part of a route, so it
+        leaves the saved graph through a fresh detection of its grid without it (the public
+        update rule); entering that grid again detects it again. Returns the gateways dropped."""
+        import networkx as nx
+
+        g = self.hmap.graph
+        joined = g.graph.copy()
+        joined.add_edges_from(extra_edges)
+        orphans: dict[tuple[int, int], set[tuple[str, int, int]]] = {}
+        for comp in nx.connected_components(joined):
+            if any(g.is_area(x) for x in comp):
+                continue
+            for x in comp:
+                d = g.graph.nodes[x]
+                orphans.setdefault(g.grid_of(x), set()).add((d["edge"], d["first"], d["last"]))
+        dropped = 0
+        for key, spans in sorted(orphans.items()):
+            kept = []
+            for det in self.hmap.detect_gateways(key):
+                info = as_gateway_info(det)
+                if (info.edge, info.first, info.last) not in spans:
+                    kept.append(det)
+            before = len(g.gateways_in(key))
+            g.update_gateways(key, kept)
+            dropped += before - len(g.gateways_in(key))
+        return dropped
