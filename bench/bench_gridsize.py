@@ -7,8 +7,10 @@ machinery (a 2-process Dask LocalCluster by default).
 
     python3 bench/bench_gridsize.py [--quick] [--workers 2]
 
---quick: sides 25 and 73, one seed. Writes bench/results/gridsize.csv (one row per run),
-gridsize.md (the table) and gridsize.png (path length and planning CPU against the side).
+Both strategies of the hybrid map (``--strategies paper tour``): a larger grid may suit the tour
+better. --quick: sides 25 and 73, one seed. Writes bench/results/gridsize_{strategy}.csv (one row
+per run), gridsize.md (a table per strategy) and gridsize_{strategy}.png (path length and
+planning CPU against the side).
 """
 
 from __future__ import annotations
@@ -81,6 +83,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--quick", action="store_true", help="2 sides, 1 seed")
     ap.add_argument("--sides", nargs="+", type=int, default=None)
     ap.add_argument("--seeds", nargs="+", type=int, default=None, help="default 0 1 2 (quick: 0)")
+    ap.add_argument("--strategies", nargs="+", default=["paper", "tour"], choices=("paper", "tour"))
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--scheduler", default=None, help="an existing Dask scheduler address")
     ap.add_argument("--out-dir", type=Path, default=RESULTS)
@@ -90,48 +93,56 @@ def main(argv: list[str] | None = None) -> int:
     out = a.out_dir
     out.mkdir(parents=True, exist_ok=True)
     machine = machine_info()
-    with tempfile.TemporaryDirectory(prefix="bench_gridsize.") as tmp:
-        sw = run_sweep(
-            worlds=WORLDS,
-            mappers=("hybrid",),
-            seeds=seeds,
-            grid_cells=sides,
-            size=IMAGE_SIZE,
-            workers=a.workers,
-            scheduler=a.scheduler,
-            out=tmp,
-            progress=True,
-            plots=False,
-        )
-        shutil.copyfile(sw.csv, out / "gridsize.csv")
-    rows = sw.grid_rows
-    plot = plot_by_grid_cells(
-        rows,
-        out / "gridsize.png",
-        metrics=("path_length_m", "planning_cpu_s", "coverage"),
-        title="Hybrid map: grid side vs trajectory length and planning CPU (mean ± std)",
-    )
-    failed = [r for r in rows if r["status"] != "ok"]
     cmd = "python3 bench/bench_gridsize.py" + (" --quick" if a.quick else "")
     lines = [
-        "## Grid size: trajectory length and planning CPU (hybrid map)",
+        "## Grid size: trajectory length and planning CPU (hybrid map), per strategy",
         "",
-        f"`{cmd}` — {len(rows)} runs ({len(failed)} failed), sides {sides}, seeds {seeds}, "
-        f"{a.workers} Dask workers; {machine['nproc']} x {machine['cpu']}, Python "
-        f"{machine['python']}, {machine['date']}.",
-        "",
-        table(rows),
-        "",
-        f"![grid side vs path length and planning CPU]({plot.name})",
+        f"`{cmd}` — sides {sides}, seeds {seeds}, strategies {a.strategies}, {a.workers} Dask "
+        f"workers; {machine['nproc']} x {machine['cpu']}, Python {machine['python']}, "
+        f"{machine['date']}.",
     ]
-    lines += [
-        f"- failed: {r['world']} side {r['grid_cells']} seed {r['seed']}: {r['error']}"
-        for r in failed
-    ]
+    failed_any = False
+    for strategy in a.strategies:
+        with tempfile.TemporaryDirectory(prefix="bench_gridsize.") as tmp:
+            sw = run_sweep(
+                worlds=WORLDS,
+                mappers=("hybrid",),
+                seeds=seeds,
+                grid_cells=sides,
+                size=IMAGE_SIZE,
+                workers=a.workers,
+                scheduler=a.scheduler,
+                out=tmp,
+                progress=True,
+                plots=False,
+                strategy=strategy,
+            )
+            shutil.copyfile(sw.csv, out / f"gridsize_{strategy}.csv")
+        rows = sw.grid_rows
+        plot = plot_by_grid_cells(
+            rows,
+            out / f"gridsize_{strategy}.png",
+            metrics=("path_length_m", "planning_cpu_s", "coverage"),
+            title=f"Hybrid map, strategy {strategy}: grid side vs path and planning CPU (mean ± std)",
+        )
+        failed = [r for r in rows if r["status"] != "ok"]
+        failed_any = failed_any or bool(failed)
+        lines += [
+            "",
+            f"### Strategy `{strategy}` ({len(rows)} runs, {len(failed)} failed)",
+            "",
+            table(rows),
+            "",
+            f"![grid side vs path length and planning CPU, {strategy}]({plot.name})",
+        ]
+        lines += [
+            f"- failed: {r['world']} side {r['grid_cells']} seed {r['seed']}: {r['error']}"
+            for r in failed
+        ]
     text = "\n".join(lines)
     (out / "gridsize.md").write_text(text + "\n")
     print(text)
-    return 1 if failed else 0
+    return 1 if failed_any else 0
 
 
 if __name__ == "__main__":

@@ -169,6 +169,7 @@ def _config(task: dict[str, Any]) -> Any:
         map=MapConfig(grid_cells=int(task["grid_cells"])),
         mapper=str(task["mapper"]),
         max_sim_time=float(task["max_sim_time"]),
+        strategy=str(task.get("strategy", "default")),
     )
 
 
@@ -664,6 +665,7 @@ def run_sweep(
     progress: bool = True,
     retry_failed: bool = True,
     plots: bool = True,
+    strategy: str = "default",
 ) -> Sweep:
     """Run every (world, mapper, grid_cells, seed) on Dask and write ``out/results.csv``.
 
@@ -680,6 +682,8 @@ def run_sweep(
         progress: a tqdm bar on stderr (only when stderr is a terminal).
         retry_failed: run keys whose row is ``failed`` again (else they count as done).
         plots: redraw the plots from the whole CSV at the end.
+        strategy: the strategy of every run (``default``: each mapper's own); not a key column,
+            so sweeps of different strategies belong in different ``out`` folders.
 
     Raises:
         ConfigError / ValueError: a bad parameter, an unusable ``out`` or ``results.csv``, or an
@@ -698,6 +702,8 @@ def run_sweep(
     csv_path = out / RESULTS_CSV
     by_key = _rows_by_key(csv_path)
     grid = _tasks(list(worlds), list(mappers), list(grid_cells), list(seeds), size, max_sim_time)
+    for t in grid:
+        t["strategy"] = strategy
     tasks = list({_key(t): t for t in grid}.values())  # one task per key, in grid order
     task_keys = [_key(t) for t in tasks]
     in_grid = set(task_keys)
