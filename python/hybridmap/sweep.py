@@ -682,8 +682,8 @@ def run_sweep(
         progress: a tqdm bar on stderr (only when stderr is a terminal).
         retry_failed: run keys whose row is ``failed`` again (else they count as done).
         plots: redraw the plots from the whole CSV at the end.
-        strategy: the strategy of every run (``default``: each mapper's own); not a key column,
-            so sweeps of different strategies belong in different ``out`` folders.
+        strategy: every run's (``default``: each mapper's own); not a key column: sweeps of
+            different strategies belong in different ``out`` folders.
 
     Raises:
         ConfigError / ValueError: a bad parameter, an unusable ``out`` or ``results.csv``, or an
@@ -699,12 +699,9 @@ def run_sweep(
     if out.exists() and not out.is_dir():
         raise ValueError(f"out = '{out}' is a file; accepted: a folder (created if missing)")
     out.mkdir(parents=True, exist_ok=True)
-    csv_path = out / RESULTS_CSV
-    by_key = _rows_by_key(csv_path)
+    by_key = _rows_by_key(csv_path := out / RESULTS_CSV)
     grid = _tasks(list(worlds), list(mappers), list(grid_cells), list(seeds), size, max_sim_time)
-    for t in grid:
-        t["strategy"] = strategy
-    tasks = list({_key(t): t for t in grid}.values())  # one task per key, in grid order
+    tasks = list({_key(t): {**t, "strategy": strategy} for t in grid}.values())  # one per key
     task_keys = [_key(t) for t in tasks]
     in_grid = set(task_keys)
 
