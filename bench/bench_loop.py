@@ -2,7 +2,8 @@
 """Whole-loop speed: simulated time / wall time of complete explorations, with per-stage times.
 
 ``explore()`` runs in this process, one run at a time (so each has a core to itself), on the
-built-in office and caves with the hybrid map and the global-grid baseline. Per run it reports
+built-in office and caves with the hybrid map (its default strategy, the tour, and the paper's
+rule) and the global-grid baseline. Per run it reports
 the real-time factor (sim_time / wall_time) and where the wall time went: the C++ step loop's
 laser, mapping, VFH+ and robot stages, and the Python explorer (of which topology and planning
 are parts). "other" is what the stages do not cover (loop bookkeeping, path following).
@@ -27,7 +28,8 @@ from hybridmap.sweep import machine_info, markdown_table
 ROOT = Path(__file__).resolve().parents[1]
 RESULTS = ROOT / "bench" / "results"
 WORLDS = ("office", "caves")
-MAPPERS = ("hybrid", "global")
+#: mapper/strategy: the hybrid map's default (tour) and the paper's rule, and the baseline.
+MAPPERS = ("hybrid/tour", "hybrid/paper", "global/nearest")
 LOOP_STAGES = ("laser", "mapping", "vfh", "robot")
 EXPLORER_PARTS = ("topology", "planning")
 TARGET_RTF = 1000.0
@@ -45,7 +47,8 @@ COLUMNS = (
 
 
 def run(world: World, mapper: str, seed: int) -> dict[str, Any]:
-    r = explore(world, ExplorationConfig(mapper=mapper), seed=seed)
+    kind, strategy = mapper.split("/")
+    r = explore(world, ExplorationConfig(mapper=kind, strategy=strategy), seed=seed)
     s = r.stats
     t = s["timings_s"]
     wall = float(s["wall_time_s"])
