@@ -373,24 +373,29 @@ std::vector<LocalPlanner::Index> LocalPlanner::begin_search(Cell start, const st
   return stops;
 }
 
+void LocalPlanner::dijkstra(std::vector<double>& dist, std::vector<Index>& parent, const std::vector<Index>& stops,
+                            const std::vector<double>* offsets) {
+  if (directional_) {
+    run<true, false>(start_index_, -1, dist, parent, nullptr, 0, &stops, offsets);
+  } else {
+    run<false, false>(start_index_, -1, dist, parent, nullptr, 0, &stops, offsets);
+  }
+}
+
+double LocalPlanner::cheapest_state(const std::vector<double>& dist, std::size_t cell) const {
+  return directional_ ? cheapest<true>(dist.data(), cell) : cheapest<false>(dist.data(), cell);
+}
+
 void LocalPlanner::search(Cell start, const std::vector<Cell>& targets) {
   const std::vector<Index> stops = begin_search(start, targets, nullptr, nullptr);
-  if (directional_) {
-    run<true, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops);
-  } else {
-    run<false, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops);
-  }
+  dijkstra(dist_, parent_, stops, nullptr);
   finish_search();
 }
 
 int LocalPlanner::search_best(Cell start, const std::vector<Cell>& targets, const std::vector<double>& offsets) {
   std::vector<double> kept;
   const std::vector<Index> stops = begin_search(start, targets, &offsets, &kept);
-  if (directional_) {
-    run<true, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops, &kept);
-  } else {
-    run<false, false>(start_index_, -1, dist_, parent_, nullptr, 0, &stops, &kept);
-  }
+  dijkstra(dist_, parent_, stops, &kept);
   finish_search();
   int best = -1;
   double best_score = kInf;
@@ -408,15 +413,11 @@ std::vector<double> LocalPlanner::costs_from(Cell source, const std::vector<Cell
   const Cell kept_start = start_;
   const Index kept_index = start_index_;
   const std::vector<Index> stops = begin_search(source, targets, nullptr, nullptr);
-  if (directional_) {
-    run<true, false>(start_index_, -1, m_dist_, m_parent_, nullptr, 0, &stops);
-  } else {
-    run<false, false>(start_index_, -1, m_dist_, m_parent_, nullptr, 0, &stops);
-  }
+  dijkstra(m_dist_, m_parent_, stops, nullptr);
   std::vector<double> out(targets.size());
   for (std::size_t k = 0; k < targets.size(); ++k) {
     const auto i = static_cast<std::size_t>(padded(targets[k]));
-    out[k] = directional_ ? cheapest<true>(m_dist_.data(), i) : cheapest<false>(m_dist_.data(), i);
+    out[k] = cheapest_state(m_dist_, i);
   }
   // The last search's start and its escape zone back, as they were.
   if (searched_) set_escape_zone(kept_start);
@@ -436,8 +437,7 @@ const std::vector<double>& LocalPlanner::cell_costs() const {
   for (CellIndex r = 0; r < height_; ++r) {
     for (CellIndex c = 0; c < width_; ++c) {
       const std::size_t i = static_cast<std::size_t>(r + 1) * pw_ + static_cast<std::size_t>(c + 1);
-      cell_cost_[static_cast<std::size_t>(r * width_ + c)] =
-          directional_ ? cheapest<true>(dist_.data(), i) : cheapest<false>(dist_.data(), i);
+      cell_cost_[static_cast<std::size_t>(r * width_ + c)] = cheapest_state(dist_, i);
     }
   }
   cell_cost_ready_ = true;
@@ -448,7 +448,7 @@ double LocalPlanner::cost(Cell goal) const {
   if (!searched_) throw std::logic_error("LocalPlanner::cost called before search()");
   check_inside("goal", goal);
   const std::size_t i = static_cast<std::size_t>(padded(goal));
-  return directional_ ? cheapest<true>(dist_.data(), i) : cheapest<false>(dist_.data(), i);
+  return cheapest_state(dist_, i);
 }
 
 std::vector<Cell> LocalPlanner::path(Cell goal) const {

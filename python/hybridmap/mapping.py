@@ -47,6 +47,15 @@ def sensor_model(cfg: MapConfig) -> Any:
     )
 
 
+def checked_sensor_model(model: Any) -> Any:
+    """`model` if it is a SensorModel, the default map's for None; else a ValueError."""
+    if model is None:
+        return sensor_model(MapConfig())
+    if not isinstance(model, _core.SensorModel):
+        raise ValueError(f"model = {model!r} is invalid; accepted: a hybridmap SensorModel or None")
+    return model
+
+
 class HybridMap:
     """Fixed-size occupancy grids joined in a super grid, with the topological graph on top."""
 
@@ -245,4 +254,7 @@ def _asdict(cfg: Any) -> dict[str, Any]:
     return dataclasses.asdict(cfg)
 
 
-__all__ = ["HybridMap", "beam_angles", "classify", "sensor_model", "ExplorationConfig"]
+__all__ = [
+    "HybridMap", "beam_angles", "checked_sensor_model", "classify", "sensor_model",
+    "ExplorationConfig",
+]  # fmt: skip

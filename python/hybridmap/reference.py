@@ -26,7 +26,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from .config import MapConfig
+from .mapping import checked_sensor_model
 
 if TYPE_CHECKING:
     from .sim import Result
@@ -48,22 +48,10 @@ FREE, OCCUPIED, UNKNOWN = 0, 1, 2
 LABELS = ("free", "occupied", "unknown")
 
 
-def _model_of(model: Any) -> Any:
-    """The SensorModel to classify with: `model`, or the map's default one."""
-    from . import _core
-    from .mapping import sensor_model
-
-    if model is None:
-        return sensor_model(MapConfig())
-    if not isinstance(model, _core.SensorModel):
-        raise ValueError(f"model = {model!r} is invalid; accepted: a hybridmap SensorModel or None")
-    return model
-
-
 def thresholds(model: Any = None) -> tuple[np.float32, np.float32]:
     """The float32 log-odds thresholds (free below, occupied above) of `model` (default: the
     map's SensorModel), exactly as SensorModel::classify compares them."""
-    m = _model_of(model)
+    m = checked_sensor_model(model)
     return np.float32(m.free_threshold), np.float32(m.occupied_threshold)
 
 
@@ -135,7 +123,7 @@ def compare_maps(hybrid: Any, octomap: Any, model: Any = None) -> dict[str, Any]
         ValueError: arrays not 2-D, of different shapes, or not finite; a model that is not a
         SensorModel.
     """
-    m = _model_of(model)
+    m = checked_sensor_model(model)
     pf, po = float(m.p_free), float(m.p_occupied)
     free, occ = thresholds(m)
     h = _as_log_odds("hybrid", hybrid)

@@ -29,7 +29,7 @@ from matplotlib.patches import Patch
 
 from .config import MapConfig
 from .edges import EDGES, along_axis, edge_step
-from .mapping import classify
+from .mapping import checked_sensor_model, classify
 
 __all__ = ["plot_map", "plot_topology", "FIGSIZE", "DPI"]
 
@@ -129,7 +129,7 @@ def plot_map(
     scale = _extent_scale(explored)
     lw, mk = max(scale, _MIN_LINE_SCALE), max(scale, _MIN_MARKER_SCALE)
     bounds = _Bounds()
-    handles = _draw_cells(ax, lo, map_extent, _sensor_model(model), bounds)
+    handles = _draw_cells(ax, lo, map_extent, checked_sensor_model(model), bounds)
     world = _world(world_occupancy, lo.shape, map_extent) if world_occupancy is not None else None
     # A world much larger than the nominal span is drawn cropped to what was explored.
     frame = explored if world is not None and _extent_scale(world[1]) < 0.25 else None
@@ -173,18 +173,6 @@ def _map_arguments(
             f"grid_cells = {grid_cells!r} is invalid; accepted: an integer >= 3 (or None: no grids)"
         )
     return lo, origin, cell, None if grid_cells is None else int(grid_cells)
-
-
-def _sensor_model(model: Any) -> Any:
-    """`model`, checked, or the default map's SensorModel."""
-    from . import _core
-    from .mapping import sensor_model
-
-    if model is None:
-        return sensor_model(MapConfig())
-    if not isinstance(model, _core.SensorModel):
-        raise ValueError(f"model = {model!r} is invalid; accepted: a hybridmap SensorModel or None")
-    return model
 
 
 def _draw_cells(ax: Any, lo: np.ndarray, map_extent: Any, model: Any, bounds: _Bounds) -> list[Any]:

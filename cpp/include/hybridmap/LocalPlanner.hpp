@@ -168,6 +168,11 @@ class LocalPlanner {
   std::vector<Index> begin_search(Cell start, const std::vector<Cell>& targets, const std::vector<double>* offsets,
                                   std::vector<double>* kept);
   void finish_search();
+  /// Dijkstra from start_index_ into `dist` / `parent`, stopped at `stops` (see run).
+  void dijkstra(std::vector<double>& dist, std::vector<Index>& parent, const std::vector<Index>& stops,
+                const std::vector<double>* offsets);
+  /// The cheapest cost of `cell` (padded index) over its states in `dist`.
+  double cheapest_state(const std::vector<double>& dist, std::size_t cell) const;
 
   Cell origin_;
   CellIndex width_ = 0, height_ = 0;

@@ -157,18 +157,7 @@ class HybridExplorer(Explorer):
                 self.horizon_key = self.key
         big, big_origin = self.hmap.supergrid.grid_patch(self.horizon_key, h)
         big_origin = (int(big_origin[0]), int(big_origin[1]))
-        start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
-        wide = PatchPlanner(
-            big,
-            big_origin,
-            self.cell,
-            self.cfg,
-            self.hmap.model,
-            None,
-            (int(start[0]), int(start[1])),
-            turn_penalty=False,
-        )
-        return wide, big, big_origin, None
+        return self.search_from(big, big_origin, (cx, cy)), big, big_origin, None
 
     def explore_globally(self, moves: Moves, pose: Pose, planner: PatchPlanner) -> None:
         """Keep the candidate chosen until it is reached or fails (the global path is followed
@@ -267,6 +256,7 @@ class HybridExplorer(Explorer):
             and self.leads_somewhere(n)
         ]
         cands = [Candidate(n, True, g.position(n), dist[n]) for n in gws]
+        checked: dict[tuple[int, int], bool] = {}  # grid -> frontiers, once per decision
         cands += [
             Candidate(a, False, g.position(a), dist[a])
             for a in g.areas_with_frontiers()
@@ -275,7 +265,7 @@ class HybridExplorer(Explorer):
             and a not in self.set_aside.nodes
             and self.chosen[f"grid{g.grid_of(a)}"] <= self.tuning.candidate_budget
             and not self.in_horizon(g.grid_of(a))
-            and (self.horizon == 0 or self.still_has_frontiers(a))
+            and (self.horizon == 0 or self.still_has_frontiers(a, checked))
         ]
         best = self.strategy.pick_candidate(cands, pose, g.pairwise_distances)
         return None if best is None else best.node
@@ -288,12 +278,16 @@ class HybridExplorer(Explorer):
             return False
         return max(abs(key[0] - self.key[0]), abs(key[1] - self.key[1])) <= self.horizon
 
-    def still_has_frontiers(self, area: str) -> bool:
+    def still_has_frontiers(self, area: str, checked: dict[tuple[int, int], bool]) -> bool:
         """Whether the grid of an area flagged with frontiers still holds some (the tour's local
         horizon resolves the frontiers of grids round the robot without entering them, so the
-        flag goes stale); clears the flag when not."""
+        flag goes stale); clears the flag when not. `checked` keeps each grid's answer for the
+        other areas of the grid."""
         g = self.hmap.graph
-        has = bool(len(self.grid_frontier_reps(g.grid_of(area))))
+        key = g.grid_of(area)
+        if key not in checked:
+            checked[key] = bool(len(self.grid_frontier_reps(key)))
+        has = checked[key]
         if not has:
             g.set_frontiers(area, False)
         return has
@@ -344,17 +338,16 @@ class HybridExplorer(Explorer):
         the zigzag term: half the search)."""
         arr, origin = self.hmap.dense()
         start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
-        planner = PatchPlanner(
-            arr,
-            origin,
-            self.cell,
-            self.cfg,
-            self.hmap.model,
-            None,
-            (int(start[0]), int(start[1])),
-            turn_penalty=False,
+        return self.search_from(arr, origin, (int(start[0]), int(start[1]))), arr, origin
+
+    def search_from(
+        self, patch: np.ndarray, origin: tuple[int, int], start: tuple[int, int]
+    ) -> PatchPlanner:
+        """A search from `start` over a patch wider than a grid (no grid edge to keep off), without
+        the zigzag term: half the search."""
+        return PatchPlanner(
+            patch, origin, self.cell, self.cfg, self.hmap.model, None, start, turn_penalty=False
         )
-        return planner, arr, origin
 
     def map_patch(self, origin: tuple[int, int], side: int) -> np.ndarray:
         return np.asarray(self.hmap.supergrid.patch(origin, side, side))

@@ -20,7 +20,7 @@ the laser has seen on the way is no longer a candidate at the next decision: it 
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -29,7 +29,7 @@ from ..costmatrix import CostCache
 from ..planning import PatchPlanner
 from ..tour import TourParams, TourSolver
 from .frontiers import FrontierOption
-from .strategies import Candidate, Pose, cheapest
+from .strategies import Candidate, PairwiseCosts, Pose, cheapest
 
 
 class GoalTracker:
@@ -78,12 +78,15 @@ class TourStrategy:
         params = TourParams(improve_factor=tc.improve_factor, backend=tc.backend)
         self.frontier_tour = TourSolver(params)
         self.candidate_tour = TourSolver(params)
+        self.tour_cfg = tc
         self.tracker = GoalTracker(tc.track_cells)
-        self.max_age = tc.max_age
-        self.costs = CostCache(snap_radius=0, max_age=tc.max_age, tolerance=tc.track_cells)
+        self.costs = self._fresh_costs()
         self.patch_key: tuple[tuple[int, int], tuple[int, ...]] | None = None
-        self.searches = 0  # searches run for cost matrices (the robot's own not counted)
         self.target: int | None = None  # id of the frontier being driven to
+
+    def _fresh_costs(self) -> CostCache:
+        tc = self.tour_cfg
+        return CostCache(snap_radius=0, max_age=tc.max_age, tolerance=tc.track_cells)
 
     def _same_patch(self, planner: PatchPlanner) -> None:
         """Costs are path costs inside one patch: on another patch (a new grid, a grown map)
@@ -92,9 +95,7 @@ class TourStrategy:
         key = (planner.origin, tuple(planner.shape))
         if key != self.patch_key:
             self.patch_key = key
-            self.costs = CostCache(
-                snap_radius=0, max_age=self.max_age, tolerance=self.tracker.tolerance
-            )
+            self.costs = self._fresh_costs()
 
     def pick_frontier(
         self,
@@ -115,11 +116,10 @@ class TourStrategy:
                 by_cell[o.cell] = o
         cells = list(by_cell)
         ids = self.tracker.ids(cells)
-        before = self.costs.searches
+        # (the robot's search stays the planner's last one: paths are read from it)
         cc = self.costs.update(
             planner.planner, planner.start, dict(zip(ids, cells)), robot_costs=planner.costs
         )
-        self.searches += self.costs.searches - before  # the robot's search is left as it was
         gains = np.asarray([by_cell[c].size for c in cells], dtype=np.float64)
         tour = self.frontier_tour.update(cc.ids, cc.start, cc.matrix, gains)
         if not tour.order:
@@ -129,7 +129,7 @@ class TourStrategy:
         # seen yet): the tour decides what comes after it, not whether to turn away from it.
         target = self.target
         if target is None or target not in ids or target not in tour.order:
-            target = ids[[str(i) for i in ids].index(str(tour.order[0]))]
+            target = next(i for i in ids if i == tour.order[0])
         self.target = target
         return by_cell[cells[ids.index(target)]]
 
@@ -137,7 +137,7 @@ class TourStrategy:
         self,
         candidates: Sequence[Candidate],
         pose: Pose,
-        pairwise: Callable[[list[str]], np.ndarray] | None = None,
+        pairwise: PairwiseCosts | None = None,
     ) -> Candidate | None:
         if not candidates:
             return None
@@ -148,7 +148,7 @@ class TourStrategy:
         tour = self.candidate_tour.update(nodes, start, pairwise(nodes))
         if not tour.order:
             return min(candidates, key=lambda c: c.graph_distance)
-        return candidates[nodes.index(str(tour.order[0]))]
+        return candidates[nodes.index(str(tour.order[0]))]  # the order holds the node ids
 
 
 __all__ = ["GoalTracker", "TourStrategy"]
