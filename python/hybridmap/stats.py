@@ -56,6 +56,7 @@ class ExplorationSection:
     steps: int
     planning_cpu_s: float
     plans: int
+    held_goals: int
     goals_reached: int
     recoveries: int
     fallback_plans: int
@@ -171,6 +172,7 @@ class RunStats:
 _EXPLORATION_DECISIONS = (
     "planning_cpu_s",
     "plans",
+    "held_goals",
     "goals_reached",
     "recoveries",
     "fallback_plans",
@@ -238,6 +240,7 @@ def exploration_run_stats(
         steps=int(loop.steps),
         planning_cpu_s=round(explorer.planning_time, 6),
         plans=explorer.plans,
+        held_goals=explorer.held,
         goals_reached=explorer.goals_reached,
         recoveries=explorer.recoveries,
         fallback_plans=int(explorer.extra_stats().get("fallback_plans", 0)),

@@ -123,3 +123,69 @@ def test_a_tour_run_explores_without_collisions(mapper):
     assert r.stats["collisions"] == 0
     assert r.stats["coverage_reachable"] > 0.4  # 150 s of a 400-600 s exploration
     assert r.stats["parameters"]["tour"] == dataclasses.asdict(TourConfig())
+
+
+class DenseStub:
+    """A dense log-odds map (rows = y) whose cell (0, 0) is global cell (0, 0); unknown (0)
+    outside, as the global grid's patch reads."""
+
+    def __init__(self, arr: np.ndarray) -> None:
+        self.arr = arr
+
+    def patch(self, origin, w, h):
+        out = np.zeros((h, w), dtype=np.float32)
+        x0, y0 = origin
+        H, W = self.arr.shape
+        xs, ys = max(0, x0), max(0, y0)
+        xe, ye = min(W, x0 + w), min(H, y0 + h)
+        if xe > xs and ye > ys:
+            out[ys - y0 : ye - y0, xs - x0 : xe - x0] = self.arr[ys:ye, xs:xe]
+        return out
+
+
+def holding_explorer(strategy="tour", hold_s=5.0):
+    """A global-grid explorer on a 40 x 100 map: free where x < 70, unknown beyond (a frontier
+    along x = 69), a frontier goal from (5, 20) east along y = 20 facing (70, 20)."""
+    from hybridmap.exploration import GlobalExplorer, Goal, GoalKind
+
+    arr = np.zeros((40, 100), dtype=np.float32)
+    arr[:, :70] = FREE
+    cfg = ExplorationConfig(mapper="global", strategy=strategy)
+    cfg = cfg.replace(tour=dataclasses.replace(cfg.tour, hold_s=hold_s))
+    ex = GlobalExplorer(DenseStub(arr), hm._core.SensorModel(), cfg, lambda: 0.0)
+    path = (np.stack([np.arange(5, 66), np.full(61, 20)], axis=1) + 0.5) * CELL
+    ex.goal = Goal.along(GoalKind.FRONTIER, path, look_at=(69.5 * CELL, 20.5 * CELL))
+    return ex, arr
+
+
+def test_a_tour_goal_is_held_while_its_frontier_is_there_and_its_path_clear():
+    ex, arr = holding_explorer()
+    pose = (10.5 * CELL, 20.5 * CELL, 0.0)
+    assert ex.goal_holds(pose) and ex.held == 1
+    # A wall across the part already driven does not matter; across the part ahead it does.
+    arr[20, 7] = 3.0
+    assert ex.goal_holds(pose)
+    arr[20, 40] = 3.0
+    assert not ex.goal_holds(pose)
+    assert ex.held == 2
+
+
+def test_a_tour_goal_is_not_held_once_its_frontier_is_seen_or_its_time_is_up():
+    ex, arr = holding_explorer()
+    pose = (10.5 * CELL, 20.5 * CELL, 0.0)
+    arr[:, 70:90] = FREE  # the laser saw beyond: the frontier moved 20 cells away
+    assert not ex.goal_holds(pose)
+    ex, _ = holding_explorer(hold_s=5.0)
+    assert ex.goal_holds(pose)
+    ex.t = 4.9
+    assert ex.goal_holds(pose)
+    ex.t = 5.0  # hold_s after the first check: decide again
+    assert not ex.goal_holds(pose)
+
+
+def test_only_a_strategy_that_keeps_its_target_holds_goals():
+    pose = (10.5 * CELL, 20.5 * CELL, 0.0)
+    assert not holding_explorer(strategy="nearest")[0].goal_holds(pose)
+    assert not holding_explorer(hold_s=0.0)[0].goal_holds(pose)
+    with pytest.raises(ConfigError, match="hold_s"):
+        TourConfig(hold_s=-1.0)

@@ -10,6 +10,7 @@ from typing import Any, TypeVar
 
 import numpy as np
 
+from .. import _core
 from ..config import ExplorationConfig
 from ..geometry import wrap_angle
 from ..planning import PatchPlanner
@@ -22,6 +23,8 @@ Pose = tuple[float, float, float]
 #: A fixed (v, w, seconds) drive: turns on the spot.
 Command = tuple[float, float, float]
 T = TypeVar("T")
+#: Longest side (cells) of a path's bounding box that `Explorer.path_clear` reads.
+HOLD_PATH_CELLS = 400
 
 
 @dataclass
@@ -83,6 +86,8 @@ class Explorer:
         self.plans = 0
         self.goals_reached = 0
         self.recoveries = 0
+        self.held = 0  # replan periods a frontier goal was kept without a decision
+        self.held_goal: tuple[Goal, float] | None = None  # the goal kept, since when
 
     @property
     def state(self) -> State:
@@ -117,6 +122,61 @@ class Explorer:
 
     def replan_fallback(self, moves: Moves, pose: Pose) -> None:
         """The replan period of a whole-map goal is up (hybrid map only)."""
+
+    def goal_holds(self, pose: Pose) -> bool:
+        """Whether the frontier goal is kept at its replan period without a new decision: with a
+        strategy that keeps its target while the target is a candidate (the tour), for up to
+        ``tour.hold_s`` from its first check, as long as its frontier is still there (at least
+        ``frontier_min_size`` frontier cells within ``tour.track_cells`` of the point it faces)
+        and no cell of the path left to drive has become occupied. The decision it saves would
+        keep the same target (its frontier is still a candidate) and only re-plan the path to
+        it: FUEL re-plans on the same two events, the target seen or the path blocked."""
+        g, hold = self.goal, self.cfg.tour.hold_s
+        if (
+            hold <= 0.0
+            or g is None
+            or g.kind is not GoalKind.FRONTIER
+            or g.look_at is None
+            or not getattr(self.strategy, "keeps_target", False)
+        ):
+            return False
+        if self.held_goal is None or self.held_goal[0] is not g:
+            self.held_goal = (g, self.t)
+        if self.t - self.held_goal[1] >= hold:
+            return False
+        t0 = self.clock()
+        try:
+            ok = self.frontier_at(g.look_at) and self.path_clear(g.path, pose)
+        finally:
+            self.planning_time += self.clock() - t0
+        self.held += int(ok)
+        return ok
+
+    def frontier_at(self, xy: tuple[float, float]) -> bool:
+        """At least ``frontier_min_size`` frontier cells within ``tour.track_cells`` (in x and y)
+        of the cell of `xy`."""
+        k = self.cfg.tour.track_cells
+        cx, cy = int(math.floor(xy[0] / self.cell)), int(math.floor(xy[1] / self.cell))
+        side = 2 * k + 1
+        patch = self.map_patch((cx - k - 1, cy - k - 1), side + 2)  # a halo of one cell
+        mask = _core.frontier_mask(patch, (1, 1, side, side), self.model_of())
+        return int(np.count_nonzero(mask)) >= self.cfg.frontier_min_size
+
+    def path_clear(self, path: np.ndarray, pose: Pose) -> bool:
+        """No cell of `path` (world points, (k, 2)) from the point nearest the robot on is
+        occupied in the map; False for a path whose bounding box spans more than
+        ``HOLD_PATH_CELLS`` cells (a decision is cheaper than reading it)."""
+        if len(path) == 0:
+            return False
+        d = np.hypot(path[:, 0] - pose[0], path[:, 1] - pose[1])
+        cells = np.floor(path[int(np.argmin(d)) :] / self.cell).astype(np.int64)
+        lo = cells.min(axis=0)
+        side = int((cells.max(axis=0) - lo).max()) + 1
+        if side > HOLD_PATH_CELLS:
+            return False
+        patch = self.map_patch((int(lo[0]), int(lo[1])), side)
+        values = patch[cells[:, 1] - lo[1], cells[:, 0] - lo[0]]
+        return not bool(np.any(values > self.model_of().occupied_threshold))
 
     def enter_grid(self, moves: Moves, key: tuple[int, int], pose: Pose) -> None:
         """The robot entered another grid (hybrid map only)."""

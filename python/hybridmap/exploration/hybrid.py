@@ -115,10 +115,9 @@ class HybridExplorer(Explorer):
     def decide_from(self, moves: Moves, pose: Pose, local_first: bool) -> None:
         """A frontier of the current grid (when `local_first`), else a global candidate."""
         assert self.key is not None
-        planner, patch, origin = self.grid_planner(self.key, pose)
         g = self.hmap.graph
         if local_first:
-            local, lpatch, lorigin, lregion = self.local_horizon(planner, patch, origin, pose)
+            local, lpatch, lorigin, lregion = self.local_horizon(pose)
             choice = self.frontier_goal(local, lpatch, lorigin, lregion, self.hmap.model, pose)
             if choice is not None:
                 cell, look = choice
@@ -129,12 +128,13 @@ class HybridExplorer(Explorer):
             area = g.current_area
             if area is not None and area in g.graph:
                 g.set_frontiers(area, False)
-            self.topo.reevaluate(self.key, pose, planner)
+            self.topo.reevaluate(self.key, pose, self.grid_planner(self.key, pose)[0])
             moves.to(State.GLOBAL_EXPLORATION, "area explored")
-        self.explore_globally(moves, pose, planner)
+        # (built only here with a horizon: the local level does not need the grid's own search)
+        self.explore_globally(moves, pose, self.grid_planner(self.key, pose)[0])
 
     def local_horizon(
-        self, planner: PatchPlanner, patch: np.ndarray, origin: tuple[int, int], pose: Pose
+        self, pose: Pose
     ) -> tuple[PatchPlanner, np.ndarray, tuple[int, int], tuple[int, int, int, int] | None]:
         """Where local frontiers are looked for: the current grid (the paper's rule), or with the
         tour strategy the grids round it too (``tour.horizon_grids`` each side: a bounded local
@@ -143,10 +143,11 @@ class HybridExplorer(Explorer):
         The horizon is centred on a grid and moves with hysteresis: to the robot's grid once the
         robot is half a grid beyond the one it is centred on (a robot on a grid edge would
         otherwise see two horizons by turns)."""
+        assert self.key is not None
         n = self.cfg.map.grid_cells
         h = self.horizon * n
-        if h == 0 or self.key is None:
-            return planner, patch, origin, self.region
+        if h == 0:
+            return (*self.grid_planner(self.key, pose), self.region)
         cx, cy = (int(v) for v in self.hmap.supergrid.world_to_cell(pose[0], pose[1]))
         if self.horizon_key is None or self.horizon_key == self.key:
             self.horizon_key = self.key

@@ -157,13 +157,14 @@ def _recovered(ex: Explorer, moves: Moves, step: Step) -> Flow:
 
 
 def _replan(ex: Explorer, moves: Moves, step: Step) -> Flow:
-    """Re-decide a frontier goal, re-plan a fallback goal; a gateway leg is never re-planned."""
+    """Re-decide a frontier goal (unless it holds: `Explorer.goal_holds`), re-plan a fallback
+    goal; a gateway leg is never re-planned."""
     old = ex.goal
     if old is None or old.kind is GoalKind.GATEWAY:
         return Flow.DECIDE
     if old.kind is GoalKind.FALLBACK:
         ex.timed_plan(lambda: ex.replan_fallback(moves, step.pose))
-    else:
+    elif not ex.goal_holds(step.pose):
         ex.timed_plan(lambda: ex.redecide(moves, step.pose))
     ex.keep_progress = ex.goal is not None and ex.goal.same_place(old, ex.tuning.same_goal_m)
     return Flow.HOLD

@@ -72,6 +72,9 @@ class TourStrategy:
     """Frontiers and graph candidates in the order of an open TSP path from the robot."""
 
     name = "tour"
+    #: The frontier being driven to stays the goal while it is a candidate
+    #: (``Explorer.goal_holds`` may then skip a decision).
+    keeps_target = True
 
     def __init__(self, cfg: ExplorationConfig) -> None:
         tc = cfg.tour
