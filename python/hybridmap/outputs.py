@@ -29,6 +29,16 @@ def _write_pgm(m: Any, arr: Any, origin: tuple[int, int], stem: Path) -> None:
     )  # fmt: skip
 
 
+def _around(
+    shape: tuple[int, ...], origin: tuple[int, int], grid_cells: int
+) -> tuple[int, int, int, int]:
+    """The map's cells (x0, y0, w, h) grown by more than map.png's crop adds round them (a grid,
+    or 5 % of the span)."""
+    h, w = int(shape[0]), int(shape[1])
+    margin = 2 * grid_cells + (max(w, h) + 9) // 10 + 1
+    return (origin[0] - margin, origin[1] - margin, w + 2 * margin, h + 2 * margin)
+
+
 def write_outputs(result: Result, out: Path) -> Path:
     """Write every output of a run (explore or map-log) into `out` and return it."""
     from . import viz
@@ -43,9 +53,15 @@ def write_outputs(result: Result, out: Path) -> Path:
     occ = unseen = None
     if world is not None:
         x0, y0 = world.origin
-        occ = (world.occupancy, (x0, x0 + world.width_m, y0, y0 + world.height_m))
-        score = score_result(result)
-        unseen = (score.unseen, score.origin)
+        extent = (x0, x0 + world.width_m, y0, y0 + world.height_m)
+        occ = (world.occupancy, extent)
+        # A kilometre world is drawn cropped to what was explored: its unseen cells are read
+        # only round the map (the legend still counts them all).
+        window = (
+            _around(arr.shape, origin, m.config.grid_cells) if viz.crops_world(extent) else None
+        )
+        score = score_result(result, window)
+        unseen = (score.unseen, score.origin, score.unseen_cells)
     traj = (
         result.trajectory[:, :2]
         if result.trajectory is not None and len(result.trajectory)

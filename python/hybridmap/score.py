@@ -7,7 +7,8 @@ resolution; the comparison with a map is a numpy slice over the overlap of the t
 
 * :func:`reachable_reference` — the reference cells (mask, global cell origin, count);
 * :func:`coverage_reachable` — the score of a map (state array + origin) against them;
-* :func:`unseen_reachable` — the reference cells the map does not mark free (for map.png);
+* :func:`unseen_reachable` — the reference cells the map does not mark free (for map.png), and
+  :func:`unseen_in_window` the same over a window of them (a kilometre world's map.png);
 * :func:`score_result` — both at once for an exploration :class:`~hybridmap.sim.Result`.
 """
 
@@ -31,6 +32,7 @@ __all__ = [
     "reachable_reference",
     "score_map",
     "score_result",
+    "unseen_in_window",
     "unseen_reachable",
 ]
 
@@ -52,16 +54,17 @@ class ReachableReference:
 
 @dataclass(frozen=True)
 class Score:
-    """A map's score: ``coverage_reachable`` and the reachable cells it left unseen."""
+    """A map's score: ``coverage_reachable`` and the reachable cells it left unseen.
+
+    ``unseen[r, c]`` is global cell (origin[0] + c, origin[1] + r): the whole reference's frame,
+    or only a window of it when one was asked for (`score_map`); ``unseen_cells`` counts them
+    all either way."""
 
     coverage_reachable: float
-    unseen: np.ndarray  # bool, in the reference's frame
+    unseen: np.ndarray  # bool
     origin: tuple[int, int]
     cell: float
-
-    @property
-    def unseen_cells(self) -> int:
-        return int(self.unseen.sum())
+    unseen_cells: int
 
 
 _cache: list[tuple[tuple[Any, ...], World, ReachableReference]] = []
@@ -118,13 +121,7 @@ def coverage_reachable(
     cell ``map_origin``) marks free; 0.0 when there is no reference cell."""
     if ref.count == 0:
         return 0.0
-    states = np.asarray(map_states)
-    ov = _overlap(states, map_origin, ref)
-    if ov is None:
-        return 0.0
-    (rs, ms) = ov
-    seen = int(np.count_nonzero(ref.mask[rs] & (states[ms] == FREE)))
-    return seen / ref.count
+    return _seen(map_states, map_origin, ref) / ref.count
 
 
 def unseen_reachable(
@@ -141,6 +138,26 @@ def unseen_reachable(
     return unseen
 
 
+Window = tuple[int, int, int, int]  # (gx0, gy0, width, height) in global cells
+
+
+def unseen_in_window(
+    map_states: np.ndarray, map_origin: Sequence[int], ref: ReachableReference, window: Window
+) -> tuple[np.ndarray, tuple[int, int]]:
+    """:func:`unseen_reachable` cut to `window` (clipped to the reference): (mask, its global
+    origin cell). Only the window is read and copied: a kilometre reference is not."""
+    gx0, gy0, w, h = (int(v) for v in window)
+    h_ref, w_ref = ref.mask.shape
+    c0 = min(max(gx0 - ref.origin[0], 0), w_ref)
+    c1 = min(max(gx0 + w - ref.origin[0], c0), w_ref)
+    r0 = min(max(gy0 - ref.origin[1], 0), h_ref)
+    r1 = min(max(gy0 + h - ref.origin[1], r0), h_ref)
+    part = ReachableReference(
+        ref.mask[r0:r1, c0:c1], (ref.origin[0] + c0, ref.origin[1] + r0), ref.cell, 0
+    )
+    return unseen_reachable(map_states, map_origin, part), part.origin
+
+
 def score_map(
     world: World,
     map_states: np.ndarray,
@@ -148,15 +165,33 @@ def score_map(
     cell: float,
     radius: float,
     start_xy: Sequence[float],
+    window: Window | None = None,
 ) -> Score:
-    """The score of one map of ``world`` explored from ``start_xy`` by a disc of ``radius``."""
+    """The score of one map of ``world`` explored from ``start_xy`` by a disc of ``radius``; its
+    unseen mask over the whole reference, or over `window` only."""
     ref = reachable_reference(world, cell, radius, start_xy)
+    cov = coverage_reachable(map_states, map_origin, ref)
+    if window is None:
+        unseen, origin = unseen_reachable(map_states, map_origin, ref), ref.origin
+    else:
+        unseen, origin = unseen_in_window(map_states, map_origin, ref, window)
     return Score(
-        coverage_reachable=coverage_reachable(map_states, map_origin, ref),
-        unseen=unseen_reachable(map_states, map_origin, ref),
-        origin=ref.origin,
+        coverage_reachable=cov,
+        unseen=unseen,
+        origin=origin,
         cell=ref.cell,
+        unseen_cells=ref.count - _seen(map_states, map_origin, ref),
     )
+
+
+def _seen(map_states: np.ndarray, map_origin: Sequence[int], ref: ReachableReference) -> int:
+    """Reference cells the map marks free."""
+    states = np.asarray(map_states)
+    ov = _overlap(states, map_origin, ref)
+    if ov is None:
+        return 0
+    rs, ms = ov
+    return int(np.count_nonzero(ref.mask[rs] & (states[ms] == FREE)))
 
 
 def coverage_of(
@@ -172,9 +207,9 @@ def coverage_of(
     return coverage_reachable(map_states, map_origin, ref)
 
 
-def score_result(result: Any) -> Score:
+def score_result(result: Any, window: Window | None = None) -> Score:
     """The score of an exploration result (anything with ``world``, ``config``, ``map.states()``
-    and ``stats['start']``, as :class:`hybridmap.sim.Result`)."""
+    and ``stats['start']``, as :class:`hybridmap.sim.Result`); `window` as `score_map`."""
     if result.world is None:
         raise ValueError("result.world is None; accepted: a result that keeps its world")
     states, origin = result.map.states()
@@ -188,4 +223,5 @@ def score_result(result: Any) -> Score:
         result.config.map.cell_size,
         result.config.robot.radius,
         (float(start[0]), float(start[1])),
+        window,
     )

@@ -62,6 +62,8 @@ _UNSEEN = "#e040fb"  # reachable by the robot's disc but never marked free (cove
 #: Span in metres up to which pictures use their nominal line widths and marker sizes; beyond
 #: it both shrink with the span (to floors), so a kilometre map is not a blot of markers.
 NOMINAL_SPAN_M = 60.0
+#: A world whose span is over 1 / _CROP_SCALE nominal spans is drawn cropped to what was explored.
+_CROP_SCALE = 0.25
 #: Largest side, in samples, of a raster handed to matplotlib (the map's cells, the world's
 #: pixels): larger ones are reduced by blocks first, walls kept (the figure has ~1500 pixels).
 MAX_RASTER_SIDE = 2400
@@ -84,7 +86,7 @@ def plot_map(
     grid_keys: Iterable[Sequence[int]] | None = None,
     label_grids: bool = True,
     frontiers_left: tuple[Sequence[Any], Sequence[Any]] = ((), ()),
-    unseen: tuple[Any, Sequence[int]] | None = None,
+    unseen: tuple[Any, Sequence[int]] | tuple[Any, Sequence[int], int] | None = None,
     figsize: tuple[float, float] = FIGSIZE,
     dpi: int = DPI,
 ) -> None:
@@ -113,7 +115,8 @@ def plot_map(
         frontiers_left: (abandoned, unreachable) frontiers left, mappings with "x" and "y".
         unseen: (mask, (gx0, gy0)): cells of the same size that the robot could reach but the
             map does not mark free (:func:`hybridmap.score.unseen_reachable`), drawn in their
-            own colour.
+            own colour; (mask, (gx0, gy0), total) when the mask covers only a window of them
+            (a kilometre world): `total` unseen cells in all, for the legend.
     """
     lo, (gx0, gy0), cell_size, grid_cells = _map_arguments(
         logodds, origin_cell, cell_size, grid_cells
@@ -132,14 +135,17 @@ def plot_map(
     handles = _draw_cells(ax, lo, map_extent, checked_sensor_model(model), bounds)
     world = _world(world_occupancy, lo.shape, map_extent) if world_occupancy is not None else None
     # A world much larger than the nominal span is drawn cropped to what was explored.
-    frame = explored if world is not None and _extent_scale(world[1]) < 0.25 else None
+    frame = explored if world is not None and crops_world(world[1]) else None
+    shown = None if world is None else _crop_world(*world, frame, grid_m)
     if unseen is not None:
-        handles += _draw_unseen(ax, unseen, cell_size, bounds, frame)
+        # (cut as the world is: a cropped world's picture shows its unseen cells to its edge)
+        crop = None if frame is None or shown is None else shown[1]
+        handles += _draw_unseen(ax, unseen, cell_size, bounds, crop)
     if keys and grid_cells is not None:
         labels = label_grids and scale == 1.0
         handles += _draw_grid_outlines(ax, keys, grid_cells, grid_m, labels, bounds, lw)
-    if world is not None:
-        handles += _draw_world(ax, _crop_world(*world, frame, grid_m), bounds, lw)
+    if shown is not None:
+        handles += _draw_world(ax, shown, bounds, lw)
     if len(traj):
         handles += _draw_trajectory(ax, traj, bounds, lw)
     handles += _draw_frontiers_left(ax, *frontiers_left)
@@ -589,12 +595,27 @@ def _explored_box(
     return (float(b.lo[0]), float(b.hi[0]), float(b.lo[1]), float(b.hi[1]))
 
 
+def crops_world(extent: tuple[float, float, float, float]) -> bool:
+    """Whether a world of this extent (x0, x1, y0, y1) is drawn cropped to what was explored
+    (plot_map): one much larger than the nominal span."""
+    return _extent_scale(extent) < _CROP_SCALE
+
+
 def _extent_scale(box: tuple[float, float, float, float] | None) -> float:
     """1 up to NOMINAL_SPAN_M, then NOMINAL_SPAN_M / span: line widths and markers follow it."""
     if box is None:
         return 1.0
     span = max(box[1] - box[0], box[3] - box[2])
     return 1.0 if span <= NOMINAL_SPAN_M else NOMINAL_SPAN_M / span
+
+
+def _crop_box(
+    explored: tuple[float, float, float, float], grid_m: float
+) -> tuple[float, float, float, float]:
+    """The explored box (x0, x1, y0, y1) grown by a grid or 5 % of its span: what a kilometre
+    world's picture shows."""
+    margin = max(grid_m, 0.05 * max(explored[1] - explored[0], explored[3] - explored[2]))
+    return (explored[0] - margin, explored[1] + margin, explored[2] - margin, explored[3] + margin)
 
 
 def _crop_world(
@@ -609,17 +630,17 @@ def _crop_world(
     x0, x1, y0, y1 = extent
     h, w = world.shape
     if explored is not None and h and w:
-        margin = max(grid_m, 0.05 * max(explored[1] - explored[0], explored[3] - explored[2]))
+        box = _crop_box(explored, grid_m)
         px = (x1 - x0) / w
         py = (y1 - y0) / h
-        c0 = max(int(math.floor((explored[0] - margin - x0) / px)), 0)
-        c1 = min(int(math.ceil((explored[1] + margin - x0) / px)), w)
-        r0 = max(int(math.floor((explored[2] - margin - y0) / py)), 0)
-        r1 = min(int(math.ceil((explored[3] + margin - y0) / py)), h)
+        c0 = max(int(math.floor((box[0] - x0) / px)), 0)
+        c1 = min(int(math.ceil((box[1] - x0) / px)), w)
+        r0 = max(int(math.floor((box[2] - y0) / py)), 0)
+        r1 = min(int(math.ceil((box[3] - y0) / py)), h)
         if (c0, c1, r0, r1) != (0, w, 0, h) and c1 > c0 and r1 > r0:
             world = world[r0:r1, c0:c1]
             extent = (x0 + c0 * px, x0 + c1 * px, y0 + r0 * py, y0 + r1 * py)
-    world = world.astype(bool)
+    world = world.astype(bool, copy=False)
     k = _reduce_factor(world.shape)
     if k > 1:
         reduced = _block_reduce(world, k, 0)
@@ -794,7 +815,7 @@ def _graph_handles(g: nx.Graph[Any], sizes: tuple[float, float] = (8, 6)) -> lis
 
 def _draw_unseen(
     ax: Any,
-    unseen: tuple[Any, Sequence[int]],
+    unseen: tuple[Any, Sequence[int]] | tuple[Any, Sequence[int], int],
     cell_size: float,
     bounds: _Bounds,
     frame: tuple[float, float, float, float] | None = None,
@@ -805,7 +826,8 @@ def _draw_unseen(
     if mask.ndim != 2:
         raise ValueError(f"unseen mask shape = {mask.shape} is invalid; accepted: a 2D array")
     ux, uy = _int_pair(unseen[1], "unseen origin")
-    area = int(np.count_nonzero(mask)) * cell_size * cell_size
+    total = int(unseen[2]) if len(unseen) > 2 else int(np.count_nonzero(mask))  # type: ignore[misc]
+    area = total * cell_size * cell_size
     if frame is not None:
         h, w = mask.shape
         c0 = min(max(int(math.floor(frame[0] / cell_size)) - ux, 0), w)
@@ -846,7 +868,9 @@ def _world(
             )
     else:
         raster, extent = world_occupancy, map_extent
-    world = np.asarray(raster).astype(bool)
+    world = np.asarray(raster)
+    if world.dtype != np.bool_:  # (a bool raster is used as it is: a kilometre world is not copied)
+        world = world.astype(bool)
     if world.ndim != 2 or (raster is world_occupancy and world.shape != map_shape):
         raise ValueError(
             f"world_occupancy shape = {world.shape} is invalid; accepted: the map's shape "

@@ -10,7 +10,9 @@ from hybridmap import ExplorationConfig, World, _core
 from hybridmap.score import (
     coverage_reachable,
     reachable_reference,
+    score_map,
     score_result,
+    unseen_in_window,
     unseen_reachable,
 )
 from hybridmap.sim import coverage, explore, reference_free
@@ -95,6 +97,33 @@ def test_score_and_unseen_mask_add_up_and_follow_the_map_origin() -> None:
     shifted[1:, 1:] = states
     assert coverage_reachable(shifted, (origin[0] - 1, origin[1] - 1), ref) == cov
     assert coverage_reachable(states, (origin[0] + 10**6, origin[1]), ref) == 0.0
+
+
+@pytest.mark.parametrize(
+    "window", [(10, 5, 40, 30), (-50, -50, 80, 70), (10**6, 0, 5, 5), (0, 0, 10**4, 10**4)]
+)
+def test_the_unseen_mask_of_a_window_is_the_whole_mask_cut_to_it(window) -> None:
+    """A window's unseen mask is the whole one's cells inside it (clipped to the reference, the
+    origin it reports is its first cell's), and the score counts every unseen cell either way."""
+    world = World.builtin("caves")
+    start = world.default_start()[:2]
+    ref = reachable_reference(world, 0.07, 0.25, start)
+    states = _random_map(ref.mask.shape, 3)
+    origin = (ref.origin[0] - 2, ref.origin[1] - 3)
+    whole = unseen_reachable(states, origin, ref)
+    part, (px, py) = unseen_in_window(states, origin, ref, window)
+    gx0, gy0, w, h = window
+    c0, r0 = px - ref.origin[0], py - ref.origin[1]
+    assert part.shape[1] <= w and part.shape[0] <= h
+    if part.size:
+        assert px >= gx0 and py >= gy0
+    assert np.array_equal(part, whole[r0 : r0 + part.shape[0], c0 : c0 + part.shape[1]])
+    if 0 < part.size < whole.size:  # the window does not hold every cell of the reference
+        assert part.shape != whole.shape
+    full = score_map(world, states, origin, 0.07, 0.25, start)
+    cut = score_map(world, states, origin, 0.07, 0.25, start, window)
+    assert cut.unseen_cells == full.unseen_cells == int(whole.sum())
+    assert cut.coverage_reachable == full.coverage_reachable
 
 
 def test_exploration_stats_carry_coverage_reachable_and_score_result_reproduces_it() -> None:
