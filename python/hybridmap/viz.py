@@ -826,7 +826,7 @@ def _draw_unseen(
     if mask.ndim != 2:
         raise ValueError(f"unseen mask shape = {mask.shape} is invalid; accepted: a 2D array")
     ux, uy = _int_pair(unseen[1], "unseen origin")
-    total = int(unseen[2]) if len(unseen) > 2 else int(np.count_nonzero(mask))  # type: ignore[misc]
+    total = int(unseen[2]) if len(unseen) > 2 else int(np.count_nonzero(mask))
     area = total * cell_size * cell_size
     if frame is not None:
         h, w = mask.shape
