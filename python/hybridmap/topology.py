@@ -720,6 +720,9 @@ class TopologicalMap:
             self._by_grid.setdefault((int(gx), int(gy)), set()).add(n)
             if d["kind"] == AREA and d.get("current"):
                 self._current = n
+        for n, d in self.graph.nodes(data=True):  # one area at most carries the flag
+            if d["kind"] == AREA:
+                d["current"] = n == self._current
 
     def _distance(self, u: str, v: str) -> float:
         (x1, y1), (x2, y2) = self.position(u), self.position(v)
@@ -867,9 +870,12 @@ class TopologicalMap:
         return node
 
     def _set_current(self, area: str | None) -> None:
-        for n, d in self.graph.nodes(data=True):
-            if d["kind"] == AREA:
-                d["current"] = n == area
+        """Moves the ``current`` flag (only the current area carries it: O(1), not a scan)."""
+        old = self._current
+        if old is not None and old in self.graph:
+            self.graph.nodes[old]["current"] = False
+        if area is not None and self.graph.nodes[area]["kind"] == AREA:
+            self.graph.nodes[area]["current"] = True
         self._current = area
 
     def _merge_areas(self, survivor: str, absorbed: str) -> None:
