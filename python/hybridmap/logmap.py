@@ -209,13 +209,7 @@ def _finish_graph(
     dropped = topo.drop_unreached(pairs)
     added = 0
     for a, b in pairs:
-        if a in g.graph and b in g.graph and not g.graph.has_edge(a, b):
-            w = math.hypot(
-                g.graph.nodes[a]["x"] - g.graph.nodes[b]["x"],
-                g.graph.nodes[a]["y"] - g.graph.nodes[b]["y"],
-            )
-            g.graph.add_edge(a, b, kind="passage", weight=w)
-            g.log.append({"event": "passage_crossed", "gateways": (a, b)})
+        if a in g.graph and b in g.graph and g.add_passage(a, b, "passage_crossed"):
             added += 1
     return {"crossed_passages_added": added, "unreached_gateways_dropped": dropped}
 

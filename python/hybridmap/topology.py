@@ -189,6 +189,11 @@ class TopologicalMap:
         self.log: list[dict[str, Any]] = []
         self._by_grid: dict[tuple[int, int], set[str]] = {}
         self._current: str | None = None
+        # The candidate sets of global exploration, kept up to date by every change made here
+        # (a decision reads them without scanning the graph): areas flagged with frontiers, and
+        # gateways without a passage edge.
+        self._frontier_areas: set[str] = set()
+        self._unexplored: set[str] = set()
 
     @staticmethod
     def _check_tolerance(name: str, value: Any) -> int:
@@ -295,18 +300,41 @@ class TopologicalMap:
     def set_frontiers(self, area: str, has_frontiers: bool) -> None:
         """Records whether ``area`` still has frontiers (a global-exploration candidate)."""
         self._require(area, AREA)
-        self.graph.nodes[area]["has_frontiers"] = bool(has_frontiers)
+        self._flag_frontiers(area, bool(has_frontiers))
+
+    def _flag_frontiers(self, area: str, has: bool) -> None:
+        self.graph.nodes[area]["has_frontiers"] = has
+        if has:
+            self._frontier_areas.add(area)
+        else:
+            self._frontier_areas.discard(area)
 
     def areas_with_frontiers(self) -> list[str]:
-        return [n for n in self.area_nodes() if self.graph.nodes[n]["has_frontiers"]]
+        """Area nodes flagged with frontiers, in id order (from the kept set: O(k log k) for k
+        of them, whatever the graph's size)."""
+        return self._sorted(self._frontier_areas)
 
     def unexplored_gateways(self) -> list[str]:
-        """Gateway nodes with no passage edge to a counterpart: they may lead somewhere new."""
-        g = self.graph
-        crossed = {n for u, v, d in g.edges(data=True) if d["kind"] == PASSAGE for n in (u, v)}
-        return self._sorted(
-            n for n, d in g.nodes(data=True) if d["kind"] == GATEWAY and n not in crossed
-        )
+        """Gateway nodes with no passage edge to a counterpart: they may lead somewhere new (in
+        id order, from the kept set)."""
+        return self._sorted(self._unexplored)
+
+    def _has_passage(self, node: str) -> bool:
+        return any(d["kind"] == PASSAGE for d in self.graph[node].values())
+
+    def _recheck_gateway(self, node: str) -> None:
+        """Puts a gateway in or out of the unexplored set after its edges changed."""
+        if node not in self.graph or self.graph.nodes[node]["kind"] != GATEWAY:
+            self._unexplored.discard(node)
+        elif self._has_passage(node):
+            self._unexplored.discard(node)
+        else:
+            self._unexplored.add(node)
+
+    def _remove_passage(self, a: str, b: str) -> None:
+        self.graph.remove_edge(a, b)
+        self._recheck_gateway(a)
+        self._recheck_gateway(b)
 
     def entrance_for(self, key: Any, from_key: Any, xy: Any) -> str | None:
         """The gateway of grid ``key`` on the edge facing grid ``from_key`` (an edge neighbour)
@@ -702,22 +730,35 @@ class TopologicalMap:
     def _add_node(self, node: str, key: tuple[int, int], **attrs: Any) -> None:
         self.graph.add_node(node, grid=key, grid_ix=key[0], grid_iy=key[1], **attrs)
         self._by_grid.setdefault(key, set()).add(node)
+        if attrs["kind"] == AREA and attrs.get("has_frontiers"):
+            self._frontier_areas.add(node)
+        self._recheck_gateway(node)
 
     def _remove_node(self, node: str) -> None:
         key = self.grid_of(node)
+        passages = [n for n, d in self.graph[node].items() if d["kind"] == PASSAGE]
         self.graph.remove_node(node)
         self._by_grid[key].discard(node)
         if not self._by_grid[key]:
             del self._by_grid[key]
         if self._current == node:
             self._current = None
+        self._frontier_areas.discard(node)
+        self._unexplored.discard(node)
+        for n in passages:
+            self._recheck_gateway(n)
 
     def _rebuild_index(self) -> None:
         self._by_grid = {}
         self._current = None
+        self._frontier_areas = set()
+        self._unexplored = set()
         for n, d in self.graph.nodes(data=True):
             gx, gy = d["grid"]
             self._by_grid.setdefault((int(gx), int(gy)), set()).add(n)
+            if d["kind"] == AREA and d.get("has_frontiers"):
+                self._frontier_areas.add(n)
+            self._recheck_gateway(n)
             if d["kind"] == AREA and d.get("current"):
                 self._current = n
         for n, d in self.graph.nodes(data=True):  # one area at most carries the flag
@@ -731,8 +772,21 @@ class TopologicalMap:
     def _add_edge(self, u: str, v: str, kind: str, crossed: bool = False) -> None:
         if kind == PASSAGE:
             self.graph.add_edge(u, v, kind=kind, weight=self._distance(u, v), crossed=crossed)
+            self._unexplored.discard(u)
+            self._unexplored.discard(v)
         else:
             self.graph.add_edge(u, v, kind=kind, weight=self._distance(u, v))
+
+    def add_passage(self, a: str, b: str, event: str = "passage_added") -> bool:
+        """Links gateways `a` and `b` by a passage (as a log's crossing proves one), logged as
+        `event`; False (nothing changed) if they already share an edge."""
+        self._require(a, GATEWAY)
+        self._require(b, GATEWAY)
+        if self.graph.has_edge(a, b):
+            return False
+        self._add_edge(a, b, PASSAGE)
+        self.log.append({"event": event, "gateways": (a, b)})
+        return True
 
     def _crossed(self, gateway: str) -> bool:
         return any(
@@ -757,7 +811,7 @@ class TopologicalMap:
         for g in (left, entrance):
             for nbr, d in list(self.graph[g].items()):
                 if d["kind"] == PASSAGE and nbr not in (left, entrance):
-                    self.graph.remove_edge(g, nbr)
+                    self._remove_passage(g, nbr)
                     self.log.append({"event": "passage_removed", "gateways": (g, nbr)})
         if self.graph.has_edge(left, entrance):
             if self.graph.edges[left, entrance].get("crossed", False):
@@ -856,7 +910,7 @@ class TopologicalMap:
                         and wanted.get(a) != nbr
                         and not data.get("crossed", False)
                     ):
-                        self.graph.remove_edge(a, nbr)
+                        self._remove_passage(a, nbr)
                         self.log.append({"event": "passage_removed", "gateways": (a, nbr)})
             for a, b in wanted.items():
                 if a != b and not self.graph.has_edge(a, b):
@@ -884,7 +938,7 @@ class TopologicalMap:
         for nbr, data in list(self.graph[absorbed].items()):
             if nbr != survivor and not self.graph.has_edge(survivor, nbr):
                 self._add_edge(survivor, nbr, data["kind"])
-        s["has_frontiers"] = bool(s["has_frontiers"] or a["has_frontiers"])
+        self._flag_frontiers(survivor, bool(s["has_frontiers"] or a["has_frontiers"]))
         was_current = self._current == absorbed
         key = self.grid_of(absorbed)
         self._remove_node(absorbed)

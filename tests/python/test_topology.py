@@ -561,3 +561,59 @@ def test_an_empty_map_round_trips(tmp_path):
     tm.to_graphml(tmp_path / "e.graphml")
     back = TopologicalMap.from_graphml(tmp_path / "e.graphml")
     assert back.same_as(tm) and back.match_tolerance == 2 and back.current_area is None
+
+
+# ---------------------------------------------------------------------------- candidate sets
+
+
+def scanned_candidates(tm: TopologicalMap) -> tuple[list[str], list[str]]:
+    """The candidate sets by their definitions, from a scan of the whole graph."""
+    g = tm.graph
+    frontier = [n for n in tm.area_nodes() if g.nodes[n]["has_frontiers"]]
+    crossed = {n for u, v, d in g.edges(data=True) if d["kind"] == P for n in (u, v)}
+    unexplored = [n for n in tm.gateway_nodes() if n not in crossed]
+    return frontier, unexplored
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_kept_candidate_sets_equal_a_scan_after_every_change(seed, tmp_path):
+    """Areas with frontiers and unexplored gateways are kept up to date by every change (new,
+    re-detected, absorbed and deleted gateways, passages made, unmade and crossed, merges and
+    frontier flags): after each random step they equal the scan of the whole graph, and a map
+    read back from JSON or GraphML keeps them."""
+    rng = random.Random(seed)
+    tm = TopologicalMap()
+    keys = [(ix, iy) for ix in range(3) for iy in range(2)]
+    for _ in range(120):
+        k = rng.choice(keys)
+        op = rng.random()
+        if op < 0.45:  # re-detect a grid: spans move, appear, vanish
+            dets = [
+                gw(k, edge, f, f + rng.randint(3, 12))
+                for edge in "NESW"
+                if rng.random() < 0.6
+                for f in [rng.choice((5, 6, 20, 21, 33))]
+            ]
+            tm.update_gateways(k, dets)
+        elif op < 0.7:
+            gws = tm.gateways_in(k)
+            tm.enter_grid(
+                k, grid_point(k, rng.random(), rng.random()), None, rng.sample(gws, len(gws) // 2)
+            )
+        elif op < 0.8 and tm.area_nodes():
+            tm.set_frontiers(rng.choice(tm.area_nodes()), rng.random() < 0.5)
+        elif op < 0.9:
+            areas, gws = tm.areas_in(k), tm.gateways_in(k)
+            if areas and gws:
+                tm.set_reachability(rng.choice(areas), {g: rng.random() < 0.7 for g in gws})
+        else:
+            gws = tm.gateway_nodes()
+            if len(gws) >= 2:
+                tm.add_crossing(*rng.sample(gws, 2))
+        assert (tm.areas_with_frontiers(), tm.unexplored_gateways()) == scanned_candidates(tm)
+    assert scanned_candidates(tm)[1], "the walk never left an unexplored gateway"
+    back = TopologicalMap.from_dict(json.loads(json.dumps(tm.to_dict())))
+    assert (back.areas_with_frontiers(), back.unexplored_gateways()) == scanned_candidates(tm)
+    tm.to_graphml(tmp_path / "t.graphml")
+    back = TopologicalMap.from_graphml(tmp_path / "t.graphml")
+    assert (back.areas_with_frontiers(), back.unexplored_gateways()) == scanned_candidates(tm)
