@@ -335,6 +335,12 @@ class TourConfig:
     horizon_grids: int = option(
         2, "hybrid map: frontiers this many grids round the current one are local", metavar="N"
     )
+    global_candidates: int = option(
+        24,
+        "hybrid map: the graph candidates nearest along the graph that the global tour orders "
+        "(0: all of them)",
+        metavar="N",
+    )
     hold_s: float = option(
         5.0,
         "a frontier goal whose frontier is still there and whose path is clear is kept this "
@@ -352,6 +358,7 @@ class TourConfig:
         _int_at_least("track_cells", self.track_cells, 0)
         _int_at_least("max_age", self.max_age, 1)
         _int_at_least("horizon_grids", self.horizon_grids, 0)
+        _int_at_least("global_candidates", self.global_candidates, 0)
         v = check_number("hold_s", self.hold_s)
         if not 0.0 <= v < math.inf:
             raise ConfigError(f"hold_s = {self.hold_s!r} is invalid; accepted: 0 <= s < inf")

@@ -12,12 +12,13 @@ Everything here works on small graphs (tens to hundreds of nodes) and never touc
 
 from __future__ import annotations
 
+import heapq
 import json
 import math
 import os
 import uuid
 from collections import Counter
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Iterator, Mapping, Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -391,6 +392,29 @@ class TopologicalMap:
         self._require(source)
         return dict(nx.single_source_dijkstra_path_length(self.graph, source, weight="weight"))
 
+    def by_distance(self, source: str) -> Iterator[tuple[str, float]]:
+        """(node, distance) from ``source`` in order of graph distance (Dijkstra on ``weight``,
+        ties in the order found), lazily: a caller that stops after the first few nodes it wants has
+        searched only the part of the graph nearer than they are."""
+        self._require(source)
+        adj = self.graph.adj
+        best: dict[str, float] = {source: 0.0}
+        done: set[str] = set()
+        heap: list[tuple[float, int, str]] = [(0.0, 0, source)]
+        tie = 0
+        while heap:
+            d, _, u = heapq.heappop(heap)
+            if u in done:
+                continue
+            done.add(u)
+            yield u, d
+            for v, data in adj[u].items():
+                nd = d + float(data.get("weight", 1.0))
+                if v not in done and nd < best.get(v, math.inf):
+                    best[v] = nd
+                    tie += 1
+                    heapq.heappush(heap, (nd, tie, v))
+
     def pairwise_distances(self, nodes: Sequence[str]) -> np.ndarray:
         """(k, k) graph distances among `nodes` (edge weights; inf where not connected): one C++
         Dijkstra per node (``RouteGraph.distances``), each stopped once the others are settled."""
@@ -711,6 +735,11 @@ class TopologicalMap:
     @staticmethod
     def _sorted(nodes: Iterable[str]) -> list[str]:
         return sorted(nodes, key=lambda n: (n[0], _id_number(n)))
+
+    @staticmethod
+    def in_id_order(nodes: Iterable[str]) -> list[str]:
+        """Node ids sorted as every list of this class is: areas before gateways, by number."""
+        return TopologicalMap._sorted(nodes)
 
     def _require(self, node: Any, kind: str | None = None) -> None:
         if node not in self.graph:

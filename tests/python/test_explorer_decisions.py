@@ -110,3 +110,22 @@ def test_with_both_crossings_failed_there_is_no_way(ring):
     ex.crossing_failed(on[(0, 0), "N"])
     assert not ex.go_towards(Moves(State.GLOBAL_EXPLORATION), on[(1, 0), "E"], pose, StubPlanner())
     assert ex.goal is None
+
+
+def test_the_global_tour_is_offered_the_candidates_nearest_along_the_graph(ring):
+    """With a bound of k, the candidates are the k nearest to the current area along the graph
+    (one Dijkstra stopped there); with a bound above their number, all of them, as the whole
+    scan gives."""
+    ex, g, area, on, _ = ring
+    ex.horizon = 0  # no local horizon: every grid of the ring may hold a candidate
+    dist = g.distances_from(area)
+    others = sorted((a for a in g.areas_with_frontiers() if a != area), key=lambda a: dist[a])
+    assert len(others) == 3 and dist[others[1]] < dist[others[2]]
+    for k in (1, 2):
+        if dist[others[k - 1]] == dist[others[k]]:
+            continue  # a tie at the bound: either may be offered
+        gws, areas = ex.nearest_candidates(area, set(), {}, k)
+        assert not gws and [a for a, _ in areas] == g.in_id_order(others[:k])
+        assert all(d == pytest.approx(dist[a]) for a, d in areas)
+    gws, areas = ex.nearest_candidates(area, set(), {}, 10)
+    assert [a for a, _ in areas] == g.in_id_order(others)

@@ -617,3 +617,17 @@ def test_kept_candidate_sets_equal_a_scan_after_every_change(seed, tmp_path):
     tm.to_graphml(tmp_path / "t.graphml")
     back = TopologicalMap.from_graphml(tmp_path / "t.graphml")
     assert (back.areas_with_frontiers(), back.unexplored_gateways()) == scanned_candidates(tm)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_by_distance_yields_every_reachable_node_nearest_first_at_its_dijkstra_distance(seed):
+    tm = build_block_world(seed)
+    src = tm.area_nodes()[seed]
+    seen = list(tm.by_distance(src))
+    dist = tm.distances_from(src)
+    assert [n for n, _ in seen] and {n for n, _ in seen} == set(dist)
+    assert all(d == pytest.approx(dist[n], rel=1e-12) for n, d in seen)
+    assert [d for _, d in seen] == sorted(d for _, d in seen)
+    # lazily: taking the first three searches no further
+    it = tm.by_distance(src)
+    assert [next(it)[0] for _ in range(3)] == [n for n, _ in seen[:3]]

@@ -246,30 +246,73 @@ class HybridExplorer(Explorer):
         if cur is None or cur not in g.graph:
             return None
         self.link_orphans()
-        dist = g.distances_from(cur)
         bad = self.set_aside.nodes | self.visited_gateways
-        gws = [
-            n
-            for n in g.unexplored_gateways()
-            if n in dist
-            and n not in bad
+        checked: dict[tuple[int, int], bool] = {}  # grid -> frontiers, once per decision
+        limit = self.cfg.tour.global_candidates if self.horizon else 0
+        if limit:
+            gws, areas = self.nearest_candidates(cur, bad, checked, limit)
+        else:
+            dist = g.distances_from(cur)
+            gws = [
+                (n, dist[n])
+                for n in g.unexplored_gateways()
+                if n in dist and self.gateway_candidate(n, bad)
+            ]
+            areas = [
+                (a, dist[a])
+                for a in g.areas_with_frontiers()
+                if a in dist and self.area_candidate(a, cur, checked)
+            ]
+        cands = [Candidate(n, True, g.position(n), d) for n, d in gws]
+        cands += [Candidate(a, False, g.position(a), d) for a, d in areas]
+        best = self.strategy.pick_candidate(cands, pose, g.pairwise_distances)
+        return None if best is None else best.node
+
+    def nearest_candidates(
+        self, cur: str, bad: set[str], checked: dict[tuple[int, int], bool], limit: int
+    ) -> tuple[list[tuple[str, float]], list[tuple[str, float]]]:
+        """The `limit` candidates nearest to area `cur` along the graph (gateways, areas; each
+        in id order, as the whole lists are): one Dijkstra from `cur` stopped once they are
+        found, so a decision on a kilometre map searches only the graph round the robot."""
+        g = self.hmap.graph
+        unexplored = set(g.unexplored_gateways())
+        frontier = set(g.areas_with_frontiers())
+        found: dict[str, float] = {}
+        for n, d in g.by_distance(cur):
+            if (n in unexplored and self.gateway_candidate(n, bad)) or (
+                n in frontier and self.area_candidate(n, cur, checked)
+            ):
+                found[n] = d
+                if len(found) >= limit:
+                    break
+        ids = g.in_id_order(found)
+        return (
+            [(n, found[n]) for n in ids if g.is_gateway(n)],
+            [(n, found[n]) for n in ids if g.is_area(n)],
+        )
+
+    def gateway_candidate(self, n: str, bad: set[str]) -> bool:
+        """Whether unexplored gateway `n` is a global candidate: not set aside or visited, its
+        far grid outside the local horizon, and it may lead somewhere."""
+        g = self.hmap.graph
+        return (
+            n not in bad
             and not self.in_horizon(neighbour_key(g.grid_of(n), g.graph.nodes[n]["edge"]))
             and self.leads_somewhere(n)
-        ]
-        cands = [Candidate(n, True, g.position(n), dist[n]) for n in gws]
-        checked: dict[tuple[int, int], bool] = {}  # grid -> frontiers, once per decision
-        cands += [
-            Candidate(a, False, g.position(a), dist[a])
-            for a in g.areas_with_frontiers()
-            if a in dist
-            and a != cur
+        )
+
+    def area_candidate(self, a: str, cur: str, checked: dict[tuple[int, int], bool]) -> bool:
+        """Whether area `a` (flagged with frontiers) is a global candidate: not the current one,
+        not set aside or over budget, outside the local horizon, and (tour) its grid still holds
+        a frontier."""
+        g = self.hmap.graph
+        return (
+            a != cur
             and a not in self.set_aside.nodes
             and self.chosen[f"grid{g.grid_of(a)}"] <= self.tuning.candidate_budget
             and not self.in_horizon(g.grid_of(a))
             and (self.horizon == 0 or self.still_has_frontiers(a, checked))
-        ]
-        best = self.strategy.pick_candidate(cands, pose, g.pairwise_distances)
-        return None if best is None else best.node
+        )
 
     def in_horizon(self, key: tuple[int, int]) -> bool:
         """Whether grid `key` lies in the local horizon round the current grid (tour strategy):
