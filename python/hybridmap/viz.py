@@ -133,19 +133,15 @@ def plot_map(
     lw, mk = max(scale, _MIN_LINE_SCALE), max(scale, _MIN_MARKER_SCALE)
     bounds = _Bounds()
     handles = _draw_cells(ax, lo, map_extent, checked_sensor_model(model), bounds)
-    world = _world(world_occupancy, lo.shape, map_extent) if world_occupancy is not None else None
-    # A world much larger than the nominal span is drawn cropped to what was explored.
-    frame = explored if world is not None and crops_world(world[1]) else None
-    shown = None if world is None else _crop_world(*world, frame, grid_m)
+    shown = _shown_world(world_occupancy, lo.shape, map_extent, explored, grid_m)
     if unseen is not None:
         # (cut as the world is: a cropped world's picture shows its unseen cells to its edge)
-        crop = None if frame is None or shown is None else shown[1]
-        handles += _draw_unseen(ax, unseen, cell_size, bounds, crop)
+        handles += _draw_unseen(ax, unseen, cell_size, bounds, None if shown is None else shown[2])
     if keys and grid_cells is not None:
         labels = label_grids and scale == 1.0
         handles += _draw_grid_outlines(ax, keys, grid_cells, grid_m, labels, bounds, lw)
     if shown is not None:
-        handles += _draw_world(ax, shown, bounds, lw)
+        handles += _draw_world(ax, shown[:2], bounds, lw)
     if len(traj):
         handles += _draw_trajectory(ax, traj, bounds, lw)
     handles += _draw_frontiers_left(ax, *frontiers_left)
@@ -155,6 +151,23 @@ def plot_map(
     grids = None if grid_cells is None else len(keys)
     _finish_map_axes(ax, title, handles, bool(lo.size), grids, g)
     _save(fig, path, dpi)
+
+
+def _shown_world(
+    world_occupancy: Any,
+    map_shape: tuple[int, int],
+    map_extent: tuple[float, float, float, float],
+    explored: tuple[float, float, float, float] | None,
+    grid_m: float,
+) -> tuple[np.ndarray, tuple[float, float, float, float], Any] | None:
+    """The ground truth as drawn, (raster, extent, crop): a world much larger than the nominal
+    span is cropped to what was explored (crop = the extent shown, else None)."""
+    if world_occupancy is None:
+        return None
+    world = _world(world_occupancy, map_shape, map_extent)
+    frame = explored if crops_world(world[1]) else None
+    raster, extent = _crop_world(*world, frame, grid_m)
+    return raster, extent, None if frame is None else extent
 
 
 def _map_arguments(
