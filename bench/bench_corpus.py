@@ -86,6 +86,16 @@ def run_one(task: dict[str, Any]) -> dict[str, Any]:
     return rec
 
 
+def _saved_by(d: Path, r: dict[str, Any]) -> bool:
+    """Whether the outputs in `d` are those of run `r` (not of an earlier benchmark of the same
+    world, mapper and seed on other code): same coverage, path and termination."""
+    try:
+        s = json.loads((d / "stats.json").read_text())
+    except (OSError, ValueError):
+        return False
+    return all(s.get(k) == r.get(k) for k in ("coverage_reachable", "path_length_m", "termination"))
+
+
 def _key(r: dict[str, Any]) -> tuple[str, str, int, float]:
     return (r["world"], r["mapper"], int(r["seed"]), float(r["max_sim_time"]))
 
@@ -276,7 +286,7 @@ def picture_sheet(
     tiles = []
     for r in ok:
         d = RUNS / _run_dir(r)
-        if (d / "map.png").is_file():  # saved by the run itself
+        if (d / "map.png").is_file() and _saved_by(d, r):  # saved by the run itself
             tiles.append(Image.open(d / "map.png").convert("RGB"))
             continue
         keys = ("world", "family", "mapper", "seed", "max_sim_time", "safety_distance")
