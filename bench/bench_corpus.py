@@ -289,7 +289,7 @@ def picture_sheet(
         if (d / "map.png").is_file() and _saved_by(d, r):  # saved by the run itself
             tiles.append(Image.open(d / "map.png").convert("RGB"))
             continue
-        keys = ("world", "family", "mapper", "seed", "max_sim_time", "safety_distance")
+        keys = ("world", "family", "mapper", "seed", "max_sim_time", "safety_distance", "strategy")
         again = run_one({**{k: r[k] for k in keys if k in r}, "save": str(d)})
         if again.get("coverage_reachable") != r["coverage_reachable"]:
             print(f"  note: re-run of {d.name} gave {again.get('coverage_reachable')}", flush=True)
