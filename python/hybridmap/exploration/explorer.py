@@ -137,7 +137,7 @@ class Explorer:
             or g is None
             or g.kind is not GoalKind.FRONTIER
             or g.look_at is None
-            or not getattr(self.strategy, "keeps_target", False)
+            or not self.strategy.keeps_target
         ):
             return False
         if self.held_goal is None or self.held_goal[0] is not g:

@@ -43,6 +43,9 @@ class Strategy(Protocol):
     `pairwise` gives travel costs among candidates for a strategy that needs them."""
 
     name: str
+    #: Whether the frontier being driven to stays the goal while it is a candidate (then a
+    #: decision that finds it still there may be skipped: ``Explorer.goal_holds``).
+    keeps_target: bool
 
     def pick_frontier(
         self,
@@ -70,6 +73,7 @@ class PaperStrategy:
     (``candidate_distance == "graph"``) or in a straight line (the paper's words)."""
 
     name = "paper"
+    keeps_target = False
 
     def __init__(self, cfg: ExplorationConfig) -> None:
         self.along_graph = cfg.candidate_distance == "graph"
