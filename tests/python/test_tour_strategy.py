@@ -189,3 +189,24 @@ def test_only_a_strategy_that_keeps_its_target_holds_goals():
     assert not holding_explorer(hold_s=0.0)[0].goal_holds(pose)
     with pytest.raises(ConfigError, match="hold_s"):
         TourConfig(hold_s=-1.0)
+
+
+def test_a_finished_tour_run_flags_only_areas_whose_grid_holds_a_frontier():
+    """The tour's horizon explores grids round the robot without entering them, so flags set on
+    entry go stale; at the end every area flagged with frontiers is in a grid that still holds
+    a frontier group, and a complete run leaves some areas unflagged (map.png shows no yellow
+    area the map does not back)."""
+    from hybridmap.exploration.frontiers import frontier_groups
+
+    cfg = ExplorationConfig()
+    r = hm.explore(hm.World.builtin("office"), cfg, seed=0)
+    assert r.stats["termination"] == "complete"
+    g, sg, n = r.map.graph, r.map.supergrid, cfg.map.grid_cells
+    flagged = g.areas_with_frontiers()
+    assert len(flagged) < len(g.area_nodes())
+    for a in flagged:
+        patch, origin = sg.grid_patch(g.grid_of(a), 1)
+        groups = frontier_groups(
+            patch, (int(origin[0]), int(origin[1])), (1, 1, n, n), cfg, r.map.model, 1
+        )
+        assert groups, f"{a} is flagged but its grid {g.grid_of(a)} holds no frontier"

@@ -336,6 +336,30 @@ class HybridExplorer(Explorer):
             g.set_frontiers(area, False)
         return has
 
+    def refresh_frontier_flags(self) -> int:
+        """At the end of a run, every area's frontier flag from its grid's map as it is: the
+        tour's horizon resolves the frontiers of grids round the robot without entering them,
+        so flags set on entry go stale (and map.png would show areas with frontiers that have
+        none). Returns the flags cleared."""
+        g = self.hmap.graph
+        n = self.cfg.map.grid_cells
+        has: dict[tuple[int, int], bool] = {}
+        cleared = 0
+        for area in g.areas_with_frontiers():
+            key = g.grid_of(area)
+            if key not in has:
+                patch, origin = self.hmap.supergrid.grid_patch(key, 1)
+                has[key] = bool(
+                    frontier_groups(
+                        patch, (int(origin[0]), int(origin[1])), (1, 1, n, n), self.cfg,
+                        self.hmap.model, 1,
+                    )
+                )  # fmt: skip
+            if not has[key]:
+                g.set_frontiers(area, False)
+                cleared += 1
+        return cleared
+
     def grid_frontier_reps(self, key: tuple[int, int]) -> np.ndarray:
         """World centres (k, 2) of a grid's frontier representatives that are not set aside."""
         n = self.cfg.map.grid_cells
