@@ -67,6 +67,13 @@ def load_world(name: str) -> Any:
     return World.builtin(name)
 
 
+#: The stats.json values each run's record keeps.
+RECORD_KEYS = (
+    "termination", "coverage_reachable", "collisions", "path_length_m", "sim_time_s",
+    "wall_time_s", "planning_cpu_s", "real_time_factor",
+)  # fmt: skip
+
+
 def run_one(task: dict[str, Any]) -> dict[str, Any]:
     """One exploration in a worker process; a run that raises is a record with its error."""
     from hybridmap import ExplorationConfig
@@ -78,18 +85,7 @@ def run_one(task: dict[str, Any]) -> dict[str, Any]:
             mapper=task["mapper"], strategy=task["strategy"], max_sim_time=task["max_sim_time"]
         )
         r = explore(load_world(task["world"]), cfg, seed=task["seed"])
-        s = r.stats
-        rec.update(
-            status="ok",
-            termination=s["termination"],
-            coverage_reachable=s["coverage_reachable"],
-            collisions=s["collisions"],
-            path_length_m=s["path_length_m"],
-            sim_time_s=s["sim_time_s"],
-            wall_time_s=s["wall_time_s"],
-            planning_cpu_s=s["planning_cpu_s"],
-            real_time_factor=s["real_time_factor"],
-        )
+        rec.update(status="ok", **{k: r.stats[k] for k in RECORD_KEYS})
     except Exception as e:  # a failed run is data
         rec.update(status="failed", error=f"{type(e).__name__}: {e}"[:400])
     return rec

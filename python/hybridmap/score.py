@@ -170,17 +170,17 @@ def score_map(
     """The score of one map of ``world`` explored from ``start_xy`` by a disc of ``radius``; its
     unseen mask over the whole reference, or over `window` only."""
     ref = reachable_reference(world, cell, radius, start_xy)
-    cov = coverage_reachable(map_states, map_origin, ref)
+    seen = _seen(map_states, map_origin, ref)
     if window is None:
         unseen, origin = unseen_reachable(map_states, map_origin, ref), ref.origin
     else:
         unseen, origin = unseen_in_window(map_states, map_origin, ref, window)
     return Score(
-        coverage_reachable=cov,
+        coverage_reachable=seen / ref.count if ref.count else 0.0,
         unseen=unseen,
         origin=origin,
         cell=ref.cell,
-        unseen_cells=ref.count - _seen(map_states, map_origin, ref),
+        unseen_cells=ref.count - seen,
     )
 
 

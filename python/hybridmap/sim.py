@@ -155,7 +155,6 @@ def explore(
         t0 = time.perf_counter()
         run.explorer.topo.consolidate()
         run.explorer.topo.drop_unreached()
-        run.explorer.refresh_frontier_flags()
         run.explorer.topology_time += time.perf_counter() - t0
     return run.result(termination, time.perf_counter() - wall0, record_scans)
 

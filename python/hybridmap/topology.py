@@ -320,6 +320,10 @@ class TopologicalMap:
         id order, from the kept set)."""
         return self._sorted(self._unexplored)
 
+    def is_unexplored_gateway(self, node: str) -> bool:
+        """Whether `node` is a gateway without a passage edge (O(1), from the kept set)."""
+        return node in self._unexplored
+
     def _has_passage(self, node: str) -> bool:
         return any(d["kind"] == PASSAGE for d in self.graph[node].values())
 

@@ -78,7 +78,6 @@ class SetAside:
     probe: KnownProbe | None = None
     places: list[SetAsidePlace] = field(default_factory=list)
     nodes: set[str] = field(default_factory=set)
-    _xy: tuple[np.ndarray, np.ndarray] | None = field(default=None, repr=False, compare=False)
 
     def add_point(self, xy: tuple[float, float], kind: str, reason: str) -> None:
         """Give up the goal at `xy`; a place already set aside nearby counts once more."""
@@ -106,7 +105,8 @@ class SetAside:
         of since it was set aside is active no more."""
         if not self.places or len(xy) == 0:
             return np.zeros(len(xy), dtype=bool)
-        px, py = self._coordinates()
+        px = np.fromiter((p.x for p in self.places), dtype=np.float64, count=len(self.places))
+        py = np.fromiter((p.y for p in self.places), dtype=np.float64, count=len(self.places))
         # (k, places) at once; only the places some row is near are asked whether they hold.
         close = ((xy[:, 0, None] - px) ** 2 + (xy[:, 1, None] - py) ** 2) < self.radius**2
         mask = np.zeros(len(xy), dtype=bool)
@@ -114,16 +114,6 @@ class SetAside:
             if self.holds(self.places[j], retry):
                 mask |= close[:, j]
         return mask
-
-    def _coordinates(self) -> tuple[np.ndarray, np.ndarray]:
-        """The places' x and y as arrays (places are only ever appended, and never move)."""
-        n = len(self.places)
-        if self._xy is None or len(self._xy[0]) != n:
-            self._xy = (
-                np.fromiter((p.x for p in self.places), dtype=np.float64, count=n),
-                np.fromiter((p.y for p in self.places), dtype=np.float64, count=n),
-            )
-        return self._xy
 
     def holds(self, p: SetAsidePlace, retry: bool) -> bool:
         """Whether `p` still excludes goals near it."""

@@ -275,12 +275,12 @@ class HybridExplorer(Explorer):
         in id order, as the whole lists are): one Dijkstra from `cur` stopped once they are
         found, so a decision on a kilometre map searches only the graph round the robot."""
         g = self.hmap.graph
-        unexplored = set(g.unexplored_gateways())
-        frontier = set(g.areas_with_frontiers())
         found: dict[str, float] = {}
         for n, d in g.by_distance(cur):
-            if (n in unexplored and self.gateway_candidate(n, bad)) or (
-                n in frontier and self.area_candidate(n, cur, checked)
+            if (g.is_unexplored_gateway(n) and self.gateway_candidate(n, bad)) or (
+                g.is_area(n)
+                and g.graph.nodes[n]["has_frontiers"]
+                and self.area_candidate(n, cur, checked)
             ):
                 found[n] = d
                 if len(found) >= limit:
@@ -336,37 +336,9 @@ class HybridExplorer(Explorer):
             g.set_frontiers(area, False)
         return has
 
-    def refresh_frontier_flags(self) -> int:
-        """At the end of a run, every area's frontier flag from its grid's map as it is: the
-        tour's horizon resolves the frontiers of grids round the robot without entering them,
-        so flags set on entry go stale (and map.png would show areas with frontiers that have
-        none). Returns the flags cleared."""
-        g = self.hmap.graph
-        n = self.cfg.map.grid_cells
-        has: dict[tuple[int, int], bool] = {}
-        cleared = 0
-        for area in g.areas_with_frontiers():
-            key = g.grid_of(area)
-            if key not in has:
-                patch, origin = self.hmap.supergrid.grid_patch(key, 1)
-                has[key] = bool(
-                    frontier_groups(
-                        patch, (int(origin[0]), int(origin[1])), (1, 1, n, n), self.cfg,
-                        self.hmap.model, 1,
-                    )
-                )  # fmt: skip
-            if not has[key]:
-                g.set_frontiers(area, False)
-                cleared += 1
-        return cleared
-
     def grid_frontier_reps(self, key: tuple[int, int]) -> np.ndarray:
         """World centres (k, 2) of a grid's frontier representatives that are not set aside."""
-        n = self.cfg.map.grid_cells
-        patch, origin = self.hmap.supergrid.grid_patch(key, 1)
-        groups = frontier_groups(
-            patch, (int(origin[0]), int(origin[1])), (1, 1, n, n), self.cfg, self.hmap.model, 1
-        )
+        groups = self.topo.grid_frontier_groups(key)
         reps = [np.asarray(gr.representatives).reshape(-1, 2) for gr in groups]
         if not reps:
             return np.zeros((0, 2))

@@ -131,8 +131,8 @@ class TourStrategy:
         # The frontier being driven to stays the goal while it is a candidate (reachable, not
         # seen yet): the tour decides what comes after it, not whether to turn away from it.
         target = self.target
-        if target is None or target not in ids or target not in tour.order:
-            target = next(i for i in ids if i == tour.order[0])
+        if target is None or target not in tour.order:  # (the order holds ids of this call)
+            target = int(tour.order[0])  # type: ignore[call-overload]
         self.target = target
         return by_cell[cells[ids.index(target)]]
 

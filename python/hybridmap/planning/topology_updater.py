@@ -9,6 +9,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from .. import _core
 from ..config import ExplorationConfig
 from ..edges import edge_between, edge_step
 from ..topology import as_gateway_info
@@ -126,6 +127,18 @@ class TopologyUpdater:
         g.set_reachability(area, self.reachable_gateways(key, planner))
         return area
 
+    def grid_frontier_groups(self, key: tuple[int, int]) -> list[_core.FrontierGroup]:
+        """The frontier groups of grid `key`'s cells (read with a one-cell halo, where their
+        unknown neighbours lie), one representative each."""
+        n = self.cfg.map.grid_cells
+        patch, origin = self.hmap.supergrid.grid_patch(key, 1)
+        return list(
+            _core.extract_frontiers(
+                patch, (int(origin[0]), int(origin[1])), (1, 1, n, n),
+                self.cfg.frontier_min_size, 1, self.hmap.model,
+            )
+        )  # fmt: skip
+
     def consolidate(self) -> dict[str, int]:
         """Bring the graph of every entered grid in line with the final map.
 
@@ -134,7 +147,9 @@ class TopologyUpdater:
         their counterparts across the edge. At the end the gateways of every grid holding a node are
         re-detected (which re-links the passages against the fresh neighbours), then each area node
         re-runs the local path-finding from its own position (§II-C), merging areas of a grid that
-        reach a common gateway (rule (d)).
+        reach a common gateway (rule (d)). Last, an area keeps its frontier flag only if its grid
+        still holds a frontier (the flag is set on entry, and the scans, the tour's horizon among
+        them, resolve a grid's frontiers without entering it).
         """
         g = self.hmap.graph
         keys = sorted(g.grids())
@@ -149,7 +164,16 @@ class TopologyUpdater:
                 planner, _, _ = self.grid_planner(key, (ax, ay, 0.0))
                 g.set_reachability(area, self.reachable_gateways(key, planner), merge=True)
                 areas += 1
-        return {"grids": len(keys), "areas": areas}
+        has: dict[tuple[int, int], bool] = {}
+        cleared = 0
+        for area in g.areas_with_frontiers():
+            key = g.grid_of(area)
+            if key not in has:
+                has[key] = bool(self.grid_frontier_groups(key))
+            if not has[key]:
+                g.set_frontiers(area, False)
+                cleared += 1
+        return {"grids": len(keys), "areas": areas, "frontier_flags_cleared": cleared}
 
     def drop_unreached(self, extra_edges: Iterable[tuple[str, str]] = ()) -> int:
         """Drop the gateways no area reaches: those in a component of the graph (with
