@@ -98,10 +98,13 @@ std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, Invali
       return true;
     });
     if (is_hit) d[lasty * side + lastx] |= 2;
-    const int ex0 = static_cast<int>(floor_int(std::min(sx, ex)) - ox);
-    const int ex1 = static_cast<int>(floor_int(std::max(sx, ex)) - ox);
-    const int ey0 = static_cast<int>(floor_int(std::min(sy, ey)) - oy);
-    const int ey1 = static_cast<int>(floor_int(std::max(sy, ey)) - oy);
+    // The cells between the end points may lie one cell beyond their box on the minor axis: the
+    // walk's fixed-point coordinate rounds by 2^-32 of a cell, which crosses a cell boundary the
+    // segment runs along (see walk_line). The box grows by that cell.
+    const int ex0 = static_cast<int>(floor_int(std::min(sx, ex)) - ox) - 1;
+    const int ex1 = static_cast<int>(floor_int(std::max(sx, ex)) - ox) + 1;
+    const int ey0 = static_cast<int>(floor_int(std::min(sy, ey)) - oy) - 1;
+    const int ey1 = static_cast<int>(floor_int(std::max(sy, ey)) - oy) + 1;
     x0 = std::min(x0, ex0);
     x1 = std::max(x1, ex1);
     y0 = std::min(y0, ey0);

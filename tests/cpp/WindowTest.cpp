@@ -81,6 +81,37 @@ TEST(RayWalker, LineEndsInTheEndPointsCellWithOneCellPerMajorStep) {
   }
 }
 
+TEST(Window, ABeamAlongACellBoundaryIsTransferredLikeTheDenseGrid) {
+  // A hair below 0: both end points lie in row (column) -1, while the walk's fixed-point
+  // accumulator rounds the cells in between into row (column) 0. The window's transfer box,
+  // spanned by the end points alone, missed them (hypothesis found it); the dense grid has them.
+  for (double h : {-2.5443893493302856e-144, -1e-12}) {
+    for (double th : {0.0, M_PI / 2, M_PI, -M_PI / 2}) {
+      const bool along_x = th == 0.0 || th == M_PI;
+      const Pose2D p{along_x ? 0.0 : h, along_x ? h : 0.0, th};
+      SuperGrid sg(3, 0.03);
+      DenseGrid dense(0.03);
+      Window win(Window::min_side(1.0, 0.03), 0.03);
+      Scan s;
+      s.max_range = 1.0;
+      s.ranges = {0.9};
+      s.angles = {0.0};
+      win.integrate(p, s.view());
+      win.transfer(sg);
+      dense.integrate(p, s.view());
+      std::size_t observed = 0;
+      for (CellIndex y = -40; y <= 40; ++y) {
+        for (CellIndex x = -40; x <= 40; ++x) {
+          ASSERT_EQ(sg.get(Cell{x, y}), dense.get(Cell{x, y}))
+              << "h " << h << " theta " << th << " cell " << x << "," << y;
+          observed += sg.get(Cell{x, y}) != 0.0f;
+        }
+      }
+      EXPECT_GE(observed, 30u);
+    }
+  }
+}
+
 TEST(Window, MinSideHoldsTheRange) {
   EXPECT_EQ(Window::min_side(4.0, 0.07), 2 * 58 + 3);
   EXPECT_THROW(Window(120, 0.07), InvalidArgument);

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, assume, example, given, settings
 from hypothesis import strategies as st
 
 from hybridmap import HybridMap, World, WorldError, _core
@@ -81,6 +81,13 @@ def _aligned(
     grid_cells=st.integers(min_value=3, max_value=64),
     extra=st.integers(min_value=0, max_value=5),
     seq=st.lists(st.tuples(poses, scans()), min_size=1, max_size=3),
+)
+# A beam along a cell boundary, a hair below it: the window's walk left the end points' rows.
+@example(
+    cell=0.03,
+    grid_cells=3,
+    extra=0,
+    seq=[((0.0, -2.5443893493302856e-144, 0.0), (np.array([1.0]), np.array([0.0]), 1.0))],
 )
 def test_window_transfer_equals_dense_reference(
     cell: float, grid_cells: int, extra: int, seq: list

@@ -91,9 +91,10 @@ inline std::int64_t line_steps(std::int64_t ia, std::int64_t sa, std::int64_t st
 
 /// 8-connected variant of walk_ray: one cell per column (x-major) or row (y-major), the cell
 /// holding the segment at that column's (row's) centre line, from the start point's cell to the
-/// end point's cell. About 1.4x fewer cells than the exact walk, in a branch-free loop (the
-/// minor coordinate is a 32.32 fixed-point accumulator), which is what the per-scan map update
-/// needs. t_enter is the fraction of the major-axis distance.
+/// end point's cell. A segment running within 2^-32 of a cell boundary can have its cells in
+/// between one cell beyond the end points' rows (columns): the rounding of the accumulator. About 1.4x fewer cells than
+/// the exact walk, in a branch-free loop (the minor coordinate is a 32.32 fixed-point accumulator), which is what the
+/// per-scan map update needs. t_enter is the fraction of the major-axis distance.
 template <class Visit>
 inline std::int64_t walk_line(double x0, double y0, double x1, double y1, Visit&& visit) {
   const std::int64_t ix0 = floor_int(x0);
