@@ -197,9 +197,16 @@ def cmd_explore(a: argparse.Namespace) -> int:
 
 
 def _abandoned_note(s: dict[str, Any]) -> str:
-    """ " (3 frontiers abandoned)" for a run that left reachable frontiers, else ""."""
+    """ " (3 frontiers abandoned, 1 unreachable through a passage the map may draw too narrow)"
+    for a run that left frontiers it should have explored, else ""."""
     n = len(s.get("abandoned_frontiers", []))
-    return f" ({n} reachable frontier{'s' if n != 1 else ''} abandoned)" if n else ""
+    from .exploration.explorer import MAYBE_PASSABLE
+
+    k = sum(f["reason"] == MAYBE_PASSABLE for f in s.get("unreachable_frontiers", []))
+    parts = [f"{n} reachable frontier{'s' if n != 1 else ''} abandoned"] if n else []
+    if k:
+        parts.append(f"{k} unreachable through a passage the map may draw too narrow")
+    return f" ({', '.join(parts)})" if parts else ""
 
 
 def cmd_map_log(a: argparse.Namespace) -> int:

@@ -75,7 +75,8 @@ def write_outputs(result: Result, out: Path) -> Path:
         graph=graph, trajectory=traj, model=m.model,
         title=f"{name}: {result.stats.get('mapper', 'hybrid')} map", world_occupancy=occ,
         frontiers_left=(result.stats.get("abandoned_frontiers", []),
-                        result.stats.get("unreachable_frontiers", [])),
+                        result.stats.get("unreachable_frontiers", []),
+                        result.stats.get("looked_at_frontiers", [])),
         unseen=unseen,
     )  # fmt: skip
     files = ["stats.json", "map.png", "map.pgm", "map.yaml"]

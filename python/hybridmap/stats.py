@@ -70,6 +70,8 @@ class ExplorationSection:
     # those no search from the robot reached; each {x, y, size_cells, reason}.
     abandoned_frontiers: list[dict[str, Any]] = field(default_factory=list)
     unreachable_frontiers: list[dict[str, Any]] = field(default_factory=list)
+    # Reachable frontiers the robot looked at without resolving them (not "abandoned").
+    looked_at_frontiers: list[dict[str, Any]] = field(default_factory=list)
 
 
 @dataclass
@@ -181,6 +183,7 @@ _EXPLORATION_DECISIONS = (
     "strategy",
     "abandoned_frontiers",
     "unreachable_frontiers",
+    "looked_at_frontiers",
     "state_transitions",
 )
 
@@ -250,6 +253,7 @@ def exploration_run_stats(
         strategy=cfg.strategy_name,
         abandoned_frontiers=list(explorer.abandoned),
         unreachable_frontiers=list(explorer.unreachable),
+        looked_at_frontiers=list(explorer.looked_at),
         seed=seed,
     )
     return RunStats(

@@ -85,7 +85,7 @@ def plot_map(
     *,
     grid_keys: Iterable[Sequence[int]] | None = None,
     label_grids: bool = True,
-    frontiers_left: tuple[Sequence[Any], Sequence[Any]] = ((), ()),
+    frontiers_left: tuple[Sequence[Any], ...] = ((), (), ()),
     unseen: tuple[Any, Sequence[int]] | tuple[Any, Sequence[int], int] | None = None,
     figsize: tuple[float, float] = FIGSIZE,
     dpi: int = DPI,
@@ -112,7 +112,8 @@ def plot_map(
             for a raster at its own resolution (row 0 = lowest y).
         grid_keys: grids to outline; by default those holding an observed cell or a node.
         label_grids: write "[ix, iy]" into a corner of each outlined grid.
-        frontiers_left: (abandoned, unreachable) frontiers left, mappings with "x" and "y".
+        frontiers_left: (abandoned, unreachable[, looked at]) frontiers left, mappings with "x"
+            and "y".
         unseen: (mask, (gx0, gy0)): cells of the same size that the robot could reach but the
             map does not mark free (:func:`hybridmap.score.unseen_reachable`), drawn in their
             own colour; (mask, (gx0, gy0), total) when the mask covers only a window of them
@@ -304,14 +305,19 @@ def _draw_map_graph(
 
 
 def _draw_frontiers_left(
-    ax: Any, abandoned: Sequence[Any], unreachable: Sequence[Any]
+    ax: Any,
+    abandoned: Sequence[Any],
+    unreachable: Sequence[Any],
+    looked_at: Sequence[Any] = (),
 ) -> list[Any]:
-    """Frontiers the run left: reachable ones abandoned (red crosses; the run is incomplete)
-    and those no search from the robot reached (grey crosses); returns the legend handles."""
+    """Frontiers the run left: reachable ones abandoned (red crosses; the run is incomplete),
+    those no search from the robot reached (grey crosses) and those the robot looked at without
+    resolving them (small orange crosses); returns the legend handles."""
     handles: list[Any] = []
     for items, colour, label, size in (
         (abandoned, "#d7191c", "abandoned frontier", 11),
         (unreachable, "#555555", "unreachable frontier", 8),
+        (looked_at, "#e66101", "frontier looked at, left", 7),
     ):
         if not items:
             continue

@@ -172,6 +172,9 @@ def test_unreachable_frontiers_are_reported_and_exploration_completes(
     assert s["sim_time_s"] < 300.0
     assert s["unreachable_frontiers"] and s["abandoned_frontiers"] == []
     assert all(f["x"] >= 5.0 - 0.25 for f in s["unreachable_frontiers"])  # behind the slit
+    assert {f["reason"] for f in s["unreachable_frontiers"]} == {
+        "unreachable: no passage the robot fits through"
+    }
     assert s["collisions"] == 0
     assert s["coverage"] >= 0.95
     assert r.trajectory[:, 0].max() < 5.0 - 0.25  # never in the chamber behind the slit

@@ -14,7 +14,7 @@ from .. import _core
 from ..config import ExplorationConfig
 from ..geometry import wrap_angle
 from ..planning import PatchPlanner
-from .frontiers import Region, frontier_options
+from .frontiers import Region, frontier_options, leads_to_room, passable_mask
 from .goals import Goal, GoalKind, SetAside, Visits
 from .machine import Event, Flow, Moves, State, StateMachine, Step, handler_for, tail
 from .strategies import Strategy, make_strategy
@@ -23,6 +23,11 @@ Pose = tuple[float, float, float]
 #: A fixed (v, w, seconds) drive: turns on the spot.
 Command = tuple[float, float, float]
 T = TypeVar("T")
+#: Reasons a frontier was set aside after the robot had reached it and looked at it.
+LOOKED_AT = frozenset({"unresolved", "retried by the final sweep"})
+#: Why a frontier no search reaches was left: the first makes the run incomplete.
+MAYBE_PASSABLE = "unreachable: a passage the map may draw too narrow"
+NO_PASSAGE = "unreachable: no passage the robot fits through"
 #: Longest side (cells) of a path's bounding box that `Explorer.path_clear` reads.
 HOLD_PATH_CELLS = 400
 
@@ -77,6 +82,9 @@ class Explorer:
         # What the run left: reachable frontiers abandoned, frontiers no search reaches.
         self.abandoned: list[dict[str, Any]] = []
         self.unreachable: list[dict[str, Any]] = []
+        # Reachable frontiers the robot looked at without resolving them (account_for_frontiers).
+        self.looked_at: list[dict[str, Any]] = []
+        self.incomplete_unreachable = 0  # unreachable frontiers that make the run incomplete
         self.visits = Visits(self.cell, self.tuning.visit_block_cells)
         self.sweep_visits = Visits(self.cell, self.tuning.visit_block_cells)  # sweep's choices
         self.progress = Progress(self.tuning.moved_m)
@@ -325,8 +333,9 @@ class Explorer:
             return True
         self.account_for_frontiers(planner, arr, origin)
         why = (
-            f"{len(self.abandoned)} reachable frontier(s) abandoned"
-            if self.abandoned
+            f"{len(self.abandoned)} reachable frontier(s) abandoned, "
+            f"{self.incomplete_unreachable} unreachable through passages the map may draw too narrow"
+            if self.outcome == "incomplete"
             else "no reachable frontier left"
         )
         moves.to(State.DONE, why)
@@ -335,17 +344,50 @@ class Explorer:
     def account_for_frontiers(
         self, planner: PatchPlanner, arr: np.ndarray, origin: tuple[int, int]
     ) -> None:
-        """What the map's frontiers are at the end: each reachable one abandoned (with why),
-        and those no search from the robot reaches."""
-        options, left = frontier_options(
-            planner, arr, origin, None, self.cfg, self.model_of(), None, True
-        )
-        self.abandoned = []
+        """What the map's frontiers are at the end, each one of:
+
+        * *abandoned* (the run is incomplete): a reachable frontier the robot gave up for
+          another reason than having looked at it (no progress, timeout, blocked);
+        * *unreachable*: no search from the robot reaches it; the run is incomplete too when a
+          disc of the robot's radius less half a map cell could reach it over every cell not marked
+          occupied (`passable_mask`: a passage the map may draw too narrow, or one
+          through unknown cells), but not when even that disc cannot (a door narrower than the
+          robot);
+        * *looked at*: reached and faced `frontier_visits` times, or retried by the final sweep
+          `set_aside_tries` times, without going away; or bordering unknown without room for the
+          robot (`leads_to_room`). Its unknown lies where the laser cannot see from any place
+          the robot can stand: the inside of furniture seen through a gap in its outline, a
+          crack. It does not make the run incomplete.
+
+        stats.json lists all three (`abandoned_frontiers`, `unreachable_frontiers`,
+        `looked_at_frontiers`)."""
+        model = self.model_of()
+        options, left = frontier_options(planner, arr, origin, None, self.cfg, model, None, True)
+        # An occupied cell's centre lies within half a cell of the wall it holds, so a distance
+        # between cell centres can be up to half a cell short of the true clearance.
+        slack = self.cfg.robot.radius - 0.5 * self.cell
+        room = slack / self.cell
+        self.abandoned, self.looked_at, self.unreachable = [], [], []
+        self.incomplete_unreachable = 0
         for o in options:
             place = self.set_aside.abandoned_near(o.look)
             reason = place.reason if place is not None else f"ignored by {self.strategy.name}"
-            self.abandoned.append(_frontier_record(o.look, o.size, reason))
-        self.unreachable = [_frontier_record(xy, size, "unreachable") for xy, size in left]
+            if not leads_to_room(arr, origin, o.cells, model, room):
+                self.looked_at.append(_frontier_record(o.look, o.size, "no room for the robot"))
+            elif reason in LOOKED_AT:
+                self.looked_at.append(_frontier_record(o.look, o.size, reason))
+            else:
+                self.abandoned.append(_frontier_record(o.look, o.size, reason))
+        if left:
+            passable = passable_mask(arr, origin, model, planner.start, slack, self.cell)
+            for xy, cells in left:
+                cx, cy = cells[:, 0] - origin[0], cells[:, 1] - origin[1]
+                if passable[cy, cx].any():
+                    self.incomplete_unreachable += 1
+                    why = MAYBE_PASSABLE
+                else:
+                    why = NO_PASSAGE
+                self.unreachable.append(_frontier_record(xy, len(cells), why))
 
     def model_of(self) -> Any:
         raise NotImplementedError
@@ -353,7 +395,7 @@ class Explorer:
     @property
     def outcome(self) -> str:
         """How a run that reached DONE ended: complete, or incomplete with frontiers abandoned."""
-        return "incomplete" if self.abandoned else "complete"
+        return "incomplete" if self.abandoned or self.incomplete_unreachable else "complete"
 
 
 def _frontier_record(xy: tuple[float, float], size: int, reason: str) -> dict[str, Any]:

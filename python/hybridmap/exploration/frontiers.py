@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -24,6 +24,9 @@ class FrontierOption:
     cell: tuple[int, int]
     look: tuple[float, float]
     size: int
+    #: The group's cells (global, (size, 2)); shared by the options of one group.
+    cells: np.ndarray = field(default_factory=lambda: np.empty((0, 2), np.int64), compare=False,
+                              repr=False)  # fmt: skip
 
 
 def frontier_groups(
@@ -56,9 +59,9 @@ def frontier_options(
     model: _core.SensorModel,
     set_aside: SetAside | None,
     retry: bool = False,
-) -> tuple[list[FrontierOption], list[tuple[tuple[float, float], int]]]:
+) -> tuple[list[FrontierOption], list[tuple[tuple[float, float], np.ndarray]]]:
     """Every reachable frontier representative not set aside (`SetAside.near`; None: none is),
-    in group order, and the centres and group sizes of those no reachable cell serves.
+    in group order, and the centres and group cells of those no reachable cell serves.
 
     A representative (the K-means centre snapped to its group) can sit where the robot cannot
     stand, e.g. at a door jamb; the goal is then the cheapest reachable cell near it, or else
@@ -67,7 +70,7 @@ def frontier_options(
     cell = cfg.map.cell_size
     radius_cells = int(math.ceil((cfg.robot.radius + cfg.tuning.frontier_reach_margin) / cell))
     options: list[FrontierOption] = []
-    left: list[tuple[tuple[float, float], int]] = []
+    left: list[tuple[tuple[float, float], np.ndarray]] = []
     for grp in frontier_groups(patch, origin, region, cfg, model):
         reps = np.asarray(grp.representatives, dtype=np.int64).reshape(-1, 2)
         centres = (reps + 0.5) * cell
@@ -81,12 +84,52 @@ def frontier_options(
             if best is None:
                 found = _cheapest_cell(planner, cells, origin, region)
                 if found is None:
-                    left.append((look, len(cells)))
+                    left.append((look, cells))
                     continue
                 cost, best = found
                 look = ((best[0] + 0.5) * cell, (best[1] + 0.5) * cell)
-            options.append(FrontierOption(float(cost), best, look, len(cells)))
+            options.append(FrontierOption(float(cost), best, look, len(cells), cells))
     return options, left
+
+
+#: The 8 neighbour offsets of a cell.
+_NEIGHBOURS = np.array([(dx, dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dx or dy])
+
+
+def leads_to_room(
+    patch: np.ndarray,
+    origin: tuple[int, int],
+    cells: np.ndarray,
+    model: _core.SensorModel,
+    room_cells: float,
+) -> bool:
+    """Whether the unknown that a frontier group (`cells`, global, (k, 2)) borders has room for
+    the robot: an unknown 8-neighbour of the group at least `room_cells` (cell centre to cell
+    centre) from every cell the map marks occupied.
+
+    A group whose unknown neighbours all lie closer than that to an obstacle borders a pocket
+    no pose of the robot's disc can enter: the unseen inside of a piece of furniture seen
+    through a gap in its outline, a crack between two obstacles. Only the map's occupied cells
+    count as obstacles (unknown and uncertain ones may be free), so the test errs towards
+    "room". Reads a window of `patch` (log-odds, [r, c] = global cell origin + (c, r)) around
+    the group; cells beyond the patch read unknown."""
+    if len(cells) == 0:
+        return False
+    m = int(np.ceil(room_cells)) + 2
+    lo = cells.min(axis=0) - m
+    hi = cells.max(axis=0) + m + 1
+    h, w = patch.shape
+    x0, y0 = int(lo[0]) - origin[0], int(lo[1]) - origin[1]
+    x1, y1 = int(hi[0]) - origin[0], int(hi[1]) - origin[1]
+    win = np.zeros((y1 - y0, x1 - x0), dtype=np.float32)  # beyond the patch: unknown
+    sx0, sy0, sx1, sy1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
+    if sx0 < sx1 and sy0 < sy1:
+        win[sy0 - y0 : sy1 - y0, sx0 - x0 : sx1 - x0] = patch[sy0:sy1, sx0:sx1]
+    occupied = win > model.occupied_threshold
+    room = _core.distance_transform(occupied.astype(np.uint8)) >= room_cells
+    room &= win == 0
+    nb = (cells[:, None, :] + _NEIGHBOURS[None, :, :]).reshape(-1, 2) - lo
+    return bool(room[nb[:, 1], nb[:, 0]].any())
 
 
 def _cheapest_cell(
@@ -109,3 +152,28 @@ def _cheapest_cell(
     if not np.isfinite(costs[k]):
         return None
     return float(costs[k]), (int(cells[k, 0]), int(cells[k, 1]))
+
+
+def passable_mask(
+    patch: np.ndarray,
+    origin: tuple[int, int],
+    model: _core.SensorModel,
+    start: tuple[int, int],
+    radius_m: float,
+    cell: float,
+) -> np.ndarray:
+    """The cells of `patch` (log-odds, [r, c] = global cell origin + (c, r)) whose centre a disc
+    of `radius_m` could reach from global cell `start` if every cell the map does not mark
+    occupied were free: the most the robot could reach were the unknown all free (C++ flood
+    fill of `WorldRaster.reachable_mask`; the patch is ringed with free cells, as the world
+    beyond the map is unknown). bool, the patch's shape."""
+    pad = int(math.ceil(radius_m / cell)) + 2
+    occ = np.zeros((patch.shape[0] + 2 * pad, patch.shape[1] + 2 * pad), dtype=np.uint8)
+    occ[pad:-pad, pad:-pad] = patch > model.occupied_threshold
+    x0, y0 = (origin[0] - pad) * cell, (origin[1] - pad) * cell
+    raster = _core.WorldRaster(occ, cell, cell, x0, y0)
+    sx, sy = (start[0] + 0.5) * cell, (start[1] + 0.5) * cell
+    if raster.occupied_at(sx, sy):
+        return np.zeros(patch.shape, dtype=bool)
+    mask = np.asarray(raster.reachable_mask(sx, sy, radius_m), dtype=bool)
+    return mask[pad:-pad, pad:-pad]

@@ -1,0 +1,36 @@
+"""End to end on a 10-world slice of the corpus (issue 15): each exploration must finish
+``complete`` with coverage_reachable >= 0.98 and no collision.
+
+The slice holds worlds of three families (five procedural floor plans, two damaged plans, three
+shared-world variants) that the hybrid explorer finishes today with a margin (>= 0.989 on seed
+0): a guard that they stay finished, not a measure of the corpus. The measure is
+bench/bench_corpus.py over every world and three seeds (BENCHMARKS.md); the slice of
+tests/python/test_corpus.py (every family, layout, pixel size and transform) ends complete at
+>= 0.98 on 3 of its 10 worlds.
+"""
+
+from __future__ import annotations
+
+import pytest
+
+from hybridmap import ExplorationConfig, corpus
+from hybridmap.sim import explore
+
+SLICE = (
+    "floorplan-02", "floorplan-05", "floorplan-13", "floorplan-19", "floorplan-21",
+    "damaged-08", "damaged-15", "shared-autolab-2", "shared-cave-1", "shared-tb3_sandbox-0",
+)  # fmt: skip
+
+
+@pytest.mark.parametrize("name", SLICE)
+def test_slice_world_is_explored_completely(name: str) -> None:
+    """The hybrid explorer ends complete, having marked free >= 98 % of the free space its disc
+    can reach, without a collision, and every frontier it left is one it looked at or one no
+    passage the robot fits through leads to."""
+    result = explore(corpus.load(name), ExplorationConfig(max_sim_time=7200.0), seed=0)
+    s = result.stats
+    assert s["collisions"] == 0
+    assert s["coverage_reachable"] >= 0.98, (s["termination"], s["coverage_reachable"])
+    assert s["termination"] == "complete"
+    assert s["abandoned_frontiers"] == []
+    assert all("no passage" in f["reason"] for f in s["unreachable_frontiers"])

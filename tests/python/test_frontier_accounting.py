@@ -1,0 +1,108 @@
+"""How a run's last frontiers are accounted for (issue 15, honest termination): a frontier whose
+unknown has no room for the robot leads nowhere (`leads_to_room`), and an unreachable frontier
+makes the run incomplete only when a disc half a cell thinner than the robot could get to it over
+every cell not marked occupied (`passable_mask`)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from hybridmap import ExplorationConfig, _core
+from hybridmap.exploration.frontiers import leads_to_room, passable_mask
+from hybridmap.mapping import sensor_model
+
+CFG = ExplorationConfig()
+MODEL = sensor_model(CFG.map)
+CELL = CFG.map.cell_size
+FREE, OCC, UNKNOWN = -2.0, 3.5, 0.0
+#: The room test's threshold as the explorer uses it: the robot's radius less half a cell.
+ROOM = (CFG.robot.radius - 0.5 * CELL) / CELL
+
+
+def _groups(patch: np.ndarray, origin: tuple[int, int] = (0, 0)) -> list[np.ndarray]:
+    groups = _core.extract_frontiers(patch, origin, None, 1, 1, MODEL)
+    return [np.asarray(g.cells, dtype=np.int64).reshape(-1, 2) for g in groups]
+
+
+def _pocket(inner: int) -> np.ndarray:
+    """Free space round a block of `inner` x `inner` unknown cells whose occupied outline lacks
+    its right side: the unseen inside of a piece of furniture whose face the map drew free."""
+    p = np.full((40, 40), FREE, np.float32)
+    p[10 : 12 + inner, 10 : 12 + inner] = OCC
+    p[11 : 11 + inner, 11 : 12 + inner] = UNKNOWN
+    p[11 : 11 + inner, 12 + inner] = FREE  # the face the laser never hit
+    return p
+
+
+@pytest.mark.parametrize("origin", [(0, 0), (-37, 120)])
+def test_a_pocket_the_disc_cannot_fit_in_leads_nowhere(origin: tuple[int, int]) -> None:
+    """The frontier along the open side of a 4-cell (0.28 m) unknown pocket: no unknown cell
+    beside it is the robot's radius (less half a cell) from the outline, so it has no room. A
+    pocket three times as wide has room: the unknown beside the middle of its open side is clear
+    of the outline, so only looking at it can tell."""
+    small = _pocket(4)
+    groups = _groups(small, origin)
+    assert len(groups) == 1
+    assert not leads_to_room(small, origin, groups[0], MODEL, ROOM)
+    big = _pocket(12)
+    (cells,) = _groups(big, origin)
+    assert leads_to_room(big, origin, cells, MODEL, ROOM)
+
+
+def test_open_unknown_beyond_a_frontier_has_room() -> None:
+    """Free space that ends in unknown with no obstacle near: the frontier leads somewhere."""
+    p = np.full((40, 40), FREE, np.float32)
+    p[:, 25:] = UNKNOWN
+    (cells,) = _groups(p)
+    assert leads_to_room(p, (0, 0), cells, MODEL, ROOM)
+
+
+def test_a_frontier_on_the_patch_edge_reads_unknown_beyond() -> None:
+    """The window round a group may reach past the patch: cells there read unknown (room)."""
+    p = np.full((20, 20), FREE, np.float32)
+    p[:, 18:] = UNKNOWN
+    (cells,) = _groups(p)
+    assert leads_to_room(p, (0, 0), cells, MODEL, ROOM)
+
+
+def _wall_with_gap(gap: int, fill: float = FREE) -> np.ndarray:
+    """A vertical wall at column 30 across a 60 x 60 patch with a `gap`-cell opening of `fill`."""
+    p = np.full((60, 60), FREE, np.float32)
+    p[:, 30] = OCC
+    p[:, 29] = OCC
+    lo = 30 - gap // 2
+    p[lo : lo + gap, 29:31] = fill
+    return p
+
+
+def test_passage_wider_than_the_thinner_disc_is_passable() -> None:
+    """A 9-cell (0.63 m) gap passes a disc of the radius less half a cell: the far side is in
+    the mask, as is the start side."""
+    m = passable_mask(_wall_with_gap(9), (0, 0), MODEL, (10, 30), CFG.robot.radius - CELL / 2, CELL)
+    assert m[30, 10] and m[30, 50]
+
+
+def test_passage_narrower_than_the_thinner_disc_is_not() -> None:
+    """A 5-cell (0.35 m) gap does not: even a disc half a cell thinner than the robot (0.43 m
+    across) would not get through, so a frontier beyond it is a door too narrow for the robot."""
+    m = passable_mask(_wall_with_gap(5), (0, 0), MODEL, (10, 30), CFG.robot.radius - CELL / 2, CELL)
+    assert m[30, 10] and not m[30, 50]
+
+
+def test_unknown_cells_count_as_passable() -> None:
+    """A gap the map has not seen yet (unknown cells) is no obstacle to the optimistic disc."""
+    m = passable_mask(
+        _wall_with_gap(9, UNKNOWN), (0, 0), MODEL, (10, 30), CFG.robot.radius - CELL / 2, CELL
+    )
+    assert m[30, 50]
+
+
+def test_global_origin_is_honoured() -> None:
+    """The start is a global cell; the mask is in the patch's frame."""
+    origin = (-100, 40)
+    m = passable_mask(
+        _wall_with_gap(9), origin, MODEL, (origin[0] + 10, origin[1] + 30),
+        CFG.robot.radius - CELL / 2, CELL,
+    )  # fmt: skip
+    assert m.shape == (60, 60) and m[30, 50]
