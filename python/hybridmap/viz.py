@@ -112,8 +112,7 @@ def plot_map(
             for a raster at its own resolution (row 0 = lowest y).
         grid_keys: grids to outline; by default those holding an observed cell or a node.
         label_grids: write "[ix, iy]" into a corner of each outlined grid.
-        frontiers_left: (abandoned, unreachable[, looked at]) frontiers left, mappings with "x"
-            and "y".
+        frontiers_left: (abandoned, unreachable[, looked at]) frontiers, mappings with x, y.
         unseen: (mask, (gx0, gy0)): cells of the same size that the robot could reach but the
             map does not mark free (:func:`hybridmap.score.unseen_reachable`), drawn in their
             own colour; (mask, (gx0, gy0), total) when the mask covers only a window of them
