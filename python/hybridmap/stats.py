@@ -72,6 +72,9 @@ class ExplorationSection:
     unreachable_frontiers: list[dict[str, Any]] = field(default_factory=list)
     # Reachable frontiers the robot looked at without resolving them (not "abandoned").
     looked_at_frontiers: list[dict[str, Any]] = field(default_factory=list)
+    # Narrow passages the robot failed to get through, closed to the planners: {x, y,
+    # reopened} (reopened: opened again by the final sweep).
+    closed_passages: list[dict[str, Any]] = field(default_factory=list)
 
 
 @dataclass
@@ -184,6 +187,7 @@ _EXPLORATION_DECISIONS = (
     "abandoned_frontiers",
     "unreachable_frontiers",
     "looked_at_frontiers",
+    "closed_passages",
     "state_transitions",
 )
 
@@ -254,6 +258,11 @@ def exploration_run_stats(
         abandoned_frontiers=list(explorer.abandoned),
         unreachable_frontiers=list(explorer.unreachable),
         looked_at_frontiers=list(explorer.looked_at),
+        closed_passages=[
+            {"x": round(x, 3), "y": round(y, 3), "reopened": again}
+            for pts, again in ((explorer.closed, False), (explorer.reopened, True))
+            for x, y in pts
+        ],
         seed=seed,
     )
     return RunStats(

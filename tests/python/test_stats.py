@@ -20,7 +20,7 @@ EXPLORE_KEYS = [
     "path_length_m", "coverage", "coverage_reachable", "collisions", "grids", "area_nodes", "gateway_nodes",
     "area_gateway_edges", "passage_edges", "map_memory_bytes", "steps", "scans", "planning_cpu_s",
     "plans", "held_goals", "goals_reached", "recoveries", "fallback_plans", "blacklisted_goals", "blacklist",
-    "strategy", "abandoned_frontiers", "unreachable_frontiers", "looked_at_frontiers", "state_transitions", "timings_s", "seed", "parameters", "version", "topology_events",
+    "strategy", "abandoned_frontiers", "unreachable_frontiers", "looked_at_frontiers", "closed_passages", "state_transitions", "timings_s", "seed", "parameters", "version", "topology_events",
 ]  # fmt: skip
 LOG_KEYS = [
     "world", "mapper", "start", "scans", "beams", "beams_per_scan", "beams_used",

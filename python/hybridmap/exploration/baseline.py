@@ -28,14 +28,19 @@ class GlobalExplorer(Explorer):
         self.dense = dense
         self.model = model
 
-    def decide(self, moves: Moves, pose: Pose) -> None:
+    def whole_map_search(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
         arr = np.asarray(self.dense.array())
         o = self.dense.origin
         origin = (int(o[0]), int(o[1]))
         start = self.dense.world_to_cell(pose[0], pose[1])
         planner = PatchPlanner(
-            arr, origin, self.cell, self.cfg, self.model, None, (int(start[0]), int(start[1]))
-        )
+            arr, origin, self.cell, self.cfg, self.model, None, (int(start[0]), int(start[1])),
+            closed=self.closed_points(),
+        )  # fmt: skip
+        return planner, arr, origin
+
+    def decide(self, moves: Moves, pose: Pose) -> None:
+        planner, arr, origin = self.whole_map_search(pose)
         choice = self.frontier_goal(planner, arr, origin, None, self.model, pose)
         if choice is None:
             self.sweep(moves, pose, planner, arr, origin)

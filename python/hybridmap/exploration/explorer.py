@@ -28,6 +28,12 @@ LOOKED_AT = frozenset({"unresolved", "retried by the final sweep"})
 #: Why a frontier no search reaches was left: the first makes the run incomplete.
 MAYBE_PASSABLE = "unreachable: a passage the map may draw too narrow"
 NO_PASSAGE = "unreachable: no passage the robot fits through"
+#: How far ahead of a stuck robot its path is searched for a narrow passage, and how close two
+#: closed passages may be before they count as one (metres).
+BOTTLENECK_AHEAD = 1.0
+BOTTLENECK_SAME_M = 0.3
+#: Margin round the robot and its goal of the search that checks a detour exists (metres).
+DETOUR_MARGIN = 8.0
 #: Longest side (cells) of a path's bounding box that `Explorer.path_clear` reads.
 HOLD_PATH_CELLS = 400
 
@@ -85,6 +91,10 @@ class Explorer:
         # Reachable frontiers the robot looked at without resolving them (account_for_frontiers).
         self.looked_at: list[dict[str, Any]] = []
         self.incomplete_unreachable = 0  # unreachable frontiers that make the run incomplete
+        # Passages the robot failed to get through: closed to the planners (close_bottleneck),
+        # and those opened again when nothing else was left (`sweep`).
+        self.closed: list[tuple[float, float]] = []
+        self.reopened: list[tuple[float, float]] = []
         self.visits = Visits(self.cell, self.tuning.visit_block_cells)
         self.sweep_visits = Visits(self.cell, self.tuning.visit_block_cells)  # sweep's choices
         self.progress = Progress(self.tuning.moved_m)
@@ -210,6 +220,89 @@ class Explorer:
         self.goal = None
         self.progress.failures += 1
 
+    def fail_goal(self, reason: str, pose: Pose) -> str:
+        """The goal failed (no progress, or VFH+ blocked after a recovery turn). When the robot
+        was stuck before a narrow passage on its path, the passage is closed to the planners and
+        the goal dropped without being set aside: the next plan goes round, or finds the goal
+        unreachable. A passage is closed only when the goal stays reachable without it
+        (`goal_reachable`): the only way there is never closed. Else the goal is set aside
+        (`give_up`). Returns what was done, for the log."""
+        if self.close_bottleneck(pose):
+            self.goal = None
+            self.progress.failures += 1
+            return f"goal given up ({reason}): passage closed"
+        g = self.goal
+        if g is not None and g.kind is GoalKind.GATEWAY and g.node is not None:
+            self.leg_failed(g.node)
+        self.give_up(reason)
+        return f"goal given up ({reason})"
+
+    def close_bottleneck(self, pose: Pose) -> bool:
+        """Close the narrowest point of the goal's path within `BOTTLENECK_AHEAD` metres ahead
+        of the robot if it is a narrow passage (clearance under radius + safety + a cell, where
+        VFH+'s enlarged obstacles can shut the opening although the planner's disc fits) not
+        closed before; returns whether it did."""
+        g = self.goal
+        if g is None or g.kind is GoalKind.GATEWAY or len(g.path) < 2:
+            return False  # (a gateway leg's path comes from the hierarchical planner)
+        path = np.asarray(g.path, dtype=np.float64)
+        d = np.hypot(path[:, 0] - pose[0], path[:, 1] - pose[1])
+        i = int(np.argmin(d))
+        step = np.hypot(np.diff(path[i:, 0]), np.diff(path[i:, 1]))
+        along = d[i] + np.concatenate([[0.0], np.cumsum(step)])
+        ahead = path[i:][along <= BOTTLENECK_AHEAD]
+        if len(ahead) == 0:
+            return False
+        k = int(math.ceil((BOTTLENECK_AHEAD + 1.0) / self.cell))
+        c0 = int(np.floor(pose[0] / self.cell)) - k
+        c1 = int(np.floor(pose[1] / self.cell)) - k
+        patch = self.map_patch((c0, c1), 2 * k + 1)
+        occupied = (patch > self.model_of().occupied_threshold).astype(np.uint8)
+        clearance = _core.distance_transform(occupied) * self.cell
+        cells = np.floor(ahead / self.cell).astype(np.int64) - (c0, c1)
+        clr = clearance[cells[:, 1], cells[:, 0]]
+        j = int(np.argmin(clr))
+        narrow = self.cfg.robot.radius + self.cfg.safety_distance + self.cell
+        if not clr[j] < narrow:
+            return False
+        b = (float(ahead[j, 0]), float(ahead[j, 1]))
+        if math.hypot(b[0] - pose[0], b[1] - pose[1]) < self.cfg.robot.radius + 2 * self.cell:
+            return False  # the robot stands in it: closing it would wall the robot in
+        if any(
+            math.hypot(b[0] - q[0], b[1] - q[1]) < BOTTLENECK_SAME_M
+            for q in self.closed + self.reopened
+        ):
+            return False
+        self.closed.append(b)
+        if not self.timed_plan(lambda: self.goal_reachable(pose, g.xy)):
+            self.closed.pop()  # the only way there: keep it open, set the goal aside instead
+            return False
+        return True
+
+    def goal_reachable(self, pose: Pose, xy: tuple[float, float]) -> bool:
+        """Whether a search from the robot over the map round it and `xy` (a square with
+        `DETOUR_MARGIN` metres to spare), the closed passages closed, reaches the cell of `xy`."""
+        lo = np.floor(np.minimum(pose[:2], xy) / self.cell - DETOUR_MARGIN / self.cell)
+        hi = np.ceil(np.maximum(pose[:2], xy) / self.cell + DETOUR_MARGIN / self.cell)
+        side = int(max(hi - lo)) + 1
+        origin = (int(lo[0]), int(lo[1]))
+        patch = self.map_patch(origin, side)
+        start = (int(np.floor(pose[0] / self.cell)), int(np.floor(pose[1] / self.cell)))
+        planner = PatchPlanner(
+            patch, origin, self.cell, self.cfg, self.model_of(), None, start,
+            turn_penalty=False, closed=self.closed_points(),
+        )  # fmt: skip
+        goal = np.floor(np.asarray([xy]) / self.cell).astype(np.int64)
+        return bool(np.isfinite(planner.cost_at(goal)[0]))
+
+    def leg_failed(self, gateway: str) -> None:
+        """The robot could not get to `gateway` on a global leg (the hybrid explorer cuts the
+        current area's link to it; the baseline has no gateways)."""
+
+    def closed_points(self) -> np.ndarray | None:
+        """The closed passages as world points (k, 2) for the planners, or None."""
+        return np.asarray(self.closed, dtype=np.float64) if self.closed else None
+
     def note_arrival(self) -> None:
         """A frontier goal reached `frontier_visits` times without the frontier going away
         cannot be resolved from where the planner can take the robot: set it aside."""
@@ -294,6 +387,10 @@ class Explorer:
 
     # -- the end of a run -------------------------------------------------------------------
 
+    def whole_map_search(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+        """One search from the robot over the whole map: (planner, log-odds, origin)."""
+        raise NotImplementedError
+
     def known_near(self, x: float, y: float) -> int:
         """Known cells of the map within a few cells of (x, y): a set-aside place is tried again
         when this changes."""
@@ -318,6 +415,13 @@ class Explorer:
         for good becomes the goal; else the run is DONE, complete only when no reachable
         frontier is left."""
         choice = self.frontier_goal(planner, arr, origin, None, self.model_of(), pose, True)
+        if choice is None and self.closed:
+            # Nothing is given up for good behind a passage closed on the way: open them all
+            # again (for good: none is closed twice) and search once more.
+            self.reopened += self.closed
+            self.closed.clear()  # in place: the topology updater holds the same list
+            planner, arr, origin = self.whole_map_search(pose)
+            choice = self.frontier_goal(planner, arr, origin, None, self.model_of(), pose, True)
         for _ in range(self.tuning.spin_events):
             if choice is None or self.sweep_visits.arrive(choice[1]) <= self.tuning.set_aside_tries:
                 break
@@ -354,7 +458,8 @@ class Explorer:
           through unknown cells), but not when even that disc cannot (a door narrower than the
           robot);
         * *looked at*: reached and faced `frontier_visits` times, or retried by the final sweep
-          `set_aside_tries` times, without going away; or bordering unknown without room for the
+          `set_aside_tries` times after the robot had once reached it, without going away (a
+          sweep goal the robot never reached stays abandoned); or bordering unknown without room for the
           robot (`leads_to_room`). Its unknown lies where the laser cannot see from any place
           the robot can stand: the inside of furniture seen through a gap in its outline, a
           crack. It does not make the run incomplete.
@@ -374,7 +479,7 @@ class Explorer:
             reason = place.reason if place is not None else f"ignored by {self.strategy.name}"
             if not leads_to_room(arr, origin, o.cells, model, room):
                 self.looked_at.append(_frontier_record(o.look, o.size, "no room for the robot"))
-            elif reason in LOOKED_AT:
+            elif reason == "unresolved" or (reason in LOOKED_AT and self.visits.near(o.look)):
                 self.looked_at.append(_frontier_record(o.look, o.size, reason))
             else:
                 self.abandoned.append(_frontier_record(o.look, o.size, reason))

@@ -157,3 +157,8 @@ class Visits:
         k = (int(xy[0] / self.cell) // self.block, int(xy[1] / self.cell) // self.block)
         self.counts[k] += 1
         return self.counts[k]
+
+    def near(self, xy: tuple[float, float]) -> int:
+        """Arrivals counted in the block of `xy` and the 8 round it (nothing is counted)."""
+        kx, ky = int(xy[0] / self.cell) // self.block, int(xy[1] / self.cell) // self.block
+        return sum(self.counts.get((kx + dx, ky + dy), 0) for dx in (-1, 0, 1) for dy in (-1, 0, 1))

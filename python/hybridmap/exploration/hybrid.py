@@ -29,6 +29,7 @@ class HybridExplorer(Explorer):
         super().__init__(cfg, clock)
         self.hmap = hmap
         self.topo = TopologyUpdater(hmap, cfg)
+        self.topo.closed = self.closed  # the same list: passages closed reach its planners
         self.key: tuple[int, int] | None = None
         self.region = self.topo.region
         self.global_target: str | None = None
@@ -373,6 +374,9 @@ class HybridExplorer(Explorer):
             moves.to(State.LOCAL_EXPLORATION, "fallback goal explored")
             self.decide(moves, pose)
 
+    def whole_map_search(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+        return self.whole_map_planner(pose)
+
     def whole_map_planner(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
         """One search from the robot over the super grid's dense view (a rare rescue, without
         the zigzag term: half the search)."""
@@ -386,8 +390,9 @@ class HybridExplorer(Explorer):
         """A search from `start` over a patch wider than a grid (no grid edge to keep off), without
         the zigzag term: half the search."""
         return PatchPlanner(
-            patch, origin, self.cell, self.cfg, self.hmap.model, None, start, turn_penalty=False
-        )
+            patch, origin, self.cell, self.cfg, self.hmap.model, None, start,
+            turn_penalty=False, closed=self.closed_points(),
+        )  # fmt: skip
 
     def map_patch(self, origin: tuple[int, int], side: int) -> np.ndarray:
         return np.asarray(self.hmap.supergrid.patch(origin, side, side))
@@ -453,6 +458,12 @@ class HybridExplorer(Explorer):
         sends the robot back to the same point, again and again without time passing)."""
         self.visited_gateways.add(gateway)
         self.failed_crossings.add(gateway)
+        self.cut_crossing(gateway)
+
+    def leg_failed(self, gateway: str) -> None:
+        """A leg to `gateway` made no progress (or VFH+ found no way): the current area's link
+        to it is cut, so the next global path does not send the robot the same way again; the
+        topology's re-evaluation may restore it when the map changes."""
         self.cut_crossing(gateway)
 
     def cut_crossing(self, gateway: str) -> None:

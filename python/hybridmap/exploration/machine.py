@@ -133,9 +133,13 @@ def _failing(ex: Explorer, moves: Moves, step: Step) -> Flow:
     """No progress, or the goal's time is up: give the goal up; several in a row: recover."""
     repeated = ex.progress.failures >= ex.tuning.recovery_after
     if ex.goal is not None:
-        ex.give_up(step.event.value)
+        if step.event is Event.NO_PROGRESS:
+            why = ex.fail_goal(step.event.value, step.pose)
+        else:
+            ex.give_up(step.event.value)
+            why = f"goal given up ({step.event.value})"
         if not repeated:
-            moves.to(State.LOCAL_EXPLORATION, f"goal given up ({step.event.value})")
+            moves.to(State.LOCAL_EXPLORATION, why)
     if repeated:
         ex.start_recovery(moves, "goals keep failing")
         return Flow.HOLD
@@ -150,9 +154,10 @@ def _looked(ex: Explorer, moves: Moves, step: Step) -> Flow:
 def _recovered(ex: Explorer, moves: Moves, step: Step) -> Flow:
     """The recovery turn is done. A goal VFH+ found no opening towards is set aside (DESIGN §3:
     a stuck robot recovers, then sets the goal aside)."""
+    why = "recovered"
     if ex.goal is not None:
-        ex.give_up("blocked")
-    moves.to(State.LOCAL_EXPLORATION, "recovered")
+        why = f"recovered; {ex.fail_goal('blocked', step.pose)}"
+    moves.to(State.LOCAL_EXPLORATION, why)
     return Flow.DECIDE
 
 

@@ -24,9 +24,12 @@ class PatchPlanner:
         grid_rect: tuple[int, int, int, int] | None,
         start_cell: tuple[int, int],
         turn_penalty: bool = True,
+        closed: np.ndarray | None = None,
     ) -> None:
         """`turn_penalty` False: no zigzag term (w_turn = 0), a search over cells instead of
-        (cell, heading) states, about half the time."""
+        (cell, heading) states, about half the time. `closed`: world points (k, 2) of passages
+        the robot failed to get through (`Explorer.close_bottleneck`); the search treats the
+        3 x 3 cells round each as occupied (the patch itself, read for frontiers, is kept)."""
         p = cfg.planner
         params = _core.PlannerParams()
         # Narrow passages: the disc must fit, the safety distance is a cost band. Else plan with
@@ -46,7 +49,8 @@ class PatchPlanner:
         self.cell = cell
         self.patch = patch
         self.shape = patch.shape
-        self.planner = _core.LocalPlanner(patch, origin, cell, params, grid_rect, model)
+        self.grid = patch if closed is None else close_cells(patch, origin, cell, closed, model)
+        self.planner = _core.LocalPlanner(self.grid, origin, cell, params, grid_rect, model)
         self.start = start_cell
         self.inside = self._inside(start_cell)
         if self.inside:
@@ -87,3 +91,22 @@ class PatchPlanner:
     def path_world(self, goal: tuple[int, int]) -> np.ndarray:
         cells = np.asarray(self.planner.path(goal), dtype=np.float64).reshape(-1, 2)
         return (cells + 0.5) * self.cell
+
+
+def close_cells(
+    patch: np.ndarray, origin: tuple[int, int], cell: float, points: np.ndarray, model: Any
+) -> np.ndarray:
+    """`patch` with the 3 x 3 cells round each world point of `points` (k, 2) set to the
+    model's most occupied log-odds: a copy when any falls inside, else `patch` itself."""
+    if len(points) == 0:
+        return patch
+    c = np.floor(np.asarray(points, dtype=np.float64) / cell).astype(np.int64)
+    off = np.array([(dx, dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1)])
+    cells = (c[:, None, :] + off[None, :, :]).reshape(-1, 2) - np.asarray(origin)
+    h, w = patch.shape
+    ok = (cells[:, 0] >= 0) & (cells[:, 1] >= 0) & (cells[:, 0] < w) & (cells[:, 1] < h)
+    if not ok.any():
+        return patch
+    out = np.array(patch, dtype=np.float32, order="C", copy=True)
+    out[cells[ok, 1], cells[ok, 0]] = model.clamp_max
+    return out

@@ -42,6 +42,8 @@ class TopologyUpdater:
         self.region = (self.halo, self.halo, n, n)
         self.version = 0
         self._cache: tuple[Any, Any] | None = None
+        #: World points of passages closed to the planners (the explorer's list, shared).
+        self.closed: list[tuple[float, float]] = []
 
     def grid_planner(
         self, key: tuple[int, int], pose: tuple[float, float, float]
@@ -52,13 +54,16 @@ class TopologyUpdater:
         robot is in the same cell: one decision often asks twice (topology, then goals)."""
         start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
         start = (int(start[0]), int(start[1]))
-        stamp = (key, start, self.map_version())
+        stamp = (key, start, self.map_version(), len(self.closed))
         if self._cache is not None and self._cache[0] == stamp:
             cached: tuple[PatchPlanner, np.ndarray, tuple[int, int]] = self._cache[1]
             return cached
         patch, origin = self.hmap.supergrid.grid_patch(key, self.halo)
         origin = (int(origin[0]), int(origin[1]))
-        pl = PatchPlanner(patch, origin, self.cell, self.cfg, self.hmap.model, self.region, start)
+        closed = np.asarray(self.closed, dtype=np.float64) if self.closed else None
+        pl = PatchPlanner(
+            patch, origin, self.cell, self.cfg, self.hmap.model, self.region, start, closed=closed
+        )
         self._cache = (stamp, (pl, patch, origin))
         return pl, patch, origin
 
