@@ -2,7 +2,7 @@
 ``complete`` with coverage_reachable >= 0.98 and no collision.
 
 The slice holds worlds of three families (five procedural floor plans, two damaged plans, three
-shared-world variants) that the hybrid explorer finishes today with a margin (>= 0.989 on seed
+shared-world variants) that the hybrid explorer finishes today with a margin (>= 0.988 on seed
 0): a guard that they stay finished, not a measure of the corpus. The measure is
 bench/bench_corpus.py over every world and three seeds (BENCHMARKS.md); the slice of
 tests/python/test_corpus.py (every family, layout, pixel size and transform) ends complete at
@@ -18,7 +18,7 @@ from hybridmap.sim import explore
 
 SLICE = (
     "floorplan-02", "floorplan-05", "floorplan-13", "floorplan-19", "floorplan-21",
-    "damaged-08", "damaged-15", "shared-autolab-2", "shared-cave-1", "shared-tb3_sandbox-0",
+    "damaged-04", "damaged-15", "shared-autolab-2", "shared-cave-1", "shared-tb3_sandbox-0",
 )  # fmt: skip
 
 
