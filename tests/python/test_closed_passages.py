@@ -71,3 +71,79 @@ def test_the_search_reads_the_closed_copy_and_keeps_the_patch() -> None:
     pl = PatchPlanner(p, (0, 0), CELL, CFG, MODEL, None, (15, 10), closed=_door_point(15))
     assert pl.patch is p
     assert pl.grid is not p
+
+
+class _Dense:
+    """A fixed log-odds array with the read API the global explorer uses (origin (0, 0))."""
+
+    def __init__(self, arr: np.ndarray) -> None:
+        self.arr = arr
+        self.origin = (0, 0)
+
+    def array(self) -> np.ndarray:
+        return self.arr
+
+    def world_to_cell(self, x: float, y: float) -> tuple[int, int]:
+        return (int(np.floor(x / CELL)), int(np.floor(y / CELL)))
+
+    def patch(self, origin: tuple[int, int], w: int, h: int) -> np.ndarray:
+        out = np.zeros((h, w), np.float32)
+        x0, y0 = origin
+        sx0, sy0 = max(x0, 0), max(y0, 0)
+        sx1, sy1 = min(x0 + w, self.arr.shape[1]), min(y0 + h, self.arr.shape[0])
+        if sx0 < sx1 and sy0 < sy1:
+            out[sy0 - y0 : sy1 - y0, sx0 - x0 : sx1 - x0] = self.arr[sy0:sy1, sx0:sx1]
+        return out
+
+
+def _explorer_before(door_cols: tuple[int, int], other_door: bool, robot_y: float):
+    """A global explorer whose goal leads from below a wall (rows 29-30) up through a door of
+    `door_cols` at column 15, the robot at (15.5 cells, robot_y) on the path."""
+    from hybridmap.exploration import GlobalExplorer
+    from hybridmap.exploration.goals import Goal, GoalKind
+
+    p = np.full((60, 60), FREE, np.float32)
+    p[29:31, :] = OCC
+    p[29:31, door_cols[0] : door_cols[1]] = FREE
+    if other_door:
+        p[29:31, 40:52] = FREE
+    ex = GlobalExplorer(_Dense(p), MODEL, CFG, lambda: 0.0)
+    x = 15.5 * CELL
+    path = np.array([(x, y) for y in np.arange(robot_y, 50 * CELL, CELL / 2)])
+    ex.goal = Goal.along(GoalKind.FRONTIER, path, look_at=(x, 50 * CELL))
+    return ex, (x, robot_y, np.pi / 2)
+
+
+def test_a_door_the_robot_stalls_before_is_closed_when_there_is_a_way_round() -> None:
+    """A 7-cell (0.49 m) door 0.45 m ahead, another door elsewhere: closed, at the door."""
+    ex, pose = _explorer_before((12, 19), True, 23.0 * CELL)
+    assert ex.close_bottleneck(pose)
+    (bx, by) = ex.closed[0]
+    assert abs(by - 30 * CELL) <= 2 * CELL and abs(bx - pose[0]) < CELL
+
+
+def test_the_only_way_is_never_closed() -> None:
+    """The same door with no other: the goal would become unreachable, so it stays open."""
+    ex, pose = _explorer_before((12, 19), False, 23.0 * CELL)
+    assert not ex.close_bottleneck(pose)
+    assert ex.closed == []
+
+
+def test_a_wide_opening_is_not_a_bottleneck() -> None:
+    """A 24-cell (1.7 m) opening has clearance to spare: a stall there is no passage's fault."""
+    ex, pose = _explorer_before((4, 28), True, 23.0 * CELL)
+    assert not ex.close_bottleneck(pose)
+
+
+def test_a_door_the_robot_stands_in_is_not_closed() -> None:
+    """Closing the door the robot is in would wall it in."""
+    ex, pose = _explorer_before((12, 19), True, 29.5 * CELL)
+    assert not ex.close_bottleneck(pose)
+
+
+def test_a_passage_is_closed_once() -> None:
+    """A second stall at the same door does not close it again (the goal is then set aside)."""
+    ex, pose = _explorer_before((12, 19), True, 23.0 * CELL)
+    assert ex.close_bottleneck(pose)
+    assert not ex.close_bottleneck(pose)
+    assert len(ex.closed) == 1
