@@ -106,3 +106,35 @@ def test_global_origin_is_honoured() -> None:
         CFG.robot.radius - CELL / 2, CELL,
     )  # fmt: skip
     assert m.shape == (60, 60) and m[30, 50]
+
+
+def test_a_robot_shut_in_a_pocket_does_not_call_the_rest_unreachable() -> None:
+    """The robot ends in a pocket whose only way out the map draws 0.28 m wide (narrower than
+    even the thinner disc); a frontier lies on the other side, where the run started. Seen from
+    the robot alone it would be 'no passage' and the run complete; reached from the start it
+    is a frontier the map may draw out of reach: the run is incomplete."""
+    from hybridmap.exploration import GlobalExplorer
+    from hybridmap.exploration.explorer import MAYBE_PASSABLE
+    from hybridmap.planning.patch import PatchPlanner
+
+    p = np.full((60, 80), FREE, np.float32)
+    p[:, 50:52] = OCC
+    p[28:32, 50:52] = FREE  # the 4-cell gap
+    p[20:40, 0:8] = UNKNOWN  # unexplored, where the run began
+
+    class _Dense:
+        origin = (0, 0)
+
+        def array(self) -> np.ndarray:
+            return p
+
+    ex = GlobalExplorer(_Dense(), MODEL, CFG, lambda: 0.0)
+    ex.first_xy = (20.5 * CELL, 30.5 * CELL)
+    robot = (65, 30)
+    planner = PatchPlanner(p, (0, 0), CELL, CFG, MODEL, None, robot, turn_penalty=False)
+    ex.account_for_frontiers(planner, p, (0, 0))
+    assert ex.unreachable and {f["reason"] for f in ex.unreachable} == {MAYBE_PASSABLE}
+    assert ex.outcome == "incomplete"
+    ex.first_xy = None  # the same, judged from the robot only
+    ex.account_for_frontiers(planner, p, (0, 0))
+    assert ex.outcome == "complete"

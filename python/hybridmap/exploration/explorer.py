@@ -91,6 +91,7 @@ class Explorer:
         # Reachable frontiers the robot looked at without resolving them (account_for_frontiers).
         self.looked_at: list[dict[str, Any]] = []
         self.incomplete_unreachable = 0  # unreachable frontiers that make the run incomplete
+        self.first_xy: tuple[float, float] | None = None  # where the run started
         # Passages the robot failed to get through: closed to the planners (close_bottleneck),
         # and those opened again when nothing else was left (`sweep`).
         self.closed: list[tuple[float, float]] = []
@@ -117,6 +118,8 @@ class Explorer:
 
     def react(self, event: Event, pose: Pose, key: tuple[int, int] | None = None) -> None:
         """One decision, on an event of the step loop."""
+        if self.first_xy is None:
+            self.first_xy = (pose[0], pose[1])
         self.progress.note(pose, self.t)
         self.command = None
         self.keep_progress = False
@@ -453,8 +456,9 @@ class Explorer:
         * *abandoned* (the run is incomplete): a reachable frontier the robot gave up for
           another reason than having looked at it (no progress, timeout, blocked);
         * *unreachable*: no search from the robot reaches it; the run is incomplete too when a
-          disc of the robot's radius less half a map cell could reach it over every cell not marked
-          occupied (`passable_mask`: a passage the map may draw too narrow, or one
+          disc of the robot's radius less half a map cell could reach it, from the robot or from
+          where the run started, over every cell not marked occupied (`passable_mask`: a
+          passage the map may draw too narrow, or one
           through unknown cells), but not when even that disc cannot (a door narrower than the
           robot);
         * *looked at*: reached and faced `frontier_visits` times, or retried by the final sweep
@@ -484,7 +488,15 @@ class Explorer:
             else:
                 self.abandoned.append(_frontier_record(o.look, o.size, reason))
         if left:
-            passable = passable_mask(arr, origin, model, planner.start, slack, self.cell)
+            # From the robot, and from where the run started: a robot that crawled into a pocket
+            # whose way out the map now draws too narrow must not call the rest unreachable.
+            starts = [planner.start]
+            if self.first_xy is not None:
+                fx, fy = (int(np.floor(v / self.cell)) for v in self.first_xy)
+                starts.append((fx, fy))
+            passable = np.zeros(arr.shape, dtype=bool)
+            for start in starts:
+                passable |= passable_mask(arr, origin, model, start, slack, self.cell)
             for xy, cells in left:
                 cx, cy = cells[:, 0] - origin[0], cells[:, 1] - origin[1]
                 if passable[cy, cx].any():
