@@ -228,8 +228,10 @@ class Explorer:
         was stuck before a narrow passage on its path, the passage is closed to the planners and
         the goal dropped without being set aside: the next plan goes round, or finds the goal
         unreachable. A passage is closed only when the goal stays reachable without it
-        (`goal_reachable`): the only way there is never closed. Else the goal is set aside
-        (`give_up`). Returns what was done, for the log."""
+        (`goal_reachable`: the only way there is never closed) and the robot is not standing
+        in it, and the final sweep opens every closed passage again (`sweep`). Else the goal is
+        set aside (`give_up`); a failed gateway leg also cuts the way to that gateway
+        (`leg_failed`). Returns what was done, for the log."""
         if self.close_bottleneck(pose):
             self.goal = None
             self.progress.failures += 1
@@ -456,17 +458,16 @@ class Explorer:
         * *abandoned* (the run is incomplete): a reachable frontier the robot gave up for
           another reason than having looked at it (no progress, timeout, blocked);
         * *unreachable*: no search from the robot reaches it; the run is incomplete too when a
-          disc of the robot's radius less half a map cell could reach it, from the robot or from
-          where the run started, over every cell not marked occupied (`passable_mask`: a
-          passage the map may draw too narrow, or one
-          through unknown cells), but not when even that disc cannot (a door narrower than the
-          robot);
-        * *looked at*: reached and faced `frontier_visits` times, or retried by the final sweep
-          `set_aside_tries` times after the robot had once reached it, without going away (a
-          sweep goal the robot never reached stays abandoned); or bordering unknown without room for the
-          robot (`leads_to_room`). Its unknown lies where the laser cannot see from any place
-          the robot can stand: the inside of furniture seen through a gap in its outline, a
-          crack. It does not make the run incomplete.
+          disc of the robot's radius less half a map cell could reach it, from the robot or
+          from where the run started, over every cell not marked occupied (`passable_mask`: a
+          passage the map may draw too narrow, or one through unknown cells), but not when
+          even that disc cannot (a door narrower than the robot);
+        * *looked at*: reached and faced `frontier_visits` times, or retried by the final
+          sweep `set_aside_tries` times after the robot had once reached it, without going
+          away (a sweep goal the robot never reached stays abandoned); or bordering unknown
+          without room for the robot (`leads_to_room`). Its unknown lies where the laser
+          cannot see from any place the robot can stand: the inside of furniture seen through
+          a gap in its outline, a crack. It does not make the run incomplete.
 
         stats.json lists all three (`abandoned_frontiers`, `unreachable_frontiers`,
         `looked_at_frontiers`)."""
