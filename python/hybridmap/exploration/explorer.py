@@ -34,6 +34,8 @@ BOTTLENECK_AHEAD = 1.0
 BOTTLENECK_SAME_M = 0.3
 #: Margin round the robot and its goal of the search that checks a detour exists (metres).
 DETOUR_MARGIN = 8.0
+#: Largest side (cells) of that search; beyond it the passage is not closed.
+DETOUR_MAX_CELLS = 1500
 #: Longest side (cells) of a path's bounding box that `Explorer.path_clear` reads.
 HOLD_PATH_CELLS = 400
 
@@ -286,10 +288,13 @@ class Explorer:
 
     def goal_reachable(self, pose: Pose, xy: tuple[float, float]) -> bool:
         """Whether a search from the robot over the map round it and `xy` (a square with
-        `DETOUR_MARGIN` metres to spare), the closed passages closed, reaches the cell of `xy`."""
+        `DETOUR_MARGIN` metres to spare, at most `DETOUR_MAX_CELLS` a side, else False), the
+        closed passages closed, reaches the cell of `xy`."""
         lo = np.floor(np.minimum(pose[:2], xy) / self.cell - DETOUR_MARGIN / self.cell)
         hi = np.ceil(np.maximum(pose[:2], xy) / self.cell + DETOUR_MARGIN / self.cell)
         side = int(max(hi - lo)) + 1
+        if side > DETOUR_MAX_CELLS:
+            return False  # (a goal this far: no search of that size on a failure)
         origin = (int(lo[0]), int(lo[1]))
         patch = self.map_patch(origin, side)
         start = (int(np.floor(pose[0] / self.cell)), int(np.floor(pose[1] / self.cell)))
