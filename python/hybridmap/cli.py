@@ -34,6 +34,7 @@ from .cli_common import (
     recorded_base_config,
 )
 from .config import MAPPERS, ExplorationConfig, check_above
+from .exploration.explorer import MAYBE_PASSABLE
 from .flags import add_config_arguments, config_from_args, finite_float, flag_used, integer
 from .rosbag import mapbag
 
@@ -200,8 +201,6 @@ def _abandoned_note(s: dict[str, Any]) -> str:
     """ " (3 frontiers abandoned, 1 unreachable through a passage the map may draw too narrow)"
     for a run that left frontiers it should have explored, else ""."""
     n = len(s.get("abandoned_frontiers", []))
-    from .exploration.explorer import MAYBE_PASSABLE
-
     k = sum(f["reason"] == MAYBE_PASSABLE for f in s.get("unreachable_frontiers", []))
     parts = [f"{n} reachable frontier{'s' if n != 1 else ''} abandoned"] if n else []
     if k:

@@ -258,11 +258,7 @@ def exploration_run_stats(
         abandoned_frontiers=list(explorer.abandoned),
         unreachable_frontiers=list(explorer.unreachable),
         looked_at_frontiers=list(explorer.looked_at),
-        closed_passages=[
-            {"x": round(x, 3), "y": round(y, 3), "reopened": again}
-            for pts, again in ((explorer.closed, False), (explorer.reopened, True))
-            for x, y in pts
-        ],
+        closed_passages=explorer.closed.records(),
         seed=seed,
     )
     return RunStats(

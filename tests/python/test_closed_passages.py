@@ -118,7 +118,7 @@ def test_a_door_the_robot_stalls_before_is_closed_when_there_is_a_way_round() ->
     """A 7-cell (0.49 m) door 0.45 m ahead, another door elsewhere: closed, at the door."""
     ex, pose = _explorer_before((12, 19), True, 23.0 * CELL)
     assert ex.close_bottleneck(pose)
-    (bx, by) = ex.closed[0]
+    (bx, by) = ex.closed.points[0]
     assert abs(by - 30 * CELL) <= 2 * CELL and abs(bx - pose[0]) < CELL
 
 
@@ -126,7 +126,7 @@ def test_the_only_way_is_never_closed() -> None:
     """The same door with no other: the goal would become unreachable, so it stays open."""
     ex, pose = _explorer_before((12, 19), False, 23.0 * CELL)
     assert not ex.close_bottleneck(pose)
-    assert ex.closed == []
+    assert ex.closed.points == []
 
 
 def test_a_wide_opening_is_not_a_bottleneck() -> None:
@@ -146,4 +146,19 @@ def test_a_passage_is_closed_once() -> None:
     ex, pose = _explorer_before((12, 19), True, 23.0 * CELL)
     assert ex.close_bottleneck(pose)
     assert not ex.close_bottleneck(pose)
-    assert len(ex.closed) == 1
+    assert len(ex.closed.points) == 1
+
+
+def test_every_change_of_the_closed_set_moves_its_version() -> None:
+    """The planners' caches are keyed on the version: a passage closed after the final sweep
+    reopened as many must not look like the set before."""
+    from hybridmap.planning.patch import ClosedPassages
+
+    c = ClosedPassages()
+    c.add((1.0, 1.0))
+    seen = c.version
+    c.reopen_all()
+    c.add((5.0, 5.0))
+    assert len(c.points) == 1 and c.version != seen
+    assert c.seen_near((1.1, 1.0), 0.3) and c.seen_near((5.0, 5.1), 0.3)
+    assert [r["reopened"] for r in c.records()] == [False, True]

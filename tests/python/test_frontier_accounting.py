@@ -25,6 +25,21 @@ def _groups(patch: np.ndarray, origin: tuple[int, int] = (0, 0)) -> list[np.ndar
     return [np.asarray(g.cells, dtype=np.int64).reshape(-1, 2) for g in groups]
 
 
+def _reader(patch: np.ndarray, origin: tuple[int, int]):  # type: ignore[no-untyped-def]
+    """`Explorer.map_patch` over `patch`: a square of log-odds, unknown beyond the patch."""
+
+    def read(at: tuple[int, int], side: int) -> np.ndarray:
+        out = np.zeros((side, side), np.float32)
+        x0, y0 = at[0] - origin[0], at[1] - origin[1]
+        sx0, sy0 = max(x0, 0), max(y0, 0)
+        sx1, sy1 = min(x0 + side, patch.shape[1]), min(y0 + side, patch.shape[0])
+        if sx0 < sx1 and sy0 < sy1:
+            out[sy0 - y0 : sy1 - y0, sx0 - x0 : sx1 - x0] = patch[sy0:sy1, sx0:sx1]
+        return out
+
+    return read
+
+
 def _pocket(inner: int) -> np.ndarray:
     """Free space round a block of `inner` x `inner` unknown cells whose occupied outline lacks
     its right side: the unseen inside of a piece of furniture whose face the map drew free."""
@@ -44,10 +59,10 @@ def test_a_pocket_the_disc_cannot_fit_in_leads_nowhere(origin: tuple[int, int]) 
     small = _pocket(4)
     groups = _groups(small, origin)
     assert len(groups) == 1
-    assert not leads_to_room(small, origin, groups[0], MODEL, ROOM)
+    assert not leads_to_room(_reader(small, origin), groups[0], MODEL, ROOM)
     big = _pocket(12)
     (cells,) = _groups(big, origin)
-    assert leads_to_room(big, origin, cells, MODEL, ROOM)
+    assert leads_to_room(_reader(big, origin), cells, MODEL, ROOM)
 
 
 def test_open_unknown_beyond_a_frontier_has_room() -> None:
@@ -55,7 +70,7 @@ def test_open_unknown_beyond_a_frontier_has_room() -> None:
     p = np.full((40, 40), FREE, np.float32)
     p[:, 25:] = UNKNOWN
     (cells,) = _groups(p)
-    assert leads_to_room(p, (0, 0), cells, MODEL, ROOM)
+    assert leads_to_room(_reader(p, (0, 0)), cells, MODEL, ROOM)
 
 
 def test_a_frontier_on_the_patch_edge_reads_unknown_beyond() -> None:
@@ -63,7 +78,7 @@ def test_a_frontier_on_the_patch_edge_reads_unknown_beyond() -> None:
     p = np.full((20, 20), FREE, np.float32)
     p[:, 18:] = UNKNOWN
     (cells,) = _groups(p)
-    assert leads_to_room(p, (0, 0), cells, MODEL, ROOM)
+    assert leads_to_room(_reader(p, (0, 0)), cells, MODEL, ROOM)
 
 
 def _wall_with_gap(gap: int, fill: float = FREE) -> np.ndarray:
@@ -79,21 +94,25 @@ def _wall_with_gap(gap: int, fill: float = FREE) -> np.ndarray:
 def test_passage_wider_than_the_thinner_disc_is_passable() -> None:
     """A 9-cell (0.63 m) gap passes a disc of the radius less half a cell: the far side is in
     the mask, as is the start side."""
-    m = passable_mask(_wall_with_gap(9), (0, 0), MODEL, (10, 30), CFG.robot.radius - CELL / 2, CELL)
+    m = passable_mask(
+        _wall_with_gap(9), (0, 0), MODEL, [(10, 30)], CFG.robot.radius - CELL / 2, CELL
+    )
     assert m[30, 10] and m[30, 50]
 
 
 def test_passage_narrower_than_the_thinner_disc_is_not() -> None:
     """A 5-cell (0.35 m) gap does not: even a disc half a cell thinner than the robot (0.43 m
     across) would not get through, so a frontier beyond it is a door too narrow for the robot."""
-    m = passable_mask(_wall_with_gap(5), (0, 0), MODEL, (10, 30), CFG.robot.radius - CELL / 2, CELL)
+    m = passable_mask(
+        _wall_with_gap(5), (0, 0), MODEL, [(10, 30)], CFG.robot.radius - CELL / 2, CELL
+    )
     assert m[30, 10] and not m[30, 50]
 
 
 def test_unknown_cells_count_as_passable() -> None:
     """A gap the map has not seen yet (unknown cells) is no obstacle to the optimistic disc."""
     m = passable_mask(
-        _wall_with_gap(9, UNKNOWN), (0, 0), MODEL, (10, 30), CFG.robot.radius - CELL / 2, CELL
+        _wall_with_gap(9, UNKNOWN), (0, 0), MODEL, [(10, 30)], CFG.robot.radius - CELL / 2, CELL
     )
     assert m[30, 50]
 
@@ -102,7 +121,7 @@ def test_global_origin_is_honoured() -> None:
     """The start is a global cell; the mask is in the patch's frame."""
     origin = (-100, 40)
     m = passable_mask(
-        _wall_with_gap(9), origin, MODEL, (origin[0] + 10, origin[1] + 30),
+        _wall_with_gap(9), origin, MODEL, [(origin[0] + 10, origin[1] + 30)],
         CFG.robot.radius - CELL / 2, CELL,
     )  # fmt: skip
     assert m.shape == (60, 60) and m[30, 50]
@@ -127,6 +146,9 @@ def test_a_robot_shut_in_a_pocket_does_not_call_the_rest_unreachable() -> None:
 
         def array(self) -> np.ndarray:
             return p
+
+        def patch(self, at: tuple[int, int], w: int, h: int) -> np.ndarray:
+            return _reader(p, (0, 0))(at, w)
 
     ex = GlobalExplorer(_Dense(), MODEL, CFG, lambda: 0.0)
     ex.first_xy = (20.5 * CELL, 30.5 * CELL)

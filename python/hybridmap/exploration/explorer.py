@@ -14,6 +14,7 @@ from .. import _core
 from ..config import ExplorationConfig
 from ..geometry import wrap_angle
 from ..planning import PatchPlanner
+from ..planning.patch import ClosedPassages
 from .frontiers import Region, frontier_options, leads_to_room, passable_mask
 from .goals import Goal, GoalKind, SetAside, Visits
 from .machine import Event, Flow, Moves, State, StateMachine, Step, handler_for, tail
@@ -92,12 +93,9 @@ class Explorer:
         self.unreachable: list[dict[str, Any]] = []
         # Reachable frontiers the robot looked at without resolving them (account_for_frontiers).
         self.looked_at: list[dict[str, Any]] = []
-        self.incomplete_unreachable = 0  # unreachable frontiers that make the run incomplete
         self.first_xy: tuple[float, float] | None = None  # where the run started
-        # Passages the robot failed to get through: closed to the planners (close_bottleneck),
-        # and those opened again when nothing else was left (`sweep`).
-        self.closed: list[tuple[float, float]] = []
-        self.reopened: list[tuple[float, float]] = []
+        # Passages the robot failed to get through, closed to the planners (close_bottleneck).
+        self.closed = ClosedPassages()
         self.visits = Visits(self.cell, self.tuning.visit_block_cells)
         self.sweep_visits = Visits(self.cell, self.tuning.visit_block_cells)  # sweep's choices
         self.progress = Progress(self.tuning.moved_m)
@@ -275,14 +273,11 @@ class Explorer:
         b = (float(ahead[j, 0]), float(ahead[j, 1]))
         if math.hypot(b[0] - pose[0], b[1] - pose[1]) < self.cfg.robot.radius + 2 * self.cell:
             return False  # the robot stands in it: closing it would wall the robot in
-        if any(
-            math.hypot(b[0] - q[0], b[1] - q[1]) < BOTTLENECK_SAME_M
-            for q in self.closed + self.reopened
-        ):
+        if self.closed.seen_near(b, BOTTLENECK_SAME_M):
             return False
-        self.closed.append(b)
+        self.closed.add(b)
         if not self.timed_plan(lambda: self.goal_reachable(pose, g.xy)):
-            self.closed.pop()  # the only way there: keep it open, set the goal aside instead
+            self.closed.drop_last()  # the only way there: keep it open, set the goal aside
             return False
         return True
 
@@ -300,7 +295,7 @@ class Explorer:
         start = (int(np.floor(pose[0] / self.cell)), int(np.floor(pose[1] / self.cell)))
         planner = PatchPlanner(
             patch, origin, self.cell, self.cfg, self.model_of(), None, start,
-            turn_penalty=False, closed=self.closed_points(),
+            turn_penalty=False, closed=self.closed.array(),
         )  # fmt: skip
         goal = np.floor(np.asarray([xy]) / self.cell).astype(np.int64)
         return bool(np.isfinite(planner.cost_at(goal)[0]))
@@ -308,10 +303,6 @@ class Explorer:
     def leg_failed(self, gateway: str) -> None:
         """The robot could not get to `gateway` on a global leg (the hybrid explorer cuts the
         current area's link to it; the baseline has no gateways)."""
-
-    def closed_points(self) -> np.ndarray | None:
-        """The closed passages as world points (k, 2) for the planners, or None."""
-        return np.asarray(self.closed, dtype=np.float64) if self.closed else None
 
     def note_arrival(self) -> None:
         """A frontier goal reached `frontier_visits` times without the frontier going away
@@ -428,8 +419,7 @@ class Explorer:
         if choice is None and self.closed:
             # Nothing is given up for good behind a passage closed on the way: open them all
             # again (for good: none is closed twice) and search once more.
-            self.reopened += self.closed
-            self.closed.clear()  # in place: the topology updater holds the same list
+            self.closed.reopen_all()
             planner, arr, origin = self.whole_map_search(pose)
             choice = self.frontier_goal(planner, arr, origin, None, self.model_of(), pose, True)
         for _ in range(self.tuning.spin_events):
@@ -448,7 +438,7 @@ class Explorer:
         self.account_for_frontiers(planner, arr, origin)
         why = (
             f"{len(self.abandoned)} reachable frontier(s) abandoned, "
-            f"{self.incomplete_unreachable} unreachable through passages the map may draw too narrow"
+            f"{self.maybe_passable()} unreachable through passages the map may draw too narrow"
             if self.outcome == "incomplete"
             else "no reachable frontier left"
         )
@@ -483,11 +473,10 @@ class Explorer:
         slack = self.cfg.robot.radius - 0.5 * self.cell
         room = slack / self.cell
         self.abandoned, self.looked_at, self.unreachable = [], [], []
-        self.incomplete_unreachable = 0
         for o in options:
             place = self.set_aside.abandoned_near(o.look)
             reason = place.reason if place is not None else f"ignored by {self.strategy.name}"
-            if not leads_to_room(arr, origin, o.cells, model, room):
+            if not leads_to_room(self.map_patch, o.cells, model, room):
                 self.looked_at.append(_frontier_record(o.look, o.size, "no room for the robot"))
             elif reason == "unresolved" or (reason in LOOKED_AT and self.visits.near(o.look)):
                 self.looked_at.append(_frontier_record(o.look, o.size, reason))
@@ -500,16 +489,10 @@ class Explorer:
             if self.first_xy is not None:
                 fx, fy = (int(np.floor(v / self.cell)) for v in self.first_xy)
                 starts.append((fx, fy))
-            passable = np.zeros(arr.shape, dtype=bool)
-            for start in starts:
-                passable |= passable_mask(arr, origin, model, start, slack, self.cell)
+            passable = passable_mask(arr, origin, model, starts, slack, self.cell)
             for xy, cells in left:
                 cx, cy = cells[:, 0] - origin[0], cells[:, 1] - origin[1]
-                if passable[cy, cx].any():
-                    self.incomplete_unreachable += 1
-                    why = MAYBE_PASSABLE
-                else:
-                    why = NO_PASSAGE
+                why = MAYBE_PASSABLE if passable[cy, cx].any() else NO_PASSAGE
                 self.unreachable.append(_frontier_record(xy, len(cells), why))
 
     def model_of(self) -> Any:
@@ -518,7 +501,11 @@ class Explorer:
     @property
     def outcome(self) -> str:
         """How a run that reached DONE ended: complete, or incomplete with frontiers abandoned."""
-        return "incomplete" if self.abandoned or self.incomplete_unreachable else "complete"
+        return "incomplete" if self.abandoned or self.maybe_passable() else "complete"
+
+    def maybe_passable(self) -> int:
+        """The unreachable frontiers left that make the run incomplete (`MAYBE_PASSABLE`)."""
+        return sum(f["reason"] == MAYBE_PASSABLE for f in self.unreachable)
 
 
 def _frontier_record(xy: tuple[float, float], size: int, reason: str) -> dict[str, Any]:

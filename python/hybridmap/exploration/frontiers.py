@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -97,8 +98,7 @@ _NEIGHBOURS = np.array([(dx, dy) for dy in (-1, 0, 1) for dx in (-1, 0, 1) if dx
 
 
 def leads_to_room(
-    patch: np.ndarray,
-    origin: tuple[int, int],
+    read: Callable[[tuple[int, int], int], np.ndarray],
     cells: np.ndarray,
     model: _core.SensorModel,
     room_cells: float,
@@ -111,20 +111,14 @@ def leads_to_room(
     no pose of the robot's disc can enter: the unseen inside of a piece of furniture seen
     through a gap in its outline, a crack between two obstacles. Only the map's occupied cells
     count as obstacles (unknown and uncertain ones may be free), so the test errs towards
-    "room". Reads a window of `patch` (log-odds, [r, c] = global cell origin + (c, r)) around
-    the group; cells beyond the patch read unknown."""
+    "room". `read(origin, side)` gives the map's log-odds over a square of cells (unknown
+    beyond the map: `Explorer.map_patch`); a square round the group is read."""
     if len(cells) == 0:
         return False
     m = int(np.ceil(room_cells)) + 2
     lo = cells.min(axis=0) - m
-    hi = cells.max(axis=0) + m + 1
-    h, w = patch.shape
-    x0, y0 = int(lo[0]) - origin[0], int(lo[1]) - origin[1]
-    x1, y1 = int(hi[0]) - origin[0], int(hi[1]) - origin[1]
-    win = np.zeros((y1 - y0, x1 - x0), dtype=np.float32)  # beyond the patch: unknown
-    sx0, sy0, sx1, sy1 = max(x0, 0), max(y0, 0), min(x1, w), min(y1, h)
-    if sx0 < sx1 and sy0 < sy1:
-        win[sy0 - y0 : sy1 - y0, sx0 - x0 : sx1 - x0] = patch[sy0:sy1, sx0:sx1]
+    side = int((cells.max(axis=0) - lo).max()) + m + 1
+    win = read((int(lo[0]), int(lo[1])), side)
     occupied = win > model.occupied_threshold
     room = _core.distance_transform(occupied.astype(np.uint8)) >= room_cells
     room &= win == 0
@@ -158,22 +152,25 @@ def passable_mask(
     patch: np.ndarray,
     origin: tuple[int, int],
     model: _core.SensorModel,
-    start: tuple[int, int],
+    starts: Sequence[tuple[int, int]],
     radius_m: float,
     cell: float,
 ) -> np.ndarray:
     """The cells of `patch` (log-odds, [r, c] = global cell origin + (c, r)) whose centre a disc
-    of `radius_m` could reach from global cell `start` if every cell the map does not mark
-    occupied were free: the most the robot could reach were the unknown all free (C++ flood
-    fill of `WorldRaster.reachable_mask`; the patch is ringed with free cells, as the world
-    beyond the map is unknown). bool, the patch's shape."""
+    of `radius_m` could reach from one of the global cells `starts` if every cell the map does
+    not mark occupied were free: the most the robot could reach were the unknown all free (C++
+    flood fill of `WorldRaster.reachable_mask`; the patch is ringed with free cells, as the
+    world beyond the map is unknown). bool, the patch's shape."""
     pad = int(math.ceil(radius_m / cell)) + 2
     occ = np.zeros((patch.shape[0] + 2 * pad, patch.shape[1] + 2 * pad), dtype=np.uint8)
     occ[pad:-pad, pad:-pad] = patch > model.occupied_threshold
     x0, y0 = (origin[0] - pad) * cell, (origin[1] - pad) * cell
     raster = _core.WorldRaster(occ, cell, cell, x0, y0)
-    sx, sy = (start[0] + 0.5) * cell, (start[1] + 0.5) * cell
-    if raster.occupied_at(sx, sy):
-        return np.zeros(patch.shape, dtype=bool)
-    mask = np.asarray(raster.reachable_mask(sx, sy, radius_m), dtype=bool)
+    mask = np.zeros(occ.shape, dtype=bool)
+    for start in starts:
+        sx, sy = (start[0] + 0.5) * cell, (start[1] + 0.5) * cell
+        c, r = start[0] - origin[0] + pad, start[1] - origin[1] + pad
+        inside = 0 <= r < occ.shape[0] and 0 <= c < occ.shape[1]
+        if inside and not mask[r, c] and not raster.occupied_at(sx, sy):  # (a new component)
+            mask |= np.asarray(raster.reachable_mask(sx, sy, radius_m), dtype=bool)
     return mask[pad:-pad, pad:-pad]

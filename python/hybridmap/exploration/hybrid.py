@@ -29,7 +29,7 @@ class HybridExplorer(Explorer):
         super().__init__(cfg, clock)
         self.hmap = hmap
         self.topo = TopologyUpdater(hmap, cfg)
-        self.topo.closed = self.closed  # the same list: passages closed reach its planners
+        self.topo.closed = self.closed  # one object: the passages closed reach its planners
         self.key: tuple[int, int] | None = None
         self.region = self.topo.region
         self.global_target: str | None = None
@@ -176,7 +176,7 @@ class HybridExplorer(Explorer):
             if target is None and self.fallback_frontier(moves, pose):
                 return
             if target is None:
-                self.sweep(moves, pose, *self.whole_map_planner(pose))
+                self.sweep(moves, pose, *self.whole_map_search(pose))
                 return
             if fresh and self.over_budget(target):
                 continue
@@ -357,7 +357,7 @@ class HybridExplorer(Explorer):
         ):
             return False
         self.fallbacks += 0 if replan else 1
-        planner, arr, origin = self.whole_map_planner(pose)
+        planner, arr, origin = self.whole_map_search(pose)
         choice = self.frontier_goal(planner, arr, origin, None, self.hmap.model, pose)
         if choice is None:
             return False
@@ -375,9 +375,6 @@ class HybridExplorer(Explorer):
             self.decide(moves, pose)
 
     def whole_map_search(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
-        return self.whole_map_planner(pose)
-
-    def whole_map_planner(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
         """One search from the robot over the super grid's dense view (a rare rescue, without
         the zigzag term: half the search)."""
         arr, origin = self.hmap.dense()
@@ -391,7 +388,7 @@ class HybridExplorer(Explorer):
         the zigzag term: half the search."""
         return PatchPlanner(
             patch, origin, self.cell, self.cfg, self.hmap.model, None, start,
-            turn_penalty=False, closed=self.closed_points(),
+            turn_penalty=False, closed=self.closed.array(),
         )  # fmt: skip
 
     def map_patch(self, origin: tuple[int, int], side: int) -> np.ndarray:

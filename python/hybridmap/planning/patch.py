@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -110,3 +111,50 @@ def close_cells(
     out = np.array(patch, dtype=np.float32, order="C", copy=True)
     out[cells[ok, 1], cells[ok, 0]] = model.clamp_max
     return out
+
+
+@dataclass
+class ClosedPassages:
+    """Narrow passages the robot failed to get through (`Explorer.close_bottleneck`): closed to
+    the planners until the final sweep opens them all again. `version` changes with every
+    change, for the planners' caches; one object is shared by the explorer and its topology
+    updater."""
+
+    points: list[tuple[float, float]] = field(default_factory=list)
+    reopened: list[tuple[float, float]] = field(default_factory=list)
+    version: int = 0
+
+    def __bool__(self) -> bool:
+        return bool(self.points)
+
+    def seen_near(self, xy: tuple[float, float], within: float) -> bool:
+        """Whether a passage closed now or before lies within `within` metres of `xy`."""
+        return any(
+            math.hypot(xy[0] - q[0], xy[1] - q[1]) < within for q in self.points + self.reopened
+        )
+
+    def add(self, xy: tuple[float, float]) -> None:
+        self.points.append(xy)
+        self.version += 1
+
+    def drop_last(self) -> None:
+        self.points.pop()
+        self.version += 1
+
+    def reopen_all(self) -> None:
+        """Open every closed passage again, for good (none is closed twice)."""
+        self.reopened += self.points
+        self.points = []
+        self.version += 1
+
+    def array(self) -> np.ndarray | None:
+        """The closed passages as world points (k, 2) for `PatchPlanner(closed=)`, or None."""
+        return np.asarray(self.points, dtype=np.float64) if self.points else None
+
+    def records(self) -> list[dict[str, Any]]:
+        """For stats.json: {x, y, reopened} of every passage closed in the run."""
+        return [
+            {"x": round(x, 3), "y": round(y, 3), "reopened": again}
+            for pts, again in ((self.points, False), (self.reopened, True))
+            for x, y in pts
+        ]

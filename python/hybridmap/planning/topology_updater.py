@@ -13,7 +13,7 @@ from .. import _core
 from ..config import ExplorationConfig
 from ..edges import edge_between, edge_step
 from ..topology import as_gateway_info
-from .patch import PatchPlanner
+from .patch import ClosedPassages, PatchPlanner
 
 if TYPE_CHECKING:
     from ..mapping import HybridMap
@@ -42,8 +42,8 @@ class TopologyUpdater:
         self.region = (self.halo, self.halo, n, n)
         self.version = 0
         self._cache: tuple[Any, Any] | None = None
-        #: World points of passages closed to the planners (the explorer's list, shared).
-        self.closed: list[tuple[float, float]] = []
+        #: Passages closed to the planners (the explorer's, shared; its version keys the cache).
+        self.closed = ClosedPassages()
 
     def grid_planner(
         self, key: tuple[int, int], pose: tuple[float, float, float]
@@ -54,16 +54,16 @@ class TopologyUpdater:
         robot is in the same cell: one decision often asks twice (topology, then goals)."""
         start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
         start = (int(start[0]), int(start[1]))
-        stamp = (key, start, self.map_version(), len(self.closed))
+        stamp = (key, start, self.map_version(), self.closed.version)
         if self._cache is not None and self._cache[0] == stamp:
             cached: tuple[PatchPlanner, np.ndarray, tuple[int, int]] = self._cache[1]
             return cached
         patch, origin = self.hmap.supergrid.grid_patch(key, self.halo)
         origin = (int(origin[0]), int(origin[1]))
-        closed = np.asarray(self.closed, dtype=np.float64) if self.closed else None
         pl = PatchPlanner(
-            patch, origin, self.cell, self.cfg, self.hmap.model, self.region, start, closed=closed
-        )
+            patch, origin, self.cell, self.cfg, self.hmap.model, self.region, start,
+            closed=self.closed.array(),
+        )  # fmt: skip
         self._cache = (stamp, (pl, patch, origin))
         return pl, patch, origin
 
