@@ -48,6 +48,32 @@ def _run_dir(r: dict[str, Any]) -> str:
     return f"{r['world']}_{r['mapper']}_s{r['seed']}{variant}"
 
 
+def unseen_by_state(result: Any) -> dict[str, float]:
+    """Shares of the reachable reference cells left unseen, by what the map says of them:
+    ``unseen_unknown`` (never observed: exploration left them) and ``unseen_occupied`` (marked
+    occupied: the map drew a wall there, mostly the free cell in front of a wall)."""
+    import numpy as np
+
+    from hybridmap.score import reachable_reference, score_result
+
+    sc = score_result(result)
+    states, origin = result.map.states()
+    ref = reachable_reference(
+        result.world, result.config.map.cell_size, result.config.robot.radius,
+        result.stats["start"][:2],
+    )  # fmt: skip
+    ys, xs = np.nonzero(sc.unseen)
+    gx, gy = xs + sc.origin[0] - origin[0], ys + sc.origin[1] - origin[1]
+    inside = (gx >= 0) & (gy >= 0) & (gx < states.shape[1]) & (gy < states.shape[0])
+    st = np.zeros(len(xs), dtype=np.uint8)
+    st[inside] = states[gy[inside], gx[inside]]
+    n = max(1, ref.count)
+    return {
+        "unseen_unknown": round(float(np.count_nonzero(st == 0)) / n, 5),
+        "unseen_occupied": round(float(np.count_nonzero(st == 2)) / n, 5),
+    }
+
+
 def run_one(task: dict[str, Any]) -> dict[str, Any]:
     """One exploration in a worker process; a run that raises is a record with its error."""
     from hybridmap import ExplorationConfig, corpus
@@ -79,6 +105,7 @@ def run_one(task: dict[str, Any]) -> dict[str, Any]:
             recoveries=s.get("recoveries", 0),
             planning_cpu_s=s["planning_cpu_s"],
             strategy=s["strategy"],
+            **unseen_by_state(result),
         )
     except Exception as e:  # a failed run is data, not the end of the benchmark
         rec.update(status="failed", error=f"{type(e).__name__}: {e}"[:500])

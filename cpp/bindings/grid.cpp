@@ -34,8 +34,9 @@ py::tuple cell_tuple(Cell c) { return py::make_tuple(c.x, c.y); }
 void register_grid(py::module_& m) {
   py::class_<SensorModel>(m, "SensorModel",
                           "Inverse sensor model: probabilities in, log-odds stored, clamped (OctoMap's defaults).")
-      .def(py::init<double, double, double, double, double, double>(), py::arg("p_hit") = 0.7, py::arg("p_miss") = 0.4,
-           py::arg("p_min") = 0.12, py::arg("p_max") = 0.97, py::arg("p_free") = 0.45, py::arg("p_occupied") = 0.55)
+      .def(py::init<double, double, double, double, double, double, double>(), py::arg("p_hit") = 0.7,
+           py::arg("p_miss") = 0.4, py::arg("p_min") = 0.12, py::arg("p_max") = 0.97, py::arg("p_free") = 0.45,
+           py::arg("p_occupied") = 0.55, py::arg("hit_depth") = 0.0)
       .def_property_readonly("hit", &SensorModel::hit, "log-odds added by a hit")
       .def_property_readonly("miss", &SensorModel::miss, "log-odds added by a pass-through")
       .def_property_readonly("clamp_min", &SensorModel::clamp_min)
@@ -49,6 +50,8 @@ void register_grid(py::module_& m) {
       .def_property_readonly("p_max", &SensorModel::p_max)
       .def_property_readonly("p_free", &SensorModel::p_free)
       .def_property_readonly("p_occupied", &SensorModel::p_occupied)
+      .def_property_readonly("hit_depth", &SensorModel::hit_depth,
+                             "metres beyond a beam's end point where its hit is credited")
       .def("apply", &SensorModel::apply, py::arg("stored"), py::arg("update"), "stored + update, clamped")
       .def(
           "classify", [](const SensorModel& s, float l) { return static_cast<int>(s.classify(l)); },

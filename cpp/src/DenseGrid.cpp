@@ -92,7 +92,7 @@ std::size_t DenseGrid::integrate(const Pose2D& sensor, const ScanView& scan, Inv
     if (!beam_valid(r)) continue;
     ++used;
     if (r >= scan.max_range) continue;
-    const double len = r * inv_cell;
+    const double len = model_.hit_length(r, scan.max_range) * inv_cell;
     const CellIndex ex = static_cast<CellIndex>(std::floor(sx + len * cx_[i])) - ox;
     const CellIndex ey = static_cast<CellIndex>(std::floor(sy + len * cy_[i])) - oy;
     const std::size_t k = static_cast<std::size_t>(ey * w + ex);
@@ -106,7 +106,7 @@ std::size_t DenseGrid::integrate(const Pose2D& sensor, const ScanView& scan, Inv
     const double r = scan.ranges[i];
     if (!beam_valid(r)) continue;
     const bool is_hit = r < scan.max_range;
-    const double len = (is_hit ? r : scan.max_range) * inv_cell;
+    const double len = (is_hit ? model_.hit_length(r, scan.max_range) : scan.max_range) * inv_cell;
     walk_line(sx, sy, sx + len * cx_[i], sy + len * cy_[i], [&](std::int64_t gx, std::int64_t gy, double) {
       const std::size_t k = static_cast<std::size_t>((gy - oy) * w + (gx - ox));
       if (st[k] != id) {

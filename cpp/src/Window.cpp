@@ -84,7 +84,7 @@ std::size_t Window::integrate(const Pose2D& sensor, const ScanView& scan, Invali
     if (!beam_valid(r)) continue;
     ++used;
     const bool is_hit = r < scan.max_range;
-    const double len = (is_hit ? r : scan.max_range) * inv_cell;
+    const double len = (is_hit ? model_.hit_length(r, scan.max_range) : scan.max_range) * inv_cell;
     const double ex = sx + len * cx_[i];
     const double ey = sy + len * cy_[i];
     CellIndex lastx = 0, lasty = 0;

@@ -62,6 +62,7 @@ class SensorModel:
         p_max: typing.SupportsFloat | typing.SupportsIndex = 0.97,
         p_free: typing.SupportsFloat | typing.SupportsIndex = 0.45,
         p_occupied: typing.SupportsFloat | typing.SupportsIndex = 0.55,
+        hit_depth: typing.SupportsFloat | typing.SupportsIndex = 0.0,
     ) -> None: ...
     def apply(
         self,
@@ -111,6 +112,11 @@ class SensorModel:
     def p_miss(self) -> float: ...
     @property
     def p_occupied(self) -> float: ...
+    @property
+    def hit_depth(self) -> float:
+        """
+        metres beyond a beam's end point where its hit is credited
+        """
 
 class SuperGrid:
     """

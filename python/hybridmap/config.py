@@ -137,6 +137,13 @@ class MapConfig:
     p_max: float = option(0.97, "sensor model: upper clamp of a cell's probability", metavar="P")
     p_free: float = option(0.45, "a cell below this probability is free", metavar="P")
     p_occupied: float = option(0.55, "a cell above this probability is occupied", metavar="P")
+    hit_depth: float = option(
+        0.02,
+        "sensor model: a hit is credited this far beyond the beam's end point, in metres (about "
+        "twice the range noise: a wall on a cell boundary then does not take the free cell in "
+        "front of it; 0: the end point's own cell)",
+        metavar="M",
+    )
     gateway_lookahead: float = option(
         0.35, "gateway detection depth past a grid edge in metres", metavar="M"
     )
@@ -167,6 +174,12 @@ class MapConfig:
             )
         _prob("p_free", self.p_free, 0.0, 0.5000001, "a probability in (0, 0.5]")
         _prob("p_occupied", self.p_occupied, 0.4999999, 1.0, "a probability in [0.5, 1)")
+        hd = check_number("hit_depth", self.hit_depth)
+        if not 0.0 <= hd < self.cell_size:
+            raise ConfigError(
+                f"hit_depth = {self.hit_depth!r} is invalid; accepted: metres in [0, cell_size) "
+                f"= [0, {self.cell_size})"
+            )
         _positive("gateway_lookahead", self.gateway_lookahead)
         _positive("gateway_min_width", self.gateway_min_width)
         _int_at_least("passage_tolerance_cells", self.passage_tolerance_cells, 0)
@@ -387,7 +400,7 @@ class ExplorationConfig:
     # safety although the histogram (obstacles enlarged over whole sectors) blocks it: clutter.
     vfh_clear_segment: bool = option(True, "VFH+ follows a segment the laser sees clear")
     # Passages the robot's disc fits through are passable: the planner's hard limit is the
-    # radius, the safety distance a cost band (like costmap inflation), and VFH+ crawls a
+    # radius plus the clearance VFH+ keeps (vfh_safety), the safety distance a cost band (like costmap inflation), and VFH+ crawls a
     # segment that keeps radius + vfh_crawl_take x safety at crawl speed. False: the safety
     # distance is a wall for the planner and VFH+ (the robot keeps radius + safety).
     narrow_passages: bool = option(

@@ -406,6 +406,7 @@ def map_log(
     *,
     no_return_range: float = NO_RETURN_RANGE,
     reevaluate_every: int = REEVALUATE_EVERY,
+    hit_depth: float = MapConfig.hit_depth,
 ) -> LogResult:
     """Build the hybrid map (super grid + topological graph) along a CARMEN log's trajectory.
 
@@ -422,6 +423,8 @@ def map_log(
         out: output folder for the reference files (the map files are written by ``.save(out)``).
         no_return_range: the log's no-return value (CARMEN: 80 m).
         reevaluate_every: scans between two re-evaluations of the current grid.
+        hit_depth: metres beyond a beam's end point where its hit is credited
+            (``MapConfig.hit_depth``).
 
     Returns:
         A LogResult: ``.stats``, ``.map`` (HybridMap), ``.trajectory`` ((N, 3) recorded poses),
@@ -435,7 +438,7 @@ def map_log(
     max_range = check_parameters(cell_size, max_range, reference, reevaluate_every)
     # Every parameter is checked before the (possibly long) log is read.
     cfg = ExplorationConfig(
-        map=MapConfig(cell_size=cell_size, grid_cells=grid_cells),
+        map=MapConfig(cell_size=cell_size, grid_cells=grid_cells, hit_depth=hit_depth),
         laser=LaserConfig(fov_deg=180.0, max_range=max_range, noise_sigma=0.0),
     )
     a = time.perf_counter()

@@ -43,7 +43,7 @@ def beam_angles(laser: LaserConfig) -> np.ndarray:
 
 def sensor_model(cfg: MapConfig) -> Any:
     return _core.SensorModel(
-        cfg.p_hit, cfg.p_miss, cfg.p_min, cfg.p_max, cfg.p_free, cfg.p_occupied
+        cfg.p_hit, cfg.p_miss, cfg.p_min, cfg.p_max, cfg.p_free, cfg.p_occupied, cfg.hit_depth
     )
 
 

@@ -312,7 +312,9 @@ def _embed(
 
 def _octomap_from_scans(scans: Any, laser: Any, cell: float, model: Any) -> tuple[Any, float]:
     """The OctoMap of the scans ((pose, ranges) pairs with the laser's beam angles, or (pose,
-    ranges, angles) triples) and the seconds its insert calls took."""
+    ranges, angles) triples) and the seconds its insert calls took. Every returned range is
+    lengthened by the model's ``hit_depth`` (staying a return), as the map credits its hits, so
+    that both maps are built from the same end points."""
     import time
 
     from . import _core
@@ -320,12 +322,17 @@ def _octomap_from_scans(scans: Any, laser: Any, cell: float, model: Any) -> tupl
 
     max_range = float(laser.max_range)
     default_angles = beam_angles(laser)
+    depth = float(model.hit_depth)
+    below_max = float(np.nextafter(max_range, 0.0))
     ref = _core.OctomapReference(cell, model=model)
     pc = time.perf_counter
     spent = 0.0
     for item in scans:
         pose, ranges = item[0], item[1]
         angles = item[2] if len(item) > 2 else default_angles
+        if depth > 0.0:
+            r = np.asarray(ranges, dtype=np.float64)
+            ranges = np.where(r < max_range, np.minimum(r + depth, below_max), r)
         a = pc()
         ref.insert_scan(pose, ranges, angles, max_range)
         spent += pc() - a

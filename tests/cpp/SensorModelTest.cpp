@@ -45,3 +45,22 @@ TEST(SensorModel, RejectsProbabilitiesOutsideTheirRanges) {
     EXPECT_NE(std::string(e.what()).find("p_hit = 1.5"), std::string::npos);
   }
 }
+
+TEST(SensorModel, HitDepthLengthensReturnedBeamsUpToTheMaxRange) {
+  const SensorModel m(0.7, 0.4, 0.12, 0.97, 0.45, 0.55, 0.02);
+  EXPECT_DOUBLE_EQ(m.hit_depth(), 0.02);
+  EXPECT_DOUBLE_EQ(m.hit_length(1.0, 4.0), 1.02);
+  EXPECT_DOUBLE_EQ(m.hit_length(3.99, 4.0), 4.0);             // never past the max range
+  EXPECT_DOUBLE_EQ(SensorModel().hit_length(1.0, 4.0), 1.0);  // default: the end point itself
+}
+
+TEST(SensorModel, RejectsANegativeOrNonFiniteHitDepth) {
+  EXPECT_THROW(SensorModel(0.7, 0.4, 0.12, 0.97, 0.45, 0.55, -0.01), InvalidArgument);
+  EXPECT_THROW(SensorModel(0.7, 0.4, 0.12, 0.97, 0.45, 0.55, std::nan("")), InvalidArgument);
+  try {
+    SensorModel(0.7, 0.4, 0.12, 0.97, 0.45, 0.55, 2.0);
+    FAIL();
+  } catch (const InvalidArgument& e) {
+    EXPECT_NE(std::string(e.what()).find("hit_depth = 2"), std::string::npos);
+  }
+}

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <utility>
 #include <vector>
 
 #include "hybridmap/DenseGrid.hpp"
@@ -262,4 +263,67 @@ TEST(DenseGrid, GrowsToHoldEveryScanAndKeepsOldCells) {
   EXPECT_FLOAT_EQ(g.get(Cell{10, 0}), before);
   EXPECT_FLOAT_EQ(g.get(Cell{-290, 400}), g.model().hit());
   EXPECT_LE(g.origin().x, -300);
+}
+
+namespace {
+
+// 20 scans of 4 beams (a laser's 1 degree spacing at 1 m puts about that many in one cell) at a
+// wall on the cell boundary x = 1.0 (cells of 0.1 m), straight ahead of a sensor at x = 0.05,
+// with seeded range noise of sigma 1 cm: the free cell in front of the wall is cell 9 and the
+// wall's is cell 10. Returns the two cells' final log-odds.
+std::pair<LogOdds, LogOdds> wall_on_a_boundary(const SensorModel& model) {
+  SuperGrid sg(49, 0.1, model);
+  Window win(Window::min_side(4.0, 0.1), 0.1, model);
+  std::mt19937 rng(5);
+  std::normal_distribution<double> noise(0.0, 0.01);
+  for (int k = 0; k < 20; ++k) {
+    Scan s;
+    for (int i = 0; i < 4; ++i) {
+      const double a = (i - 1.5) * 0.017;  // every beam ends in row 0
+      s.angles.push_back(a);
+      s.ranges.push_back((1.0 - 0.05) / std::cos(a) + noise(rng));
+    }
+    win.integrate(Pose2D{0.05, 0.05, 0.0}, s.view());
+    win.transfer(sg);
+  }
+  return {sg.get(Cell{9, 0}), sg.get(Cell{10, 0})};
+}
+
+}  // namespace
+
+TEST(Window, WithAHitDepthAWallOnACellBoundaryKeepsTheFreeCellInFrontFree) {
+  const SensorModel plain;  // the end point's own cell
+  const auto [front0, wall0] = wall_on_a_boundary(plain);
+  EXPECT_EQ(plain.classify(front0), CellState::Occupied);  // noise puts hits in front: the wall grows
+  EXPECT_EQ(plain.classify(wall0), CellState::Occupied);
+  const SensorModel deep(0.7, 0.4, 0.12, 0.97, 0.45, 0.55, 0.02);  // twice the noise
+  const auto [front, wall] = wall_on_a_boundary(deep);
+  EXPECT_EQ(deep.classify(front), CellState::Free);
+  EXPECT_EQ(deep.classify(wall), CellState::Occupied);
+}
+
+TEST(Window, WithAHitDepthTheTransferStillEqualsTheDenseGrid) {
+  const SensorModel deep(0.7, 0.4, 0.12, 0.97, 0.45, 0.55, 0.03);
+  std::mt19937 rng(17);
+  SuperGrid sg(49, 0.07, deep);
+  DenseGrid dense(0.07, deep);
+  Window win(Window::min_side(4.0, 0.07), 0.07, deep);
+  std::uniform_real_distribution<double> off(-0.5, 0.5), th(-M_PI, M_PI);
+  for (int i = 0; i < 40; ++i) {
+    Pose2D p{3.43 * (i % 3 - 1) + off(rng), 3.43 * ((i / 3) % 3 - 1) + off(rng), th(rng)};
+    Scan s = random_scan(rng);
+    win.integrate(p, s.view());
+    win.transfer(sg);
+    dense.integrate(p, s.view());
+  }
+  Cell lo, hi;
+  ASSERT_TRUE(sg.bounding_box(lo, hi));
+  std::size_t observed = 0;
+  for (CellIndex y = lo.y - 3; y <= hi.y + 3; ++y) {
+    for (CellIndex x = lo.x - 3; x <= hi.x + 3; ++x) {
+      ASSERT_EQ(sg.get(Cell{x, y}), dense.get(Cell{x, y})) << "cell " << x << "," << y;
+      observed += sg.get(Cell{x, y}) != 0.0f;
+    }
+  }
+  EXPECT_GT(observed, 3000u);
 }

@@ -254,6 +254,11 @@ CLI_CASES: list[tuple[str, list[str], list[str]]] = [
         ["noise_sigma = -1.0", ">= 0"],
     ),
     (
+        "hit-depth-beyond-a-cell",
+        ["explore", "{d}/room.png", "--size", "8", "6", "--hit-depth", "0.1"],
+        ["hit_depth = 0.1", "[0, cell_size)"],
+    ),
+    (
         "dropout-above-one",
         ["explore", "{d}/room.png", "--size", "8", "6", "--dropout", "1.5"],
         ["dropout = 1.5", "[0, 1)"],

@@ -122,11 +122,22 @@ def test_a_door_the_robot_stalls_before_is_closed_when_there_is_a_way_round() ->
     assert abs(by - 30 * CELL) <= 2 * CELL and abs(bx - pose[0]) < CELL
 
 
-def test_the_only_way_is_never_closed() -> None:
+def test_the_only_way_stays_open_the_first_time() -> None:
     """The same door with no other: the goal would become unreachable, so it stays open."""
     ex, pose = _explorer_before((12, 19), False, 23.0 * CELL)
     assert not ex.close_bottleneck(pose)
     assert ex.closed.points == []
+
+
+def test_the_only_way_is_closed_when_the_robot_fails_there_again() -> None:
+    """A second stall at the only door closes it (until the final sweep): a robot that cannot get
+    through does not try the same door again and again until the run ends stuck."""
+    ex, pose = _explorer_before((12, 19), False, 23.0 * CELL)
+    assert not ex.close_bottleneck(pose)
+    assert ex.close_bottleneck(pose)
+    assert len(ex.closed.points) == 1
+    ex.closed.reopen_all()
+    assert not ex.close_bottleneck(pose)  # reopened by the final sweep: never closed again
 
 
 def test_a_wide_opening_is_not_a_bottleneck() -> None:

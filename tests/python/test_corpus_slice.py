@@ -5,8 +5,8 @@ The slice holds worlds of three families (five procedural floor plans, two damag
 shared-world variants) that the hybrid explorer finishes today with a margin (>= 0.988 on seed
 0): a guard that they stay finished, not a measure of the corpus. The measure is
 bench/bench_corpus.py over every world and three seeds (BENCHMARKS.md); the slice of
-tests/python/test_corpus.py (every family, layout, pixel size and transform) ends complete at
->= 0.98 on 3 of its 10 worlds.
+tests/python/test_corpus.py (every family, layout, pixel size and transform) reaches 0.98 on 9
+of its 10 worlds and ends complete on 3 of them (seed 0).
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ from hybridmap.sim import explore
 
 SLICE = (
     "floorplan-02", "floorplan-05", "floorplan-13", "floorplan-19", "floorplan-21",
-    "damaged-04", "damaged-15", "shared-autolab-2", "shared-cave-1", "shared-tb3_sandbox-0",
+    "damaged-04", "damaged-08", "shared-autolab-2", "shared-cave-1", "shared-tb3_sandbox-0",
 )  # fmt: skip
 
 

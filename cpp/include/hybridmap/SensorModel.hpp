@@ -17,9 +17,15 @@ class SensorModel {
   /// @param[in] p_max   upper clamp, in [p_hit, 1)
   /// @param[in] p_free  below this probability a cell is free, in (0, 0.5]
   /// @param[in] p_occupied above this probability a cell is occupied, in [p_free, 1) and >= 0.5
+  /// @param[in] hit_depth  metres, in [0, 1): a hit is credited to the cell this far beyond the
+  ///            measured end point along the beam (capped at the max range), and the cells up to
+  ///            there count as passed through. Range noise scatters the end points of a surface
+  ///            that lies on a cell boundary over both cells; with a hit winning over the
+  ///            pass-throughs of a scan, the free cell in front then turns occupied and walls
+  ///            grow by a cell. A depth of about twice the noise keeps them where they are.
   /// @throws InvalidArgument naming the bad value.
   explicit SensorModel(double p_hit = 0.7, double p_miss = 0.4, double p_min = 0.12, double p_max = 0.97,
-                       double p_free = 0.45, double p_occupied = 0.55);
+                       double p_free = 0.45, double p_occupied = 0.55, double hit_depth = 0.0);
 
   static double logit(double p);
   static double probability(double log_odds);
@@ -36,6 +42,12 @@ class SensorModel {
   double p_max() const { return p_max_; }
   double p_free() const { return p_free_; }
   double p_occupied() const { return p_occ_; }
+  double hit_depth() const { return hit_depth_; }
+  /// Length of a returned beam of range r, for the cells it updates: r + hit_depth, at most max_range.
+  double hit_length(double r, double max_range) const {
+    const double l = r + hit_depth_;
+    return l < max_range ? l : max_range;
+  }
 
   /// Adds an update to a stored value and clamps, leaving never-updated cells untouched.
   LogOdds apply(LogOdds stored, LogOdds update) const {
@@ -52,7 +64,7 @@ class SensorModel {
   bool is_occupied(LogOdds l) const { return l > occ_; }
 
  private:
-  double p_hit_, p_miss_, p_min_, p_max_, p_free_, p_occ_;
+  double p_hit_, p_miss_, p_min_, p_max_, p_free_, p_occ_, hit_depth_;
   LogOdds hit_, miss_, min_, max_, free_, occ_;
 };
 

@@ -71,7 +71,9 @@ def shared_raster(name: str) -> Raster:
 def _log_map(cell_size: float) -> np.ndarray:
     from ..logmap import map_log
 
-    result = map_log(data_dir() / REAL_LOG, cell_size=cell_size, progress=False)
+    # Corpus v1 was built with each hit in its end point's own cell (hit_depth 0): kept so, the
+    # maplog worlds stay bit for bit what the kept list describes.
+    result = map_log(data_dir() / REAL_LOG, cell_size=cell_size, progress=False, hit_depth=0.0)
     states, _ = result.map.states()
     occ = np.ascontiguousarray(states != 1)  # free stays free; occupied and unknown are solid
     occ.setflags(write=False)

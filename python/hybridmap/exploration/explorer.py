@@ -228,8 +228,8 @@ class Explorer:
         was stuck before a narrow passage on its path, the passage is closed to the planners and
         the goal dropped without being set aside: the next plan goes round, or finds the goal
         unreachable. A passage is closed only when the goal stays reachable without it
-        (`goal_reachable`: the only way there is never closed) and the robot is not standing
-        in it, and the final sweep opens every closed passage again (`sweep`). Else the goal is
+        (`goal_reachable`), or when it is the only way and failed before (the first time the
+        only way is kept open and the goal set aside), and the robot is not standing in it, and the final sweep opens every closed passage again (`sweep`). Else the goal is
         set aside (`give_up`); a failed gateway leg also cuts the way to that gateway
         (`leg_failed`). Returns what was done, for the log."""
         if self.close_bottleneck(pose):
@@ -277,7 +277,9 @@ class Explorer:
             return False
         self.closed.add(b)
         if not self.timed_plan(lambda: self.goal_reachable(pose, g.xy)):
-            self.closed.drop_last()  # the only way there: keep it open, set the goal aside
+            if self.closed.kept_open_near(b, BOTTLENECK_SAME_M):
+                return True  # the only way, failed again: closed until the final sweep
+            self.closed.keep_open()  # the only way there: keep it open, set the goal aside
             return False
         return True
 

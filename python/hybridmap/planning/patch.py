@@ -33,10 +33,11 @@ class PatchPlanner:
         3 x 3 cells round each as occupied (the patch itself, read for frontiers, is kept)."""
         p = cfg.planner
         params = _core.PlannerParams()
-        # Narrow passages: the disc must fit, the safety distance is a cost band. Else plan with
-        # the clearance VFH+ keeps (radius + safety).
+        # Narrow passages: the disc must fit with the clearance VFH+ keeps there (radius +
+        # vfh_safety), the safety distance is a cost band. Else plan with the clearance VFH+
+        # keeps everywhere (radius + safety).
         if cfg.narrow_passages:
-            params.robot_radius = cfg.robot.radius
+            params.robot_radius = cfg.robot.radius + cfg.vfh_safety
             params.safety_margin = cfg.safety_distance
             params.w_safety = p.w_safety
         else:
@@ -122,6 +123,8 @@ class ClosedPassages:
 
     points: list[tuple[float, float]] = field(default_factory=list)
     reopened: list[tuple[float, float]] = field(default_factory=list)
+    # Passages left open once because they were the only way to the goal (`kept_open_near`).
+    kept_open: list[tuple[float, float]] = field(default_factory=list)
     version: int = 0
 
     def __bool__(self) -> bool:
@@ -133,6 +136,10 @@ class ClosedPassages:
             math.hypot(xy[0] - q[0], xy[1] - q[1]) < within for q in self.points + self.reopened
         )
 
+    def kept_open_near(self, xy: tuple[float, float], within: float) -> bool:
+        """Whether a passage within `within` metres of `xy` was kept open before."""
+        return any(math.hypot(xy[0] - q[0], xy[1] - q[1]) < within for q in self.kept_open)
+
     def add(self, xy: tuple[float, float]) -> None:
         self.points.append(xy)
         self.version += 1
@@ -140,6 +147,11 @@ class ClosedPassages:
     def drop_last(self) -> None:
         self.points.pop()
         self.version += 1
+
+    def keep_open(self) -> None:
+        """Undo the last `add`: that passage was the only way, it stays open this time."""
+        self.kept_open.append(self.points[-1])
+        self.drop_last()
 
     def reopen_all(self) -> None:
         """Open every closed passage again, for good (none is closed twice)."""
