@@ -66,6 +66,8 @@ def _config(stats: dict[str, Any]) -> ExplorationConfig:
     params = dict(stats.get("parameters", {}))
     params.pop("log", None)
     params.pop("bag", None)
+    if isinstance(params.get("map"), dict):  # a run from before the hit depth: end-point cells
+        params["map"] = {"hit_depth": 0.0, **params["map"]}
     return ExplorationConfig.from_dict(params)
 
 

@@ -141,7 +141,7 @@ class MapConfig:
         0.02,
         "sensor model: a hit is credited this far beyond the beam's end point, in metres (about "
         "twice the range noise: a wall on a cell boundary then does not take the free cell in "
-        "front of it; 0: the end point's own cell)",
+        "front of it; at most half a cell is used; 0: the end point's own cell)",
         metavar="M",
     )
     gateway_lookahead: float = option(
@@ -175,10 +175,9 @@ class MapConfig:
         _prob("p_free", self.p_free, 0.0, 0.5000001, "a probability in (0, 0.5]")
         _prob("p_occupied", self.p_occupied, 0.4999999, 1.0, "a probability in [0.5, 1)")
         hd = check_number("hit_depth", self.hit_depth)
-        if not 0.0 <= hd < self.cell_size:
+        if not 0.0 <= hd < 1.0:
             raise ConfigError(
-                f"hit_depth = {self.hit_depth!r} is invalid; accepted: metres in [0, cell_size) "
-                f"= [0, {self.cell_size})"
+                f"hit_depth = {self.hit_depth!r} is invalid; accepted: metres in [0, 1)"
             )
         _positive("gateway_lookahead", self.gateway_lookahead)
         _positive("gateway_min_width", self.gateway_min_width)
@@ -271,8 +270,9 @@ class PlannerConfig:
     )
     w_edge: float = option(0.3, "path cost weight of grid-edge proximity", metavar="W")
     edge_margin: float = option(0.35, "distance in metres from a grid edge that costs", metavar="M")
-    # Weight of the safety band (clearance between the radius and radius + safety distance)
-    # when narrow passages are passable (ExplorationConfig.narrow_passages).
+    # Weight of the safety band (clearance between the planner's hard limit, radius +
+    # vfh_safety, and that + safety distance) when narrow passages are passable
+    # (ExplorationConfig.narrow_passages).
     w_safety: float = option(2.0, "path cost weight of the safety band", metavar="W")
     algorithm: str = option(
         "dijkstra", "local search algorithm", flag="--planner-algorithm", choices=PLANNER_ALGORITHMS

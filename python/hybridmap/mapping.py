@@ -42,8 +42,11 @@ def beam_angles(laser: LaserConfig) -> np.ndarray:
 
 
 def sensor_model(cfg: MapConfig) -> Any:
+    """The C++ sensor model of a map config; its hit depth is at most half a cell (a deeper one
+    would credit a hit to a cell wholly behind the surface)."""
+    depth = min(cfg.hit_depth, 0.5 * cfg.cell_size)
     return _core.SensorModel(
-        cfg.p_hit, cfg.p_miss, cfg.p_min, cfg.p_max, cfg.p_free, cfg.p_occupied, cfg.hit_depth
+        cfg.p_hit, cfg.p_miss, cfg.p_min, cfg.p_max, cfg.p_free, cfg.p_occupied, depth
     )
 
 
@@ -215,7 +218,9 @@ class HybridMap:
             path = path / MAP_FILE
         grids, head = load_hybrid_map(path)
         try:
-            m = cls(MapConfig(**head["map_config"]), LaserConfig(**head["laser_config"]))
+            # A file from before the hit depth was built with each hit in its end point's cell.
+            mc = {"hit_depth": 0.0, **head["map_config"]}
+            m = cls(MapConfig(**mc), LaserConfig(**head["laser_config"]))
             if head["grid_cells_stored"] not in (0, m.config.grid_cells):
                 raise MapFileError(
                     f"'{path}' stores grids of {head['grid_cells_stored']} cells; header says {m.config.grid_cells}"

@@ -323,7 +323,7 @@ def _octomap_from_scans(scans: Any, laser: Any, cell: float, model: Any) -> tupl
     max_range = float(laser.max_range)
     default_angles = beam_angles(laser)
     depth = float(model.hit_depth)
-    below_max = float(np.nextafter(max_range, 0.0))
+    below_max = max_range - 1e-3 * cell  # a return still (OctoMap compares in float32)
     ref = _core.OctomapReference(cell, model=model)
     pc = time.perf_counter
     spent = 0.0
@@ -332,7 +332,7 @@ def _octomap_from_scans(scans: Any, laser: Any, cell: float, model: Any) -> tupl
         angles = item[2] if len(item) > 2 else default_angles
         if depth > 0.0:
             r = np.asarray(ranges, dtype=np.float64)
-            ranges = np.where(r < max_range, np.minimum(r + depth, below_max), r)
+            ranges = np.where((r > 0.0) & (r < max_range), np.minimum(r + depth, below_max), r)
         a = pc()
         ref.insert_scan(pose, ranges, angles, max_range)
         spent += pc() - a

@@ -254,9 +254,9 @@ CLI_CASES: list[tuple[str, list[str], list[str]]] = [
         ["noise_sigma = -1.0", ">= 0"],
     ),
     (
-        "hit-depth-beyond-a-cell",
-        ["explore", "{d}/room.png", "--size", "8", "6", "--hit-depth", "0.1"],
-        ["hit_depth = 0.1", "[0, cell_size)"],
+        "hit-depth-negative",
+        ["explore", "{d}/room.png", "--size", "8", "6", "--hit-depth", "-0.01"],
+        ["hit_depth = -0.01", "[0, 1)"],
     ),
     (
         "dropout-above-one",

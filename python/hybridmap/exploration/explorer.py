@@ -35,7 +35,8 @@ BOTTLENECK_AHEAD = 1.0
 BOTTLENECK_SAME_M = 0.3
 #: Margin round the robot and its goal of the search that checks a detour exists (metres).
 DETOUR_MARGIN = 8.0
-#: Largest side (cells) of that search; beyond it the passage is not closed.
+#: Largest side (cells) of that search; beyond it the goal counts as not reachable round the
+#: passage (kept open the first time, closed on a second failure there).
 DETOUR_MAX_CELLS = 1500
 #: Longest side (cells) of a path's bounding box that `Explorer.path_clear` reads.
 HOLD_PATH_CELLS = 400
@@ -246,7 +247,8 @@ class Explorer:
         """Close the narrowest point of the goal's path within `BOTTLENECK_AHEAD` metres ahead
         of the robot if it is a narrow passage (clearance under radius + safety + a cell, where
         VFH+'s enlarged obstacles can shut the opening although the planner's disc fits) not
-        closed before; returns whether it did."""
+        closed before; the only way to the goal is kept open the first time it fails and closed
+        the second; returns whether it did."""
         g = self.goal
         if g is None or g.kind is GoalKind.GATEWAY or len(g.path) < 2:
             return False  # (a gateway leg's path comes from the hierarchical planner)
