@@ -52,25 +52,18 @@ def unseen_by_state(result: Any) -> dict[str, float]:
     """Shares of the reachable reference cells left unseen, by what the map says of them:
     ``unseen_unknown`` (never observed: exploration left them) and ``unseen_occupied`` (marked
     occupied: the map drew a wall there, mostly the free cell in front of a wall)."""
-    import numpy as np
+    from hybridmap.score import reachable_reference, reference_by_state
 
-    from hybridmap.score import reachable_reference, score_result
-
-    sc = score_result(result)
-    states, origin = result.map.states()
+    cfg = result.config
     ref = reachable_reference(
-        result.world, result.config.map.cell_size, result.config.robot.radius,
-        result.stats["start"][:2],
-    )  # fmt: skip
-    ys, xs = np.nonzero(sc.unseen)
-    gx, gy = xs + sc.origin[0] - origin[0], ys + sc.origin[1] - origin[1]
-    inside = (gx >= 0) & (gy >= 0) & (gx < states.shape[1]) & (gy < states.shape[0])
-    st = np.zeros(len(xs), dtype=np.uint8)
-    st[inside] = states[gy[inside], gx[inside]]
+        result.world, cfg.map.cell_size, cfg.robot.radius, result.stats["start"][:2]
+    )
+    states, origin = result.map.states()
+    counts = reference_by_state(states, origin, ref)
     n = max(1, ref.count)
     return {
-        "unseen_unknown": round(float(np.count_nonzero(st == 0)) / n, 5),
-        "unseen_occupied": round(float(np.count_nonzero(st == 2)) / n, 5),
+        "unseen_unknown": round(int(counts[0]) / n, 5),
+        "unseen_occupied": round(int(counts[2]) / n, 5),
     }
 
 

@@ -400,9 +400,10 @@ class ExplorationConfig:
     # safety although the histogram (obstacles enlarged over whole sectors) blocks it: clutter.
     vfh_clear_segment: bool = option(True, "VFH+ follows a segment the laser sees clear")
     # Passages the robot's disc fits through are passable: the planner's hard limit is the
-    # radius plus the clearance VFH+ keeps (vfh_safety), the safety distance a cost band (like costmap inflation), and VFH+ crawls a
-    # segment that keeps radius + vfh_crawl_take x safety at crawl speed. False: the safety
-    # distance is a wall for the planner and VFH+ (the robot keeps radius + safety).
+    # radius plus the clearance VFH+ keeps (vfh_safety), the safety distance a cost band (like
+    # costmap inflation), and VFH+ crawls a segment that keeps radius + vfh_crawl_take x safety
+    # at crawl speed. False: the safety distance is a wall for the planner and VFH+ (the robot
+    # keeps radius + safety).
     narrow_passages: bool = option(
         True, "passages the robot's disc fits through are passable (safety as a cost)"
     )

@@ -30,6 +30,7 @@ __all__ = [
     "coverage_of",
     "coverage_reachable",
     "reachable_reference",
+    "reference_by_state",
     "score_map",
     "score_result",
     "unseen_in_window",
@@ -136,6 +137,23 @@ def unseen_reachable(
         rs, ms = ov
         unseen[rs] &= states[ms] != FREE
     return unseen
+
+
+def reference_by_state(
+    map_states: np.ndarray, map_origin: Sequence[int], ref: ReachableReference
+) -> np.ndarray:
+    """How many reference cells the map holds in each state: an int64 array indexed by state
+    (0 unknown, 1 free, 2 occupied, 3 uncertain); cells outside the map count as unknown. The
+    unseen ones split by cause: unknown = exploration left them, occupied = the map drew an
+    obstacle there."""
+    counts = np.zeros(4, dtype=np.int64)
+    states = np.asarray(map_states)
+    ov = _overlap(states, map_origin, ref)
+    if ov is not None:
+        rs, ms = ov
+        counts += np.bincount(states[ms][ref.mask[rs]], minlength=4)[:4]
+    counts[0] += ref.count - int(counts.sum())
+    return counts
 
 
 Window = tuple[int, int, int, int]  # (gx0, gy0, width, height) in global cells

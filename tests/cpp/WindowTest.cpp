@@ -3,6 +3,7 @@
 #include <cmath>
 #include <random>
 #include <set>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -30,6 +31,45 @@ Scan random_scan(std::mt19937& rng, double max_range = 4.0, int n = 181) {
     s.ranges.push_back(std::min(r(rng), max_range));
   }
   return s;
+}
+
+// What transfer_against_dense found: cells compared and observed, grids allocated, and the
+// first cell where the super grid and the dense grid differ ("" if none).
+struct TransferCheck {
+  std::size_t compared = 0, observed = 0, grids = 0;
+  std::string first_mismatch;
+};
+
+// `scans` random scans (seed `seed`) from poses near a grid corner (49 * 0.07 = 3.43 m, so one
+// window spans four grids or more, negative grid keys included) go into a super grid through the
+// window and into a dense grid, both with `model`; every cell of the super grid's bounding box
+// and 3 cells round it is compared.
+TransferCheck transfer_against_dense(const SensorModel& model, unsigned seed, int scans) {
+  std::mt19937 rng(seed);
+  SuperGrid sg(49, 0.07, model);
+  DenseGrid dense(0.07, model);
+  Window win(Window::min_side(4.0, 0.07), 0.07, model);
+  std::uniform_real_distribution<double> off(-0.5, 0.5), th(-M_PI, M_PI);
+  for (int i = 0; i < scans; ++i) {
+    Pose2D p{3.43 * (i % 3 - 1) + off(rng), 3.43 * ((i / 3) % 3 - 1) + off(rng), th(rng)};
+    Scan s = random_scan(rng);
+    win.integrate(p, s.view());
+    win.transfer(sg);
+    dense.integrate(p, s.view());
+  }
+  TransferCheck c;
+  c.grids = sg.grid_count();
+  Cell lo, hi;
+  if (!sg.bounding_box(lo, hi)) return c;
+  for (CellIndex y = lo.y - 3; y <= hi.y + 3; ++y) {
+    for (CellIndex x = lo.x - 3; x <= hi.x + 3; ++x) {
+      const LogOdds a = sg.get(Cell{x, y}), b = dense.get(Cell{x, y});
+      if (a != b && c.first_mismatch.empty()) c.first_mismatch = "cell " + std::to_string(x) + "," + std::to_string(y);
+      ++c.compared;
+      c.observed += a != 0.0f;
+    }
+  }
+  return c;
 }
 
 }  // namespace
@@ -145,33 +185,11 @@ TEST(Window, BeamsEndingOneRoundingBeyondTheRangeStayInTheWindow) {
 }
 
 TEST(Window, TransferAcrossFourGridsEqualsTheDenseGridCellForCell) {
-  std::mt19937 rng(11);
-  SuperGrid sg(49, 0.07);
-  DenseGrid dense(0.07);
-  Window win(Window::min_side(4.0, 0.07), 0.07);
-  // Poses near a grid corner (49 * 0.07 = 3.43 m) so one window spans four grids or more,
-  // including negative grid keys.
-  std::uniform_real_distribution<double> off(-0.5, 0.5), th(-M_PI, M_PI);
-  for (int i = 0; i < 60; ++i) {
-    Pose2D p{3.43 * (i % 3 - 1) + off(rng), 3.43 * ((i / 3) % 3 - 1) + off(rng), th(rng)};
-    Scan s = random_scan(rng);
-    win.integrate(p, s.view());
-    win.transfer(sg);
-    dense.integrate(p, s.view());
-  }
-  ASSERT_GE(sg.grid_count(), 9u);
-  Cell lo, hi;
-  ASSERT_TRUE(sg.bounding_box(lo, hi));
-  std::size_t compared = 0, observed = 0;
-  for (CellIndex y = lo.y - 3; y <= hi.y + 3; ++y) {
-    for (CellIndex x = lo.x - 3; x <= hi.x + 3; ++x) {
-      ASSERT_EQ(sg.get(Cell{x, y}), dense.get(Cell{x, y})) << "cell " << x << "," << y;
-      ++compared;
-      observed += sg.get(Cell{x, y}) != 0.0f;
-    }
-  }
-  EXPECT_GT(observed, 5000u);
-  EXPECT_GT(compared, observed);
+  const TransferCheck c = transfer_against_dense(SensorModel(), 11, 60);
+  EXPECT_EQ(c.first_mismatch, "");
+  EXPECT_GE(c.grids, 9u);
+  EXPECT_GT(c.observed, 5000u);
+  EXPECT_GT(c.compared, c.observed);
 }
 
 TEST(Window, EachCellIsUpdatedOncePerScanAndAHitWins) {
@@ -303,27 +321,7 @@ TEST(Window, WithAHitDepthAWallOnACellBoundaryKeepsTheFreeCellInFrontFree) {
 }
 
 TEST(Window, WithAHitDepthTheTransferStillEqualsTheDenseGrid) {
-  const SensorModel deep(0.7, 0.4, 0.12, 0.97, 0.45, 0.55, 0.03);
-  std::mt19937 rng(17);
-  SuperGrid sg(49, 0.07, deep);
-  DenseGrid dense(0.07, deep);
-  Window win(Window::min_side(4.0, 0.07), 0.07, deep);
-  std::uniform_real_distribution<double> off(-0.5, 0.5), th(-M_PI, M_PI);
-  for (int i = 0; i < 40; ++i) {
-    Pose2D p{3.43 * (i % 3 - 1) + off(rng), 3.43 * ((i / 3) % 3 - 1) + off(rng), th(rng)};
-    Scan s = random_scan(rng);
-    win.integrate(p, s.view());
-    win.transfer(sg);
-    dense.integrate(p, s.view());
-  }
-  Cell lo, hi;
-  ASSERT_TRUE(sg.bounding_box(lo, hi));
-  std::size_t observed = 0;
-  for (CellIndex y = lo.y - 3; y <= hi.y + 3; ++y) {
-    for (CellIndex x = lo.x - 3; x <= hi.x + 3; ++x) {
-      ASSERT_EQ(sg.get(Cell{x, y}), dense.get(Cell{x, y})) << "cell " << x << "," << y;
-      observed += sg.get(Cell{x, y}) != 0.0f;
-    }
-  }
-  EXPECT_GT(observed, 3000u);
+  const TransferCheck c = transfer_against_dense(SensorModel(0.7, 0.4, 0.12, 0.97, 0.45, 0.55, 0.03), 17, 40);
+  EXPECT_EQ(c.first_mismatch, "");
+  EXPECT_GT(c.observed, 3000u);
 }

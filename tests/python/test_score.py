@@ -10,6 +10,7 @@ from hybridmap import ExplorationConfig, World, _core
 from hybridmap.score import (
     coverage_reachable,
     reachable_reference,
+    reference_by_state,
     score_map,
     score_result,
     unseen_in_window,
@@ -97,6 +98,27 @@ def test_score_and_unseen_mask_add_up_and_follow_the_map_origin() -> None:
     shifted[1:, 1:] = states
     assert coverage_reachable(shifted, (origin[0] - 1, origin[1] - 1), ref) == cov
     assert coverage_reachable(states, (origin[0] + 10**6, origin[1]), ref) == 0.0
+
+
+def test_reference_cells_by_map_state_match_a_cell_by_cell_count() -> None:
+    """The counts by state add up to the reference, agree with counting the map's state at every
+    reference cell, and a map that misses part of the reference counts the rest as unknown."""
+    world = World.builtin("caves")
+    ref = reachable_reference(world, 0.07, 0.25, world.default_start()[:2])
+    states = _random_map(ref.mask.shape, 5)
+    origin = (ref.origin[0] - 4, ref.origin[1] - 2)
+    counts = reference_by_state(states, origin, ref)
+    rows, cols = np.nonzero(ref.mask)
+    at = states[rows + ref.origin[1] - origin[1], cols + ref.origin[0] - origin[0]]
+    assert counts.tolist() == np.bincount(at, minlength=4).tolist()
+    assert int(counts.sum()) == ref.count
+    assert ref.count - counts[1] == int(unseen_reachable(states, origin, ref).sum())
+    cut = states[:, : states.shape[1] // 2]  # the right half of the reference is off the map
+    half = reference_by_state(cut, origin, ref)
+    assert int(half.sum()) == ref.count and half[0] > counts[0]
+    assert reference_by_state(states, (origin[0] + 10**6, origin[1]), ref).tolist() == [
+        ref.count, 0, 0, 0,
+    ]  # fmt: skip
 
 
 @pytest.mark.parametrize(

@@ -230,7 +230,8 @@ class Explorer:
         the goal dropped without being set aside: the next plan goes round, or finds the goal
         unreachable. A passage is closed only when the goal stays reachable without it
         (`goal_reachable`), or when it is the only way and failed before (the first time the
-        only way is kept open and the goal set aside), and the robot is not standing in it, and the final sweep opens every closed passage again (`sweep`). Else the goal is
+        only way is kept open and the goal set aside), and the robot is not standing in it; the
+        final sweep opens every closed passage again (`sweep`). Else the goal is
         set aside (`give_up`); a failed gateway leg also cuts the way to that gateway
         (`leg_failed`). Returns what was done, for the log."""
         if self.close_bottleneck(pose):

@@ -114,6 +114,10 @@ def close_cells(
     return out
 
 
+def _any_near(points: list[tuple[float, float]], xy: tuple[float, float], within: float) -> bool:
+    return any(math.hypot(xy[0] - q[0], xy[1] - q[1]) < within for q in points)
+
+
 @dataclass
 class ClosedPassages:
     """Narrow passages the robot failed to get through (`Explorer.close_bottleneck`): closed to
@@ -132,13 +136,11 @@ class ClosedPassages:
 
     def seen_near(self, xy: tuple[float, float], within: float) -> bool:
         """Whether a passage closed now or before lies within `within` metres of `xy`."""
-        return any(
-            math.hypot(xy[0] - q[0], xy[1] - q[1]) < within for q in self.points + self.reopened
-        )
+        return _any_near(self.points + self.reopened, xy, within)
 
     def kept_open_near(self, xy: tuple[float, float], within: float) -> bool:
         """Whether a passage within `within` metres of `xy` was kept open before."""
-        return any(math.hypot(xy[0] - q[0], xy[1] - q[1]) < within for q in self.kept_open)
+        return _any_near(self.kept_open, xy, within)
 
     def add(self, xy: tuple[float, float]) -> None:
         self.points.append(xy)
