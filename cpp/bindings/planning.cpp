@@ -277,6 +277,11 @@ void register_planning(py::module_& m) {
           "(exact for them and for every cell no dearer than the dearest reachable one; other cells may read\n"
           "inf or more), with the same costs and paths for them as a whole search.")
       .def(
+          "open_cells", [](LocalPlanner& pl, const py::handle& cells) { return pl.open_cells(to_cells(cells)); },
+          py::arg("cells"),
+          "make the non-occupied cells of (k, 2) global cells traversable whatever their clearance (cells the\n"
+          "robot's centre has been in); call before search. Returns how many it opened.")
+      .def(
           "search_best",
           [](LocalPlanner& pl, const py::handle& start, const py::handle& targets, const std::vector<double>& offsets) {
             return pl.search_best(to_cell(start), to_cells(targets), offsets);

@@ -3,6 +3,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
+#include <sstream>
+
 #include "convert.hpp"
 #include "hybridmap/Simulation.hpp"
 #include "register.hpp"
@@ -37,7 +40,10 @@ void register_simulation(py::module_& m) {
       .def_readwrite("goal_timeout", &FollowParams::goal_timeout)
       .def_readwrite("chord_tolerance", &FollowParams::chord_tolerance,
                      "m: the target is pulled back along the path until the segment to it passes within this of\n"
-                     "the path points before it (no aiming across a bend); inf = always the lookahead point");
+                     "the path points before it (no aiming across a bend); inf = always the lookahead point")
+      .def_readwrite("approach", &FollowParams::approach,
+                     "pass VFH+ the path points between the robot and the target: a clear segment to one of them is\n"
+                     "followed when the target's is not (from beside a narrow passage, onto the path first)");
 
   py::class_<Simulation>(m, "Simulation", R"doc(
 The per-step loop in C++: scan (LaserSimulator) -> map (Window + SuperGrid, or DenseGrid) ->
@@ -89,13 +95,21 @@ The simulation keeps references to the world and the attached maps.
            })
       .def(
           "trajectory",
-          [](const Simulation& s) {
+          [](const Simulation& s, py::ssize_t start) {
             const auto& t = s.trajectory();
-            py::array_t<double> out({static_cast<py::ssize_t>(t.size() / 3), static_cast<py::ssize_t>(3)});
-            std::memcpy(out.mutable_data(), t.data(), t.size() * sizeof(double));
+            const py::ssize_t n = static_cast<py::ssize_t>(t.size() / 3);
+            if (start < 0 || start > n) {
+              std::ostringstream os;
+              os << "start = " << start << " is invalid; accepted: 0 <= start <= " << n << " (poses so far)";
+              throw InvalidArgument(os.str());
+            }
+            py::array_t<double> out({n - start, static_cast<py::ssize_t>(3)});
+            if (n > start)
+              std::memcpy(out.mutable_data(), t.data() + 3 * start,
+                          static_cast<std::size_t>(n - start) * 3 * sizeof(double));
             return out;
           },
-          "(k, 3) poses: the start, then one per step")
+          py::arg("start") = 0, "(k, 3) poses from index start on: the start pose, then one per step")
       .def_property(
           "recording", [](const Simulation&) { return false; }, &Simulation::set_recording,
           "keep every scan fed to the map (write-only switch)")

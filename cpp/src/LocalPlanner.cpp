@@ -165,7 +165,8 @@ void LocalPlanner::check_inside(const char* what, Cell c) const {
 }
 
 void LocalPlanner::set_escape_zone(Cell start) {
-  for (Index i : escape_cells_) enter_[static_cast<std::size_t>(i)] = kInf;
+  for (Index i : escape_cells_)  // (a cell opened since, open_cells, stays passable)
+    if (!traversable_(i / pw_ - 1, i % pw_ - 1)) enter_[static_cast<std::size_t>(i)] = kInf;
   escape_cells_.clear();
   // Centre distance <= radius, with a tolerance so that e.g. 0.35 m at 0.07 m reaches 5 cells
   // although 0.35 / 0.07 = 4.999... in floating point.
@@ -182,6 +183,20 @@ void LocalPlanner::set_escape_zone(Cell start) {
       escape_cells_.push_back(i);
     }
   }
+}
+
+int LocalPlanner::open_cells(const std::vector<Cell>& cells) {
+  int opened = 0;
+  for (const Cell& c : cells) {
+    if (!contains(c)) continue;
+    const std::size_t i = static_cast<std::size_t>(padded(c));
+    const Index r = c.y - origin_.y, col = c.x - origin_.x;
+    if (occupied_[i] || traversable_(r, col)) continue;
+    traversable_(r, col) = 1;
+    enter_[i] = factor_[i];
+    ++opened;
+  }
+  return opened;
 }
 
 bool LocalPlanner::move_allowed(Index u, int d) const {

@@ -145,6 +145,16 @@ bool Simulation::target(double& tx, double& ty) {
     while (j > best + 1 && !chord_follows_path(j)) --j;
   tx = path_[2 * j];
   ty = path_[2 * j + 1];
+  // The path points between the target and the robot's nearest one, farthest first, for VFH+'s
+  // clear-segment rule: from beside a narrow passage the path crosses, the robot gets onto the
+  // path first. Points within kApproachMin of the robot give no direction worth following.
+  constexpr double kApproachMin = 0.1;
+  approach_.clear();
+  for (std::size_t i = j; i-- > best;) {
+    if (std::hypot(path_[2 * i] - p.x, path_[2 * i + 1] - p.y) < kApproachMin) break;
+    approach_.push_back(path_[2 * i]);
+    approach_.push_back(path_[2 * i + 1]);
+  }
   return true;
 }
 
@@ -195,7 +205,8 @@ SimEvent Simulation::run(std::int64_t max_steps) {
       }
       const auto a = Clock::now();
       const ScanView view{ranges_.data(), laser_.angles().data(), ranges_.size(), laser_.max_range()};
-      const VfhCommand cmd = vfh_.compute(p, view, tx, ty);
+      const VfhCommand cmd =
+          follow_.approach ? vfh_.compute(p, view, tx, ty, approach_) : vfh_.compute(p, view, tx, ty);
       timings_.vfh += seconds(a, Clock::now());
       v = cmd.v;
       w = cmd.w;

@@ -108,6 +108,19 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const std::vector<double>& range
 }
 
 VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double target_x, double target_y) {
+  static const std::vector<double> none;
+  return compute(pose, scan, target_x, target_y, none);
+}
+
+VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double target_x, double target_y,
+                            const std::vector<double>& approach) {
+  if (approach.size() % 2 != 0) {
+    std::ostringstream os;
+    os << "approach has " << approach.size() << " values; accepted: x, y pairs";
+    throw InvalidArgument(os.str());
+  }
+  for (double v : approach)
+    if (!std::isfinite(v)) throw InvalidArgument("approach holds a non-finite value; accepted: finite x, y (m)");
   validate_scan(pose, scan, InvalidBeams::Drop);
   if (!(std::isfinite(target_x) && std::isfinite(target_y))) {
     std::ostringstream os;
@@ -284,18 +297,20 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   //     offers no opening within segment_deviation of the target, the target direction is blocked in it,
   //     but the laser sees the straight segment to the target keep r_{r+s} from every scan point.
   //     Only for a target near enough that every point that could come within r_{r+s} of the
-  //     segment is among the histogram's points (within the reach).
-  bool crawling = false;  // the followed segment is tighter than r_{r+s}
-  auto segment_clear = [&]() {
-    const double length = target_distance, target_rel = wrap_angle(target_dir - theta);
-    if (!P.follow_clear_segment || length <= 0.0 || length + rs > reach + 1e-9 || target_rel < fov_lo ||
-        target_rel > fov_hi || masked_[static_cast<std::size_t>(sector_of(target_dir))] == 0)
-      return false;
-    const double take = P.robot_radius + P.segment_take * P.safety_distance;
-    const double keep = previous_narrow_ ? std::min(take, P.robot_radius + P.segment_hold * P.safety_distance) : take;
-    const double ux = std::cos(target_dir), uy = std::sin(target_dir);
-    double tightest = kInf;
-    const bool relaxed = P.segment_take < 1.0;
+  //     segment is among the histogram's points (within the reach). When the target's segment is
+  //     not clear, the approach points' are tried in turn (the path points before the target).
+  bool crawling = false;            // the followed segment is tighter than r_{r+s}
+  double segment_dir = target_dir;  // the direction of the segment taken
+  const double take = P.robot_radius + P.segment_take * P.safety_distance;
+  const double keep = previous_narrow_ ? std::min(take, P.robot_radius + P.segment_hold * P.safety_distance) : take;
+  const bool relaxed = P.segment_take < 1.0;
+  // Whether the segment to the point (sx, sy) (from the robot) keeps `keep` from every point;
+  // `tightest` is its smallest squared distance to one.
+  auto clear_to = [&](double sx, double sy, double& tightest) {
+    const double length = std::hypot(sx, sy);
+    if (length <= 0.0 || length + rs > reach + 1e-9) return false;
+    const double ux = sx / length, uy = sy / length;
+    tightest = kInf;
     for (std::size_t i = 0; i < px_.size(); ++i) {
       const double along = std::clamp(px_[i] * ux + py_[i] * uy, 0.0, length);
       const double ex = px_[i] - along * ux, ey = py_[i] - along * uy;
@@ -306,8 +321,27 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       if (e2 < keep * keep && !(relaxed && e2 >= d2 - 1e-12)) return false;
       tightest = std::min(tightest, e2);
     }
-    crawling = relaxed && tightest < rs * rs;
     return true;
+  };
+  auto segment_clear = [&]() {
+    const double target_rel = wrap_angle(target_dir - theta);
+    if (!P.follow_clear_segment || target_distance <= 0.0 || target_rel < fov_lo || target_rel > fov_hi ||
+        masked_[static_cast<std::size_t>(sector_of(target_dir))] == 0)
+      return false;
+    // The target, then the approach points in turn.
+    const std::size_t n_points = 1 + approach.size() / 2;
+    for (std::size_t j = 0; j < n_points; ++j) {
+      const double sx = j == 0 ? tdx : approach[2 * j - 2] - pose.x;
+      const double sy = j == 0 ? tdy : approach[2 * j - 1] - pose.y;
+      if (j > 0 && std::hypot(sx, sy) < 1e-6) continue;
+      const double dir = std::atan2(sy, sx), rel = wrap_angle(dir - theta);
+      double tightest = kInf;
+      if (rel < fov_lo || rel > fov_hi || !clear_to(sx, sy, tightest)) continue;
+      crawling = relaxed && tightest < rs * rs;
+      segment_dir = dir;
+      return true;
+    }
+    return false;
   };
   // Through a narrow passage the robot heads for the target itself (see step 5).
   bool narrow = free_count == 0 && segment_clear();
@@ -360,7 +394,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   }
 
   if (!narrow && angle_distance(best_dir, target_dir) > P.segment_deviation) narrow = segment_clear();
-  if (narrow) best_dir = target_dir;
+  if (narrow) best_dir = segment_dir;
 
   // 5. Speed and turn rate.
   double err = wrap_angle(best_dir - theta);

@@ -91,6 +91,11 @@ class SensorModel:
         log-odds added by a hit
         """
     @property
+    def hit_depth(self) -> float:
+        """
+        metres beyond a beam's end point where its hit is credited
+        """
+    @property
     def miss(self) -> float:
         """
         log-odds added by a pass-through
@@ -112,11 +117,6 @@ class SensorModel:
     def p_miss(self) -> float: ...
     @property
     def p_occupied(self) -> float: ...
-    @property
-    def hit_depth(self) -> float:
-        """
-        metres beyond a beam's end point where its hit is credited
-        """
 
 class SuperGrid:
     """
@@ -894,6 +894,11 @@ class LocalPlanner:
         """
         float64 array shaped like the patch (rows = y): cost of every cell, inf if unreachable
         """
+    def open_cells(self, cells: typing.Any) -> int:
+        """
+        make the non-occupied cells of (k, 2) global cells traversable whatever their clearance (cells the
+        robot's centre has been in); call before search. Returns how many it opened.
+        """
     def path(self, goal: typing.Any) -> numpy.typing.NDArray[numpy.int64]:
         """
         int64 (k, 2) global cells from start to goal inclusive; (0, 2) if unreachable
@@ -1576,6 +1581,14 @@ class FollowParams:
         goal_timeout: typing.SupportsFloat | typing.SupportsIndex = 60.0,
     ) -> None: ...
     @property
+    def approach(self) -> bool:
+        """
+        pass VFH+ the path points between the robot and the target: a clear segment to one of them is
+        followed when the target's is not (from beside a narrow passage, onto the path first)
+        """
+    @approach.setter
+    def approach(self, arg0: bool) -> None: ...
+    @property
     def chord_tolerance(self) -> float:
         """
         m: the target is pulled back along the path until the segment to it passes within this of
@@ -1648,9 +1661,11 @@ class Simulation:
         follow a (k, 2) path of world points to its end; keep_progress keeps the goal's budgets
         """
     def timings(self) -> dict: ...
-    def trajectory(self) -> numpy.typing.NDArray[numpy.float64]:
+    def trajectory(
+        self, start: typing.SupportsInt | typing.SupportsIndex = 0
+    ) -> numpy.typing.NDArray[numpy.float64]:
         """
-        (k, 3) poses: the start, then one per step
+        (k, 3) poses from index start on: the start pose, then one per step
         """
     @property
     def blocked_steps(self) -> int: ...
@@ -1684,7 +1699,7 @@ def cost_matrix(
     """
     float64 (len(sources), len(targets)): least planner cost from each source to each target (inf if
     unreachable or outside the patch); one search per source, stopped once every target is final.
-    Overwrites the planner's last search.
+    Leaves the planner's last search as it was.
     """
 
 def detect_gateways(

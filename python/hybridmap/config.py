@@ -410,6 +410,12 @@ class ExplorationConfig:
     vfh_crawl_take: float = option(
         0.2, "share of the safety distance a crawled passage must keep", metavar="F"
     )
+    # A robot that reached a narrow passage beside the path (VFH+ cut the corner towards the
+    # carrot) cannot follow a clear segment to the carrot beyond it: the segment brushes the
+    # jamb. VFH+ then follows one to a path point before the carrot, onto the path first.
+    vfh_approach: bool = option(
+        True, "VFH+ may follow a clear segment to a path point before its carrot"
+    )
     # With narrow passages, VFH+ enlarges obstacles by radius + this (not + safety_distance):
     # through a door with a few centimetres to spare on each side its histogram stays open.
     vfh_safety: float = option(
@@ -454,7 +460,7 @@ class ExplorationConfig:
         _positive("dt", self.dt)
         _positive("max_sim_time", self.max_sim_time)
         _non_negative("safety_distance", self.safety_distance)
-        for name in ("vfh_memory", "vfh_clear_segment", "narrow_passages"):
+        for name in ("vfh_memory", "vfh_clear_segment", "vfh_approach", "narrow_passages"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(
                     f"{name} = {getattr(self, name)!r} is invalid; accepted: True or False"

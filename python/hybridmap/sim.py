@@ -196,12 +196,14 @@ def _follow_params(cfg: ExplorationConfig) -> dict[GoalKind, Any]:
         GoalKind.FALLBACK: tu.fallback_replan_period,
         GoalKind.GATEWAY: 0.0,
     }
-    return {
-        kind: _core.FollowParams(
+    out = {}
+    for kind, period in replan.items():
+        fp = _core.FollowParams(
             cfg.goal_tolerance, tu.follow_lookahead, period, cfg.stuck_time, cfg.goal_timeout
         )
-        for kind, period in replan.items()
-    }
+        fp.approach = cfg.vfh_approach
+        out[kind] = fp
+    return out
 
 
 class _Run:
@@ -242,6 +244,7 @@ class _Run:
             self.loop.attach_dense(self.hmap.grid)
         self.follow = _follow_params(cfg)
         self.explorer_time = 0.0
+        self.trail_from = 0  # poses of the loop's trajectory already in the explorer's trail
         self.next_progress = progress_every
         self.shown_cov, self.shown_at = 0.0, -1e9
 
@@ -290,6 +293,9 @@ class _Run:
         explorer is done."""
         explorer, loop = self.explorer, self.loop
         explorer.t = loop.time
+        poses = loop.trajectory(self.trail_from)
+        self.trail_from += len(poses)
+        explorer.trail.extend(poses)
         before = explorer.goal
         explorer.react(event, loop.pose, tuple(loop.key) if self.cfg.mapper == "hybrid" else None)
         if explorer.state == State.DONE:

@@ -310,6 +310,39 @@ TEST(LocalPlanner, EscapeZoneNeverIncludesOccupiedCells) {
     for (int x = 11; x < 20; ++x) EXPECT_EQ(planner.cost(Cell{x, y}), kInf);
 }
 
+TEST(LocalPlanner, OpenedCellsLetAPathThroughAGapNarrowerThanTheDisc) {
+  // A wall at x = 20 with a gap of 5 free cells (y 18..22): 3 cells = 0.21 m from its centre to
+  // the wall, less than the radius, so the far side is unreachable until the gap's centre row
+  // is opened (the cells the robot's centre has been in). Occupied cells and cells outside the
+  // patch are not opened.
+  Patch p = make_patch(40, 40, Cell{0, 0});
+  for (int r = 0; r < 40; ++r)
+    if (r < 18 || r > 22) p.data(r, 20) = kOcc;
+  const Cell start{5, 20}, goal{35, 20};
+  PlannerParams prm;
+  LocalPlanner closed(p, kModel, 0.07, prm);
+  closed.search(start);
+  ASSERT_EQ(closed.cost(goal), kInf);
+
+  LocalPlanner opened(p, kModel, 0.07, prm);
+  std::vector<Cell> trail;
+  for (int x = 14; x <= 26; ++x) trail.push_back(Cell{x, 20});
+  trail.push_back(Cell{20, 10});   // occupied: stays closed
+  trail.push_back(Cell{100, 20});  // outside the patch: ignored
+  const int traversable_before = static_cast<int>(opened.traversable().sum());
+  const int n = opened.open_cells(trail);
+  EXPECT_GT(n, 0);
+  EXPECT_EQ(static_cast<int>(opened.traversable().sum()), traversable_before + n);
+  EXPECT_EQ(opened.traversable()(10, 20), 0);
+  opened.search(start);
+  EXPECT_LT(opened.cost(goal), kInf);
+  const auto path = opened.path(goal);
+  expect_well_formed(path, start, goal);
+  EXPECT_TRUE(std::any_of(path.begin(), path.end(), [](const Cell& c) { return c.x == 20 && c.y == 20; }));
+  // Opening is idempotent.
+  EXPECT_EQ(opened.open_cells(trail), 0);
+}
+
 TEST(LocalPlanner, ZigzagPenaltyGivesFewerTurnsOnAnOpenGrid) {
   const Patch p = make_patch(41, 41, Cell{0, 0});
   const Cell start{5, 5}, goal{35, 17};  // 12 diagonal and 18 straight steps in some order

@@ -8,10 +8,12 @@
 #include <utility>
 #include <vector>
 
+#include "hybridmap/ScanIntegration.hpp"
 #include "hybridmap/Vfh.hpp"
 
 using hybridmap::InvalidArgument;
 using hybridmap::Pose2D;
+using hybridmap::ScanView;
 using hybridmap::VfhCommand;
 using hybridmap::VfhParams;
 using hybridmap::VfhPlus;
@@ -406,6 +408,46 @@ TEST(Vfh, AFollowedClearSegmentIsKeptWhileItKeepsRobotRadiusPlusHalfTheSafety) {
   EXPECT_FALSE(toward_target(strict.compute(at, tight.ranges, tight.angles, kMaxRange, 1.0, 0.0)));
 }
 
+TEST(Vfh, AClearSegmentToAnApproachPointGetsARobotBesideADoorOntoItsAxis) {
+  // A 0.6 m door (x 2.0 - 2.1, y +-0.3), the robot 0.35 m in front of the wall and 0.15 m right
+  // of the door's axis, the target beyond the door on the axis. With the exploration's narrow
+  // passages (r + s = 0.27, segments keep 0.254) the segment to the target passes 0.225 m from
+  // the right jamb: refused. The segment to an approach point on the axis in front of the door
+  // keeps 0.35 m: followed. Approach points are tried in order, a blocked one skipped.
+  VfhParams p;
+  p.safety_distance = 0.02;
+  p.segment_take = 0.2;
+  const auto world = wall_with_gap(0.6);
+  const Pose2D at{1.65, -0.15, 0.0};
+  const Scan s = cast_scan(at, world);
+  const ScanView view{s.ranges.data(), s.angles.data(), s.ranges.size(), kMaxRange};
+  const double tx = 2.3, ty = 0.0;
+  const double target_dir = std::atan2(ty - at.y, tx - at.x);
+
+  VfhPlus plain(p);
+  const VfhCommand refused = plain.compute(at, view, tx, ty);
+  EXPECT_TRUE(refused.blocked || std::abs(refused.direction - target_dir) > 0.5);
+
+  VfhPlus approaching(p);
+  const std::vector<double> approach{2.0, -0.45, 1.8, 0.0};  // behind the jamb, then on the axis
+  const VfhCommand c = approaching.compute(at, view, tx, ty, approach);
+  EXPECT_FALSE(c.blocked);
+  EXPECT_NEAR(c.direction, std::atan2(0.15, 0.15), 1e-9);
+
+  // Approach points change nothing where the target's own segment is clear.
+  const Pose2D on_axis{1.65, 0.0, 0.0};
+  const Scan s2 = cast_scan(on_axis, world);
+  const ScanView view2{s2.ranges.data(), s2.angles.data(), s2.ranges.size(), kMaxRange};
+  VfhPlus a(p), b(p);
+  const VfhCommand with = a.compute(on_axis, view2, tx, ty, approach);
+  const VfhCommand without = b.compute(on_axis, view2, tx, ty);
+  EXPECT_DOUBLE_EQ(with.direction, without.direction);
+  EXPECT_DOUBLE_EQ(with.v, without.v);
+
+  EXPECT_THROW(approaching.compute(at, view, tx, ty, std::vector<double>{1.0}), InvalidArgument);
+  EXPECT_THROW(approaching.compute(at, view, tx, ty, std::vector<double>{1.0, kInf}), InvalidArgument);
+}
+
 TEST(Vfh, NoClearSegmentThroughADoorNarrowerThanTheEnlargedRobot) {
   // The robot would fit, but not with its safety distance on both sides.
   VfhPlus vfh;
@@ -467,6 +509,7 @@ TEST(Vfh, InvalidArgumentsThrow) {
   bad([](VfhParams& p) { p.segment_deviation = -0.1; });
   bad([](VfhParams& p) { p.segment_deviation = 4.0; });
   bad([](VfhParams& p) { p.segment_hold = -0.1; });
+
   bad([](VfhParams& p) { p.segment_hold = 1.5; });
   try {
     VfhParams p;

@@ -132,9 +132,15 @@ class LocalPlanner {
   /// corner); the traversable set includes the escape zone of `cells.front()`.
   double path_cost(const std::vector<Cell>& cells);
 
+  /// Makes the non-occupied cells of `cells` (global; those outside the patch are ignored)
+  /// traversable whatever their clearance: the cells the robot's centre has been in (its disc
+  /// fitted there). A robot that got through a gap the map now draws too narrow for the disc
+  /// can plan its way back through it. Call before search(); returns how many cells it opened.
+  int open_cells(const std::vector<Cell>& cells);
+
   /// Clearance of every cell in metres (+inf when the patch has no occupied cell).
   const DoubleArray& clearance() const { return clearance_; }
-  /// 1 where a cell is traversable (without any start escape zone), else 0.
+  /// 1 where a cell is traversable (without any start escape zone; with the opened cells), else 0.
   const StateArray& traversable() const { return traversable_; }
   /// Per-metre cost factor of stepping into each cell (>= 1).
   DoubleArray step_factor() const;

@@ -48,6 +48,9 @@ struct FollowParams {
   /// so VFH+ never aims across a bend of the path (past the corner the path goes round);
   /// +infinity = always the lookahead point.
   double chord_tolerance = 0.07;
+  /// Pass VFH+ the path points between the robot and the target as approach points
+  /// (VfhPlus::compute): a clear segment to one of them is followed when the target's is not.
+  bool approach = true;
 };
 
 class Simulation {
@@ -100,6 +103,7 @@ class Simulation {
   LaserSimulator laser_;
   Robot robot_;
   VfhPlus vfh_;
+  std::vector<double> approach_;  // VFH+'s approach points of this step (target())
   double dt_;
   SuperGrid* sg_ = nullptr;
   Window* window_ = nullptr;

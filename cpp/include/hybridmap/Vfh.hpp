@@ -145,6 +145,14 @@ class VfhPlus {
   /// @return the command; see VfhCommand.
   /// @throws InvalidArgument for a non-finite pose or target, non-finite beam angles or max_range <= 0.
   VfhCommand compute(const Pose2D& pose, const ScanView& scan, double target_x, double target_y);
+  /// compute() with approach points (world x, y pairs, row-major): when the clear-segment rule
+  /// would be tried but the segment to the target is not clear, the segments to these points
+  /// are tried in turn, and the first clear one is followed instead. A caller following a path
+  /// passes the path points between the robot and the target: a robot beside a door the path
+  /// goes through straight gets onto the path in front of it first (the segment from beside
+  /// the door to the target beyond it brushes the jamb). Points at the robot are skipped.
+  VfhCommand compute(const Pose2D& pose, const ScanView& scan, double target_x, double target_y,
+                     const std::vector<double>& approach);
 
   /// compute() over vectors of ranges and angles (equal lengths).
   VfhCommand compute(const Pose2D& pose, const std::vector<double>& ranges, const std::vector<double>& angles,

@@ -35,7 +35,7 @@ class GlobalExplorer(Explorer):
         start = self.dense.world_to_cell(pose[0], pose[1])
         planner = PatchPlanner(
             arr, origin, self.cell, self.cfg, self.model, None, (int(start[0]), int(start[1])),
-            closed=self.closed.array(),
+            closed=self.closed.array(), passed=self.trail.cells(),
         )  # fmt: skip
         return planner, arr, origin
 

@@ -14,7 +14,7 @@ from .. import _core
 from ..config import ExplorationConfig
 from ..geometry import wrap_angle
 from ..planning import PatchPlanner
-from ..planning.patch import ClosedPassages
+from ..planning.patch import ClosedPassages, Trail
 from .frontiers import Region, frontier_options, leads_to_room, passable_mask
 from .goals import Goal, GoalKind, SetAside, Visits
 from .machine import Event, Flow, Moves, State, StateMachine, Step, handler_for, tail
@@ -97,6 +97,8 @@ class Explorer:
         self.first_xy: tuple[float, float] | None = None  # where the run started
         # Passages the robot failed to get through, closed to the planners (close_bottleneck).
         self.closed = ClosedPassages()
+        # The cells the robot's centre has been in, open to the planners (fed by the loop).
+        self.trail = Trail(self.cell)
         self.visits = Visits(self.cell, self.tuning.visit_block_cells)
         self.sweep_visits = Visits(self.cell, self.tuning.visit_block_cells)  # sweep's choices
         self.progress = Progress(self.tuning.moved_m)
@@ -300,7 +302,7 @@ class Explorer:
         start = (int(np.floor(pose[0] / self.cell)), int(np.floor(pose[1] / self.cell)))
         planner = PatchPlanner(
             patch, origin, self.cell, self.cfg, self.model_of(), None, start,
-            turn_penalty=False, closed=self.closed.array(),
+            turn_penalty=False, closed=self.closed.array(), passed=self.trail.cells(),
         )  # fmt: skip
         goal = np.floor(np.asarray([xy]) / self.cell).astype(np.int64)
         return bool(np.isfinite(planner.cost_at(goal)[0]))

@@ -30,6 +30,7 @@ class HybridExplorer(Explorer):
         self.hmap = hmap
         self.topo = TopologyUpdater(hmap, cfg)
         self.topo.closed = self.closed  # one object: the passages closed reach its planners
+        self.topo.trail = self.trail  # ... and so do the cells the robot has been in
         self.key: tuple[int, int] | None = None
         self.region = self.topo.region
         self.global_target: str | None = None
@@ -388,7 +389,7 @@ class HybridExplorer(Explorer):
         the zigzag term: half the search."""
         return PatchPlanner(
             patch, origin, self.cell, self.cfg, self.hmap.model, None, start,
-            turn_penalty=False, closed=self.closed.array(),
+            turn_penalty=False, closed=self.closed.array(), passed=self.trail.cells(),
         )  # fmt: skip
 
     def map_patch(self, origin: tuple[int, int], side: int) -> np.ndarray:

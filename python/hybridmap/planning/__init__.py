@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from .gateway_index import ROUTE_WEIGHTS, GatewayIndex
 from .hierarchical import LOCAL_SEARCHES, HierarchicalPlan, HierarchicalPlanner, Leg
-from .patch import PatchPlanner
+from .patch import PatchPlanner, Trail
 from .patches import HALO_CELLS, PatchSource, default_params, gateway_lines, path_length_m
 from .topology_updater import TopologyUpdater, gateway_cell
 
@@ -21,6 +21,7 @@ __all__ = [
     "PatchPlanner",
     "PatchSource",
     "TopologyUpdater",
+    "Trail",
     "default_params",
     "gateway_cell",
     "gateway_lines",

@@ -26,11 +26,14 @@ class PatchPlanner:
         start_cell: tuple[int, int],
         turn_penalty: bool = True,
         closed: np.ndarray | None = None,
+        passed: np.ndarray | None = None,
     ) -> None:
         """`turn_penalty` False: no zigzag term (w_turn = 0), a search over cells instead of
         (cell, heading) states, about half the time. `closed`: world points (k, 2) of passages
         the robot failed to get through (`Explorer.close_bottleneck`); the search treats the
-        3 x 3 cells round each as occupied (the patch itself, read for frontiers, is kept)."""
+        3 x 3 cells round each as occupied (the patch itself, read for frontiers, is kept).
+        `passed`: global cells (k, 2) the robot's centre has been in (`Trail`); those not
+        occupied (nor closed) are traversable whatever their clearance."""
         p = cfg.planner
         params = _core.PlannerParams()
         # Narrow passages: the disc must fit with the clearance VFH+ keeps there (radius +
@@ -53,6 +56,11 @@ class PatchPlanner:
         self.shape = patch.shape
         self.grid = patch if closed is None else close_cells(patch, origin, cell, closed, model)
         self.planner = _core.LocalPlanner(self.grid, origin, cell, params, grid_rect, model)
+        if passed is not None and len(passed):
+            x, y = passed[:, 0] - origin[0], passed[:, 1] - origin[1]
+            inside = (x >= 0) & (y >= 0) & (x < self.shape[1]) & (y < self.shape[0])
+            if inside.any():
+                self.planner.open_cells(passed[inside])
         self.start = start_cell
         self.inside = self._inside(start_cell)
         if self.inside:
@@ -112,6 +120,45 @@ def close_cells(
     out = np.array(patch, dtype=np.float32, order="C", copy=True)
     out[cells[ok, 1], cells[ok, 0]] = model.clamp_max
     return out
+
+
+class Trail:
+    """The map cells the robot's centre has been in, each once, in the order first entered. Its
+    disc fitted there, so the planners may cross them whatever the clearance the map shows (a
+    gap the robot got through stays a way back when the map later draws it too narrow)."""
+
+    def __init__(self, cell: float) -> None:
+        self.cell = cell
+        self._seen: set[tuple[int, int]] = set()
+        self._buf = np.zeros((256, 2), dtype=np.int64)
+        self._n = 0
+        self._last: tuple[int, int] | None = None
+
+    def __len__(self) -> int:
+        return self._n
+
+    def extend(self, xy: np.ndarray) -> None:
+        """Add the cells of world points `xy` (k, >= 2; poses are fine)."""
+        if len(xy) == 0:
+            return
+        c = np.floor(np.asarray(xy, dtype=np.float64)[:, :2] / self.cell).astype(np.int64)
+        keep = np.ones(len(c), dtype=bool)
+        keep[1:] = np.any(c[1:] != c[:-1], axis=1)  # (consecutive repeats: the usual case)
+        for gx, gy in c[keep].tolist():
+            k = (gx, gy)
+            if k == self._last or k in self._seen:
+                self._last = k
+                continue
+            self._seen.add(k)
+            self._last = k
+            if self._n == len(self._buf):
+                self._buf = np.concatenate([self._buf, np.zeros_like(self._buf)])
+            self._buf[self._n] = k
+            self._n += 1
+
+    def cells(self) -> np.ndarray | None:
+        """The cells (k, 2) for `PatchPlanner(passed=)`, or None when there are none."""
+        return self._buf[: self._n] if self._n else None
 
 
 def _any_near(points: list[tuple[float, float]], xy: tuple[float, float], within: float) -> bool:

@@ -13,7 +13,7 @@ from .. import _core
 from ..config import ExplorationConfig
 from ..edges import edge_between, edge_step
 from ..topology import as_gateway_info
-from .patch import ClosedPassages, PatchPlanner
+from .patch import ClosedPassages, PatchPlanner, Trail
 
 if TYPE_CHECKING:
     from ..mapping import HybridMap
@@ -44,6 +44,8 @@ class TopologyUpdater:
         self._cache: tuple[Any, Any] | None = None
         #: Passages closed to the planners (the explorer's, shared; its version keys the cache).
         self.closed = ClosedPassages()
+        #: The cells the robot has been in, open to the planners (the explorer's, shared).
+        self.trail = Trail(cfg.map.cell_size)
 
     def grid_planner(
         self, key: tuple[int, int], pose: tuple[float, float, float]
@@ -54,7 +56,7 @@ class TopologyUpdater:
         robot is in the same cell: one decision often asks twice (topology, then goals)."""
         start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
         start = (int(start[0]), int(start[1]))
-        stamp = (key, start, self.map_version(), self.closed.version)
+        stamp = (key, start, self.map_version(), self.closed.version, len(self.trail))
         if self._cache is not None and self._cache[0] == stamp:
             cached: tuple[PatchPlanner, np.ndarray, tuple[int, int]] = self._cache[1]
             return cached
@@ -62,7 +64,7 @@ class TopologyUpdater:
         origin = (int(origin[0]), int(origin[1]))
         pl = PatchPlanner(
             patch, origin, self.cell, self.cfg, self.hmap.model, self.region, start,
-            closed=self.closed.array(),
+            closed=self.closed.array(), passed=self.trail.cells(),
         )  # fmt: skip
         self._cache = (stamp, (pl, patch, origin))
         return pl, patch, origin
