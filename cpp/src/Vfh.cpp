@@ -301,6 +301,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   //     not clear, the approach points' are tried in turn (the path points before the target).
   bool crawling = false;            // the followed segment is tighter than r_{r+s}
   double segment_dir = target_dir;  // the direction of the segment taken
+  bool to_approach = false;         // ... to an approach point, not to the target
   const double take = P.robot_radius + P.segment_take * P.safety_distance;
   const double keep = previous_narrow_ ? std::min(take, P.robot_radius + P.segment_hold * P.safety_distance) : take;
   const bool relaxed = P.segment_take < 1.0;
@@ -339,6 +340,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       if (rel < fov_lo || rel > fov_hi || !clear_to(sx, sy, tightest)) continue;
       crawling = relaxed && tightest < rs * rs;
       segment_dir = dir;
+      to_approach = j > 0;
       return true;
     }
     return false;
@@ -408,7 +410,18 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   // Through a narrow passage: move only when nearly facing along it, at no more than
   // narrow_speed (the obstacle density there says nothing about the clear segment).
   const double move_angle = narrow ? std::min(P.turn_in_place_angle, 3.0 * alpha_) : P.turn_in_place_angle;
-  if (std::abs(err) > move_angle || stop_to_turn) {
+  // Towards an approach point the robot drives along its heading, which may differ from the
+  // segment it follows by up to move_angle while it turns onto it (an approach segment leads
+  // off to the side of the way the robot came): the next kHeadingCheck metres along the heading
+  // must pass the same check, else a point beside the way, exempt from the segment's check, can
+  // be driven into.
+  constexpr double kHeadingCheck = 0.1;
+  auto heading_clear = [&]() {
+    const double length = std::min({target_distance, kHeadingCheck, reach - rs});
+    double tightest = kInf;
+    return length > 0.0 && clear_to(length * std::cos(theta), length * std::sin(theta), tightest);
+  };
+  if (std::abs(err) > move_angle || stop_to_turn || (narrow && to_approach && !heading_clear())) {
     cmd.v = 0.0;
   } else {
     const double h_c = std::min(primary_[sector_of(theta)], P.density_max);

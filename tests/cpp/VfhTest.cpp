@@ -448,6 +448,43 @@ TEST(Vfh, AClearSegmentToAnApproachPointGetsARobotBesideADoorOntoItsAxis) {
   EXPECT_THROW(approaching.compute(at, view, tx, ty, std::vector<double>{1.0, kInf}), InvalidArgument);
 }
 
+TEST(Vfh, TowardsAnApproachPointTheRobotDoesNotDriveItsDiscIntoAPointBesideItsHeading) {
+  // Two points 0.26 m either side of the way ahead; a point 0.1 m off the way near the target
+  // (1, 0) refuses the target's segment, so the robot crawls (segments keep 0.254 m, tighter
+  // than r + s = 0.27) towards the approach point (0.5, 0), heading 10 deg right of it. A point
+  // just behind the robot along that segment (exempt from the segment check: the segment leads
+  // away from it) lies 0.250 m right of the heading, 0.039 m ahead: driving on would bring the
+  // disc into it, so the robot stops (it may turn) until it heads along the segment.
+  VfhParams p;
+  p.safety_distance = 0.02;
+  p.segment_take = 0.2;
+  const Pose2D at{0.0, 0.0, deg(-10.0)};
+  auto scan_of = [&](const std::vector<std::pair<double, double>>& world_points) {
+    Scan s;
+    for (const auto& [x, y] : world_points) {
+      s.angles.push_back(std::atan2(y, x) - at.theta);
+      s.ranges.push_back(std::hypot(x, y));
+    }
+    return s;
+  };
+  const double side = 0.26, ahead = side / std::tan(deg(36.0));
+  const std::vector<std::pair<double, double>> gap{{ahead, side}, {ahead, -side}, {0.95, 0.1}};
+  auto with_beside = gap;
+  with_beside.emplace_back(-0.005, -0.253);
+  const Scan a = scan_of(gap), b = scan_of(with_beside);
+  const ScanView va{a.ranges.data(), a.angles.data(), a.ranges.size(), kMaxRange};
+  const ScanView vb{b.ranges.data(), b.angles.data(), b.ranges.size(), kMaxRange};
+  const std::vector<double> approach{0.5, 0.0};
+  VfhPlus free_way(p), tight(p);
+  const VfhCommand clear = free_way.compute(at, va, 1.0, 0.0, approach);
+  const VfhCommand beside = tight.compute(at, vb, 1.0, 0.0, approach);
+  ASSERT_FALSE(clear.blocked);
+  ASSERT_NEAR(clear.direction, 0.0, 1e-9) << "towards the approach point";
+  ASSERT_GT(clear.v, 0.0);
+  EXPECT_NEAR(beside.direction, 0.0, 1e-9);
+  EXPECT_EQ(beside.v, 0.0);
+}
+
 TEST(Vfh, NoClearSegmentThroughADoorNarrowerThanTheEnlargedRobot) {
   // The robot would fit, but not with its safety distance on both sides.
   VfhPlus vfh;
