@@ -68,7 +68,9 @@ PATH = np.array(
 )
 
 
-def follow(world: World, chord_tolerance: float, steps: int = 600) -> tuple[str, float]:
+def follow(
+    world: World, chord_tolerance: float, steps: int = 600, approach: bool = True
+) -> tuple[str, float]:
     """Follow PATH from POSE with the exploration's VFH+; (event, x at the end)."""
     cfg = ExplorationConfig()
     laser = _core.LaserSimulator(181, math.pi, 4.0, 0.01, 0.0, 0)
@@ -76,6 +78,7 @@ def follow(world: World, chord_tolerance: float, steps: int = 600) -> tuple[str,
     loop = _core.Simulation(world.raster, laser, robot, _core.VfhPlus(vfh_params(cfg)), cfg.dt)
     params = _core.FollowParams(cfg.goal_tolerance, 0.6, 0.0, cfg.stuck_time, 120.0)
     params.chord_tolerance = chord_tolerance
+    params.approach = approach
     loop.set_path(PATH, params, False)
     event = loop.run(steps)
     assert loop.collisions == 0
@@ -98,10 +101,19 @@ def test_the_path_through_a_door_that_turns_past_the_jamb_is_followed(building: 
 
 def test_aiming_at_the_lookahead_point_round_the_jamb_never_gets_through(building: World) -> None:
     # The point 0.6 m ahead lies past the bend: the segment to it passes the jamb closer than
-    # radius + safety, VFH+ refuses it and turns back; the robot stays west of the wall.
-    event, x = follow(building, math.inf)
+    # radius + safety, VFH+ refuses it and turns back; the robot stays west of the wall
+    # (without approach points, which would lead it along the path before the bend).
+    event, x = follow(building, math.inf, approach=False)
     assert event != "arrived"
     assert x < -23.2
+
+
+def test_approach_points_lead_through_the_door_without_the_chord_rule(building: World) -> None:
+    # With the target past the bend, the clear segment to a path point before it is followed:
+    # the robot gets through the door even when the target is not pulled back.
+    event, x = follow(building, math.inf, approach=True)
+    assert event == "arrived"
+    assert x > PATH[-1, 0] - 0.3
 
 
 def test_chord_tolerance_must_be_non_negative(building: World) -> None:
