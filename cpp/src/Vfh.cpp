@@ -298,7 +298,8 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   //     but the laser sees the straight segment to the target keep r_{r+s} from every scan point.
   //     Only for a target near enough that every point that could come within r_{r+s} of the
   //     segment is among the histogram's points (within the reach). When the target's segment is
-  //     not clear, the approach points' are tried in turn (the path points before the target).
+  //     not clear, the segments to the approach points are tried in turn (the path points before
+  //     the target).
   bool crawling = false;            // the followed segment is tighter than r_{r+s}
   double segment_dir = target_dir;  // the direction of the segment taken
   bool to_approach = false;         // ... to an approach point, not to the target
@@ -345,7 +346,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     }
     return false;
   };
-  // Through a narrow passage the robot heads for the target itself (see step 5).
+  // Through a narrow passage the robot heads along the clear segment taken (see step 5).
   bool narrow = free_count == 0 && segment_clear();
   if (free_count == 0 && !narrow) {
     // No opening: stop and turn toward the target side so that the caller can recover.
