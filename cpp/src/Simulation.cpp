@@ -148,8 +148,10 @@ bool Simulation::target(double& tx, double& ty) {
   // The path points between the target and the robot's nearest one, farthest first, for VFH+'s
   // clear-segment rule: from beside a narrow passage the path crosses, the robot gets onto the
   // path first. Points within kApproachMin of the robot give no direction worth following.
+  // None with FollowParams.approach off.
   constexpr double kApproachMin = 0.1;
   approach_.clear();
+  if (!follow_.approach) return true;
   for (std::size_t i = j; i-- > best;) {
     if (std::hypot(path_[2 * i] - p.x, path_[2 * i + 1] - p.y) < kApproachMin) break;
     approach_.push_back(path_[2 * i]);
@@ -205,8 +207,7 @@ SimEvent Simulation::run(std::int64_t max_steps) {
       }
       const auto a = Clock::now();
       const ScanView view{ranges_.data(), laser_.angles().data(), ranges_.size(), laser_.max_range()};
-      const VfhCommand cmd =
-          follow_.approach ? vfh_.compute(p, view, tx, ty, approach_) : vfh_.compute(p, view, tx, ty);
+      const VfhCommand cmd = vfh_.compute(p, view, tx, ty, approach_);  // (none: FollowParams.approach off)
       timings_.vfh += seconds(a, Clock::now());
       v = cmd.v;
       w = cmd.w;
