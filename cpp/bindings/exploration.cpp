@@ -192,7 +192,7 @@ void register_exploration(py::module_& m) {
                        double v_max, double w_max, double turn_gain, double turn_in_place_angle, double min_turn_radius,
                        double density_max, double slow_distance, double arrival_distance, bool ignore_beyond_target,
                        bool remember_unseen, bool follow_clear_segment, double narrow_speed, double segment_deviation,
-                       double segment_hold, double segment_take, double crawl_speed) {
+                       double segment_hold, double segment_take, double crawl_speed, double via_radius) {
              VfhParams p;
              p.robot_radius = robot_radius;
              p.safety_distance = safety_distance;
@@ -221,6 +221,7 @@ void register_exploration(py::module_& m) {
              p.segment_hold = segment_hold;
              p.segment_take = segment_take;
              p.crawl_speed = crawl_speed;
+             p.via_radius = via_radius;
              p.validate();
              return p;
            }),
@@ -235,7 +236,8 @@ void register_exploration(py::module_& m) {
            py::arg("ignore_beyond_target") = d.ignore_beyond_target, py::arg("remember_unseen") = d.remember_unseen,
            py::arg("follow_clear_segment") = d.follow_clear_segment, py::arg("narrow_speed") = d.narrow_speed,
            py::arg("segment_deviation") = d.segment_deviation, py::arg("segment_hold") = d.segment_hold,
-           py::arg("segment_take") = d.segment_take, py::arg("crawl_speed") = d.crawl_speed)
+           py::arg("segment_take") = d.segment_take, py::arg("crawl_speed") = d.crawl_speed,
+           py::arg("via_radius") = d.via_radius)
       .def_readwrite("robot_radius", &VfhParams::robot_radius, "robot radius r_r (m)")
       .def_readwrite("safety_distance", &VfhParams::safety_distance, "d_s; obstacles enlarged by r_r + d_s (m)")
       .def_readwrite("window_radius", &VfhParams::window_radius, "active region radius d_max (m)")
@@ -269,6 +271,8 @@ void register_exploration(py::module_& m) {
                      "follow a clear segment only when the best opening is farther than this from the target (rad)")
       .def_readwrite("segment_take", &VfhParams::segment_take,
                      "crawling: a segment is taken when it keeps r_r + segment_take * d_s (in [0, 1])")
+      .def_readwrite("via_radius", &VfhParams::via_radius,
+                     "narrow passages: two-segment ways through a via point within this distance (m; 0 = off)")
       .def_readwrite("crawl_speed", &VfhParams::crawl_speed, "speed cap (m/s) on a segment tighter than r_r + d_s")
       .def_readwrite("segment_hold", &VfhParams::segment_hold,
                      "hysteresis: a followed segment is kept while it keeps r_r + segment_hold * d_s (in [0, 1])")

@@ -12,6 +12,10 @@ namespace hybridmap {
 
 namespace {
 
+constexpr double kViaStep = 0.05;    // m, lattice of via points (VfhParams::via_radius)
+constexpr double kViaMin = 0.1;      // m, a via point nearer than this counts as reached
+constexpr std::size_t kViaEnds = 4;  // approach points a via point may lead to, beside the target
+
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Heading errors beyond this keep the previous turning sense (150 deg).
 constexpr double kReverseTurnAngle = 5.0 * kPi / 6.0;
@@ -61,6 +65,7 @@ void VfhParams::validate() const {
   require(segment_hold >= 0.0 && segment_hold <= 1.0, "segment_hold", segment_hold, "a fraction in [0, 1]");
   require(segment_take >= 0.0 && segment_take <= 1.0, "segment_take", segment_take, "a fraction in [0, 1]");
   require(finite_positive(crawl_speed), "crawl_speed", crawl_speed, "a finite speed > 0 (m/s)");
+  require(std::isfinite(via_radius) && via_radius >= 0.0, "via_radius", via_radius, "a finite distance >= 0 (m)");
 }
 
 VfhPlus::VfhPlus(const VfhParams& params) : params_(params) {
@@ -81,6 +86,7 @@ void VfhPlus::reset() {
   previous_v_ = 0.0;
   previous_w_ = 0.0;
   previous_narrow_ = false;
+  has_via_ = false;
   mem_x_.clear();
   mem_y_.clear();
 }
@@ -325,6 +331,91 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     }
     return true;
   };
+  // The segment to (sx, sy) is in the field of view and clear.
+  auto take_segment = [&](double sx, double sy, double& tightest) {
+    const double rel = wrap_angle(std::atan2(sy, sx) - theta);
+    return rel >= fov_lo && rel <= fov_hi && clear_to(sx, sy, tightest);
+  };
+  // Whether the segment from (ax, ay) to (bx, by) (offsets from the robot) keeps `keep` from
+  // every point, both ends within the reach.
+  auto clear_between = [&](double ax, double ay, double bx, double by) {
+    const double length = std::hypot(bx - ax, by - ay);
+    if (length <= 0.0 || std::max(std::hypot(ax, ay), std::hypot(bx, by)) + rs > reach + 1e-9) return false;
+    const double ux = (bx - ax) / length, uy = (by - ay) / length;
+    for (std::size_t i = 0; i < px_.size(); ++i) {
+      const double qx = px_[i] - ax, qy = py_[i] - ay;
+      const double along = std::clamp(qx * ux + qy * uy, 0.0, length);
+      const double ex = qx - along * ux, ey = qy - along * uy;
+      if (ex * ex + ey * ey < keep * keep) return false;
+    }
+    return true;
+  };
+  // A two-segment way (VfhParams::via_radius): the robot follows a clear segment to a via point
+  // w from which the segment to the target, or to one of the approach points, is clear too; the
+  // shortest such way over a lattice of via points, the previous step's via point first.
+  auto via_search = [&](std::size_t n_points) {
+    const double R = std::min(P.via_radius, target_distance);
+    if (R <= kViaMin) return false;
+    // Ends: the target, then up to kViaEnds approach points spread over the list (farthest first).
+    double ends[2 * (kViaEnds + 1)];
+    std::size_t n_ends = 0;
+    ends[n_ends++] = tdx;
+    ends[n_ends++] = tdy;
+    const std::size_t n_app = n_points - 1;
+    for (std::size_t e = 0; e < std::min<std::size_t>(kViaEnds, n_app); ++e) {
+      const std::size_t j = n_app <= kViaEnds ? e : e * n_app / kViaEnds;
+      ends[n_ends++] = approach[2 * j] - pose.x;
+      ends[n_ends++] = approach[2 * j + 1] - pose.y;
+    }
+    // A via way exists only where no direct segment keeps r_{r+s}: crawled. The robot heads
+    // off the way to the target, so the heading check applies as towards an approach point.
+    auto take_via = [&](double wx, double wy) {
+      segment_dir = std::atan2(wy, wx);
+      to_approach = true;
+      crawling = relaxed;
+      via_x_ = pose.x + wx;
+      via_y_ = pose.y + wy;
+      has_via_ = true;
+      return true;
+    };
+    double tightest = kInf;
+    if (has_via_ && previous_narrow_) {
+      const double wx = via_x_ - pose.x, wy = via_y_ - pose.y;
+      if (std::hypot(wx, wy) > kViaMin && take_segment(wx, wy, tightest))
+        for (std::size_t e = 0; e < n_ends; e += 2)
+          if (clear_between(wx, wy, ends[e], ends[e + 1])) return take_via(wx, wy);
+    }
+    has_via_ = false;
+    const int m = static_cast<int>(std::floor(R / kViaStep));
+    via_w_.clear();
+    for (int a = -m; a <= m; ++a)
+      for (int c = -m; c <= m; ++c) {
+        const double wx = a * kViaStep, wy = c * kViaStep, r = std::hypot(wx, wy);
+        if (r <= kViaMin || r > R) continue;
+        const double rel = wrap_angle(std::atan2(wy, wx) - theta);
+        if (rel < fov_lo || rel > fov_hi) continue;
+        via_w_.push_back(wx);
+        via_w_.push_back(wy);
+      }
+    const std::size_t n_w = via_w_.size() / 2;
+    via_first_.assign(n_w, -1);  // the segment from the robot: -1 not checked, 0 blocked, 1 clear
+    for (std::size_t e = 0; e < n_ends; e += 2) {
+      const double ex = ends[e], ey = ends[e + 1];
+      via_order_.clear();
+      for (std::size_t k = 0; k < n_w; ++k) {
+        const double wx = via_w_[2 * k], wy = via_w_[2 * k + 1];
+        via_order_.emplace_back(std::hypot(wx, wy) + std::hypot(ex - wx, ey - wy), k);
+      }
+      std::sort(via_order_.begin(), via_order_.end());
+      for (const auto& [cost, k] : via_order_) {
+        const double wx = via_w_[2 * k], wy = via_w_[2 * k + 1];
+        if (via_first_[k] < 0) via_first_[k] = clear_to(wx, wy, tightest) ? 1 : 0;
+        if (via_first_[k] == 0 || !clear_between(wx, wy, ex, ey)) continue;
+        return take_via(wx, wy);
+      }
+    }
+    return false;
+  };
   auto segment_clear = [&]() {
     const double target_rel = wrap_angle(target_dir - theta);
     if (!P.follow_clear_segment || target_distance <= 0.0 || target_rel < fov_lo || target_rel > fov_hi ||
@@ -336,15 +427,15 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       const double sx = j == 0 ? tdx : approach[2 * j - 2] - pose.x;
       const double sy = j == 0 ? tdy : approach[2 * j - 1] - pose.y;
       if (j > 0 && std::hypot(sx, sy) < 1e-6) continue;
-      const double dir = std::atan2(sy, sx), rel = wrap_angle(dir - theta);
       double tightest = kInf;
-      if (rel < fov_lo || rel > fov_hi || !clear_to(sx, sy, tightest)) continue;
+      if (!take_segment(sx, sy, tightest)) continue;
       crawling = relaxed && tightest < rs * rs;
-      segment_dir = dir;
+      segment_dir = std::atan2(sy, sx);
       to_approach = j > 0;
+      has_via_ = false;
       return true;
     }
-    return false;
+    return via_search(n_points);
   };
   // Through a narrow passage the robot heads along the clear segment taken (see step 5).
   bool narrow = free_count == 0 && segment_clear();

@@ -1114,6 +1114,7 @@ class VfhParams:
         segment_hold: typing.SupportsFloat | typing.SupportsIndex = 0.5,
         segment_take: typing.SupportsFloat | typing.SupportsIndex = 1.0,
         crawl_speed: typing.SupportsFloat | typing.SupportsIndex = 0.1,
+        via_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0,
     ) -> None: ...
     def validate(self) -> None:
         """
@@ -1292,6 +1293,13 @@ class VfhParams:
         """
     @v_max.setter
     def v_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def via_radius(self) -> float:
+        """
+        narrow passages: two-segment ways through a via point within this distance (m; 0 = off)
+        """
+    @via_radius.setter
+    def via_radius(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def w_max(self) -> float:
         """

@@ -416,10 +416,24 @@ class ExplorationConfig:
     vfh_approach: bool = option(
         True, "VFH+ may follow a clear segment to a path point before its carrot"
     )
+    # A gap entered at an angle (a door with an obstacle just beyond it) is crossed along one
+    # straight line: VFH+ drives to a via point first, from which a clear segment leads on.
+    vfh_via: float = option(
+        1.0,
+        "VFH+ two-segment ways through narrow passages: via points within this distance",
+        metavar="M",
+    )
     # With narrow passages, VFH+ enlarges obstacles by radius + this (not + safety_distance):
     # through a door with a few centimetres to spare on each side its histogram stays open.
     vfh_safety: float = option(
         0.02, "clearance VFH+ keeps beyond the radius with narrow passages, in metres", metavar="M"
+    )
+    # The planner's clearance is measured between cell centres; the wall an occupied cell holds
+    # lies anywhere in it, so a gap a few centimetres wider than the disc can measure up to half
+    # a cell short where it runs at an angle to the grid. The hard limit (radius + vfh_safety)
+    # is lowered by this share of a cell, and VFH+ decides on the laser's points.
+    plan_cell_allowance: float = option(
+        0.5, "share of a map cell the planner's hard limit allows for the cells", metavar="F"
     )
     # Frontiers shorter than the narrowest passage the robot fits through (2 x (radius + safety)
     # = 0.6 m) are mostly walls seen at grazing angles: 10 cells of 0.07 m.
@@ -466,6 +480,13 @@ class ExplorationConfig:
                     f"{name} = {getattr(self, name)!r} is invalid; accepted: True or False"
                 )
         _non_negative("vfh_safety", self.vfh_safety)
+        _non_negative("vfh_via", self.vfh_via)
+        allowance = check_number("plan_cell_allowance", self.plan_cell_allowance)
+        if not 0 <= allowance <= 0.5:
+            raise ConfigError(
+                f"plan_cell_allowance = {self.plan_cell_allowance!r} is invalid; accepted: a "
+                "fraction of a cell in [0, 0.5]"
+            )
         take = check_number("vfh_crawl_take", self.vfh_crawl_take)
         if not 0 <= take <= 1:
             raise ConfigError(

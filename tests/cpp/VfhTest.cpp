@@ -633,3 +633,48 @@ TEST(Vfh, TurningAroundKeepsItsSenseNearHalfATurn) {
     EXPECT_GT(c.w * first.w, 0.0) << "step " << i;
   }
 }
+
+TEST(Vfh, AViaPointLeadsThroughAGapThatMustBeEnteredAtAnAngle) {
+  // A 0.75 m door (wall x 2.0 - 2.1, y +-0.375) with a 7.5 cm obstacle 0.45 m beyond it, left
+  // of the axis (the speckle of a SLAM map): the way on runs between that obstacle and the right
+  // jamb's corner, a gap of 0.57 m (3.5 cm to spare on either side of the disc) at 52 deg to the
+  // door. No straight segment from in front of the door to the target beyond the gap keeps the
+  // crawl clearance (0.254 m), nor does the histogram open. With via points the robot drives to
+  // a point in the door from which a straight segment runs through the gap, and on to the
+  // target, never nearer than its radius to anything; without them it stays in front of the gap.
+  VfhParams p;
+  p.safety_distance = 0.02;
+  p.segment_take = 0.2;
+  std::vector<Segment> world;
+  add_block(world, 2.0, 2.1, 0.375, 30.0);
+  add_block(world, 2.0, 2.1, -30.0, -0.375);
+  add_block(world, 2.55, 2.625, -0.025, 0.05);
+  const double tx = 2.9, ty = -0.8;
+  auto run = [&](double via) {
+    VfhParams q = p;
+    q.via_radius = via;
+    VfhPlus vfh(q);
+    Pose2D pose{1.5, 0.0, 0.0};
+    double closest = kInf, farthest_x = pose.x;
+    for (int i = 0; i < 600 && std::hypot(tx - pose.x, ty - pose.y) > 0.1; ++i) {
+      const Scan s = cast_scan(pose, world);
+      const ScanView view{s.ranges.data(), s.angles.data(), s.ranges.size(), kMaxRange};
+      const VfhCommand c = vfh.compute(pose, view, tx, ty, {});
+      for (int j = 1; j <= 10; ++j) {
+        const Pose2D m = integrate(pose, c.v, c.w, kDt * j / 10.0);
+        closest = std::min(closest, clearance(m.x, m.y, world));
+      }
+      pose = integrate(pose, c.v, c.w, kDt);
+      farthest_x = std::max(farthest_x, pose.x);
+    }
+    return std::make_tuple(std::hypot(tx - pose.x, ty - pose.y), closest, farthest_x);
+  };
+  const auto [left, closest, farthest] = run(1.0);
+  EXPECT_LT(left, 0.1) << "reached the target beyond the gap";
+  EXPECT_GT(closest, p.robot_radius) << "never touched the jamb or the obstacle";
+  (void)farthest;
+  const auto [left0, closest0, farthest0] = run(0.0);
+  EXPECT_LT(farthest0, 2.45) << "without via points the robot does not get past the door";
+  EXPECT_GT(closest0, p.robot_radius);
+  (void)left0;
+}

@@ -13,8 +13,15 @@ from hybridmap import ExplorationConfig, corpus, explore
 START = (15.29, 7.2, 2.59)
 
 
-def _first_step_out(seed: int, approach: bool) -> int | None:
-    cfg = ExplorationConfig(max_sim_time=300.0, vfh_approach=approach)
+def _first_step_out(
+    seed: int, approach: bool = True, via: float = 0.0, allowance: float = 0.0
+) -> int | None:
+    """The first step the robot is out of the room. By default the plan of the run that found
+    it (no allowance for the cells: with the default allowance the planner's path differs and
+    the robot gets out without approach or via points too) and no via points."""
+    cfg = ExplorationConfig(
+        max_sim_time=300.0, vfh_approach=approach, vfh_via=via, plan_cell_allowance=allowance
+    )
     r = explore(corpus.load("floorplan-12"), cfg, seed=seed, start=START)
     assert r.stats["collisions"] == 0
     out = np.nonzero(r.trajectory[:, 1] < 6.3)[0]
@@ -25,10 +32,18 @@ def _first_step_out(seed: int, approach: bool) -> int | None:
 def test_the_robot_gets_out_of_a_room_through_a_door_a_few_centimetres_wider_than_it(
     seed: int,
 ) -> None:
+    """Approach points alone (no via points) get it out, and so do the defaults."""
     assert _first_step_out(seed, approach=True) is not None
+    d = ExplorationConfig()
+    assert _first_step_out(seed, True, d.vfh_via, d.plan_cell_allowance) is not None
 
 
 def test_without_approach_points_the_robot_stays_in_front_of_the_door() -> None:
-    """Seed 1 (the run that found it): without approach points the robot turns back and forth
-    beside the door for the whole 300 s."""
+    """Seed 1 (the run that found it): without approach points (and via points) the robot turns
+    back and forth beside the door for the whole 300 s."""
     assert _first_step_out(1, approach=False) is None
+
+
+def test_via_points_alone_get_the_robot_out_too() -> None:
+    """The default two-segment ways find the way onto the door's axis without the path's points."""
+    assert _first_step_out(1, approach=False, via=1.0) is not None

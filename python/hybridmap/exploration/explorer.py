@@ -430,7 +430,9 @@ class Explorer:
             planner, arr, origin = self.whole_map_search(pose)
             choice = self.frontier_goal(planner, arr, origin, None, self.model_of(), pose, True)
         for _ in range(self.tuning.spin_events):
-            if choice is None or self.sweep_visits.arrive(choice[1]) <= self.tuning.set_aside_tries:
+            if choice is None or self.sweep_nearer(planner, choice):
+                break
+            if self.sweep_visits.arrive(choice[1]) <= self.tuning.set_aside_tries:
                 break
             # The sweep sent the robot to this frontier again and again and it stays: it cannot
             # be resolved from where the planner takes the robot (two such places would
@@ -451,6 +453,17 @@ class Explorer:
         )
         moves.to(State.DONE, why)
         return False
+
+    def sweep_nearer(
+        self, planner: PatchPlanner, choice: tuple[tuple[int, int], tuple[float, float]]
+    ) -> bool:
+        """Whether the robot is nearer (by `moved_m` of path) to the sweep's choice than when it
+        was last chosen: then choosing it again is no new try. A sweep goal far away is re-planned
+        on the way there (`replan_fallback`), and the re-plan, which leaves out the goals set
+        aside before, hands back to the sweep: counted, those re-plans abandoned a frontier the
+        robot was still driving to."""
+        cost = float(planner.cost_at(np.asarray([choice[0]], dtype=np.int64))[0])
+        return self.sweep_visits.nearer(choice[1], cost, self.tuning.moved_m)
 
     def account_for_frontiers(
         self, planner: PatchPlanner, arr: np.ndarray, origin: tuple[int, int]

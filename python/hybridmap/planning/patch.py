@@ -40,7 +40,7 @@ class PatchPlanner:
         # vfh_safety), the safety distance is a cost band. Else plan with the clearance VFH+
         # keeps everywhere (radius + safety).
         if cfg.narrow_passages:
-            params.robot_radius = cfg.robot.radius + cfg.vfh_safety
+            params.robot_radius = cfg.robot.radius + cfg.vfh_safety - cfg.plan_cell_allowance * cell
             params.safety_margin = cfg.safety_distance
             params.w_safety = p.w_safety
         else:
