@@ -69,10 +69,17 @@ PATH = np.array(
 
 
 def follow(
-    world: World, chord_tolerance: float, steps: int = 600, approach: bool = True
+    world: World,
+    chord_tolerance: float,
+    steps: int = 600,
+    approach: bool = True,
+    via: float | None = None,
 ) -> tuple[str, float]:
-    """Follow PATH from POSE with the exploration's VFH+; (event, x at the end)."""
+    """Follow PATH from POSE with the exploration's VFH+ (via points within `via`, default the
+    config's); (event, x at the end)."""
     cfg = ExplorationConfig()
+    if via is not None:
+        cfg = cfg.replace(vfh_via=via)
     laser = _core.LaserSimulator(181, math.pi, 4.0, 0.01, 0.0, 0)
     robot = _core.Robot(POSE, cfg.robot.radius, cfg.robot.v_max, math.radians(cfg.robot.w_max_deg))
     loop = _core.Simulation(world.raster, laser, robot, _core.VfhPlus(vfh_params(cfg)), cfg.dt)
@@ -92,9 +99,10 @@ def building(worlds_dir: Path) -> World:
 
 def test_the_path_through_a_door_that_turns_past_the_jamb_is_followed(building: World) -> None:
     # The target is pulled back along the path until the segment to it follows the path
-    # (FollowParams.chord_tolerance, default 0.07 m): VFH+ is led through the door.
+    # (FollowParams.chord_tolerance, default 0.07 m): VFH+ is led through the door (the chord
+    # rule alone: no approach or via points).
     assert _core.FollowParams().chord_tolerance == pytest.approx(0.07)
-    event, x = follow(building, _core.FollowParams().chord_tolerance)
+    event, x = follow(building, _core.FollowParams().chord_tolerance, approach=False, via=0.0)
     assert event == "arrived"
     assert x > PATH[-1, 0] - 0.3
 
@@ -102,16 +110,25 @@ def test_the_path_through_a_door_that_turns_past_the_jamb_is_followed(building: 
 def test_aiming_at_the_lookahead_point_round_the_jamb_never_gets_through(building: World) -> None:
     # The point 0.6 m ahead lies past the bend: the segment to it passes the jamb closer than
     # radius + safety, VFH+ refuses it and turns back; the robot stays west of the wall
-    # (without approach points, which would lead it along the path before the bend).
-    event, x = follow(building, math.inf, approach=False)
+    # (without approach points, which would lead it along the path before the bend, and without
+    # via points, which would find a two-segment way round the jamb).
+    event, x = follow(building, math.inf, approach=False, via=0.0)
     assert event != "arrived"
     assert x < -23.2
 
 
+def test_via_points_alone_lead_through_the_door(building: World) -> None:
+    # Neither the chord rule nor approach points: a clear segment to a via point in front of the
+    # door, from which a clear one leads to the target past the bend.
+    event, x = follow(building, math.inf, approach=False)
+    assert event == "arrived"
+    assert x > PATH[-1, 0] - 0.3
+
+
 def test_approach_points_lead_through_the_door_without_the_chord_rule(building: World) -> None:
     # With the target past the bend, the clear segment to a path point before it is followed:
-    # the robot gets through the door even when the target is not pulled back.
-    event, x = follow(building, math.inf, approach=True)
+    # the robot gets through the door even when the target is not pulled back (no via points).
+    event, x = follow(building, math.inf, approach=True, via=0.0)
     assert event == "arrived"
     assert x > PATH[-1, 0] - 0.3
 
