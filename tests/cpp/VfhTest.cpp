@@ -678,3 +678,13 @@ TEST(Vfh, AViaPointLeadsThroughAGapThatMustBeEnteredAtAnAngle) {
   EXPECT_GT(closest0, p.robot_radius);
   (void)left0;
 }
+
+TEST(Vfh, AViaRadiusBelowZeroOrNotFiniteIsRefused) {
+  VfhParams p;
+  p.via_radius = -0.1;
+  EXPECT_THROW(VfhPlus{p}, InvalidArgument);
+  p.via_radius = kInf;
+  EXPECT_THROW(VfhPlus{p}, InvalidArgument);
+  p.via_radius = 0.0;
+  EXPECT_NO_THROW(VfhPlus{p});
+}

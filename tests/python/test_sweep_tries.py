@@ -9,8 +9,10 @@ from __future__ import annotations
 import math
 
 import numpy as np
+import pytest
 
 from hybridmap import ExplorationConfig
+from hybridmap.config import ConfigError
 from hybridmap.exploration.goals import Visits
 from hybridmap.mapping import sensor_model
 from hybridmap.planning.patch import PatchPlanner
@@ -67,3 +69,12 @@ def test_the_planner_allows_for_part_of_a_cell_between_cell_centres() -> None:
     assert not strict[12, 13] and allowing[12, 13]
     assert not strict[12, 12] and not allowing[12, 12]  # sqrt(8) cells = 0.198 m: never
     assert strict[14, 14] and allowing[14, 14]  # 0.28 m: always
+
+
+def test_bad_allowance_and_via_distance_are_refused_naming_the_value() -> None:
+    with pytest.raises(
+        ConfigError, match=r"plan_cell_allowance = 0.7 is invalid; accepted: .*\[0, 0.5\]"
+    ):
+        ExplorationConfig(plan_cell_allowance=0.7)
+    with pytest.raises(ConfigError, match="vfh_via = -1.0 is invalid"):
+        ExplorationConfig(vfh_via=-1.0)
