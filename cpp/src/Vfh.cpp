@@ -70,6 +70,13 @@ void VfhParams::validate() const {
 
 VfhPlus::VfhPlus(const VfhParams& params) : params_(params) {
   params_.validate();
+  // The via points' lattice within via_radius, beyond kViaMin, row by row (see via_search).
+  const int m = static_cast<int>(std::floor(params_.via_radius / kViaStep));
+  for (int a = -m; a <= m; ++a)
+    for (int c = -m; c <= m; ++c) {
+      const double wx = a * kViaStep, wy = c * kViaStep, r = std::hypot(wx, wy);
+      if (r > kViaMin && r <= params_.via_radius) via_lattice_.push_back({wx, wy, r, std::atan2(wy, wx)});
+    }
   n_ = static_cast<int>(std::lround(360.0 / params_.sector_deg));
   alpha_ = kTwoPi / n_;
   primary_.assign(static_cast<std::size_t>(n_), 0.0);
@@ -312,43 +319,34 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   const double take = P.robot_radius + P.segment_take * P.safety_distance;
   const double keep = previous_narrow_ ? std::min(take, P.robot_radius + P.segment_hold * P.safety_distance) : take;
   const bool relaxed = P.segment_take < 1.0;
-  // Whether the segment to the point (sx, sy) (from the robot) keeps `keep` from every point;
-  // `tightest` is its smallest squared distance to one.
-  auto clear_to = [&](double sx, double sy, double& tightest) {
-    const double length = std::hypot(sx, sy);
-    if (length <= 0.0 || length + rs > reach + 1e-9) return false;
-    const double ux = sx / length, uy = sy / length;
+  // Whether the segment from (ax, ay) to (bx, by) (offsets from the robot, both ends within the
+  // reach) keeps `keep` from every point; `tightest` is its smallest squared distance to one.
+  // `from_robot`: the segment starts at the robot, and crawling, a point nearer than `keep`
+  // blocks only a segment that comes closer to it than the robot already is (a robot inside a
+  // tight gap can always leave it).
+  auto clear_segment = [&](double ax, double ay, double bx, double by, bool from_robot, double& tightest) {
+    const double length = std::hypot(bx - ax, by - ay);
+    if (length <= 0.0 || std::max(std::hypot(ax, ay), std::hypot(bx, by)) + rs > reach + 1e-9) return false;
+    const double ux = (bx - ax) / length, uy = (by - ay) / length;
+    const bool relax = from_robot && relaxed;
     tightest = kInf;
     for (std::size_t i = 0; i < px_.size(); ++i) {
-      const double along = std::clamp(px_[i] * ux + py_[i] * uy, 0.0, length);
-      const double ex = px_[i] - along * ux, ey = py_[i] - along * uy;
+      const double qx = px_[i] - ax, qy = py_[i] - ay;
+      const double along = std::clamp(qx * ux + qy * uy, 0.0, length);
+      const double ex = qx - along * ux, ey = qy - along * uy;
       const double e2 = ex * ex + ey * ey;
-      // Crawling, a point nearer than `keep` blocks only a segment that comes closer to it than
-      // the robot already is: a robot inside a tight gap can always leave it.
-      const double d2 = px_[i] * px_[i] + py_[i] * py_[i];
-      if (e2 < keep * keep && !(relaxed && e2 >= d2 - 1e-12)) return false;
+      if (e2 < keep * keep && !(relax && e2 >= qx * qx + qy * qy - 1e-12)) return false;
       tightest = std::min(tightest, e2);
     }
     return true;
+  };
+  auto clear_to = [&](double sx, double sy, double& tightest) {
+    return clear_segment(0.0, 0.0, sx, sy, true, tightest);
   };
   // The segment to (sx, sy) is in the field of view and clear.
   auto take_segment = [&](double sx, double sy, double& tightest) {
     const double rel = wrap_angle(std::atan2(sy, sx) - theta);
     return rel >= fov_lo && rel <= fov_hi && clear_to(sx, sy, tightest);
-  };
-  // Whether the segment from (ax, ay) to (bx, by) (offsets from the robot) keeps `keep` from
-  // every point, both ends within the reach.
-  auto clear_between = [&](double ax, double ay, double bx, double by) {
-    const double length = std::hypot(bx - ax, by - ay);
-    if (length <= 0.0 || std::max(std::hypot(ax, ay), std::hypot(bx, by)) + rs > reach + 1e-9) return false;
-    const double ux = (bx - ax) / length, uy = (by - ay) / length;
-    for (std::size_t i = 0; i < px_.size(); ++i) {
-      const double qx = px_[i] - ax, qy = py_[i] - ay;
-      const double along = std::clamp(qx * ux + qy * uy, 0.0, length);
-      const double ex = qx - along * ux, ey = qy - along * uy;
-      if (ex * ex + ey * ey < keep * keep) return false;
-    }
-    return true;
   };
   // A two-segment way (VfhParams::via_radius): the robot follows a clear segment to a via point
   // w from which the segment to the target, or to one of the approach points, is clear too; the
@@ -378,25 +376,26 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       has_via_ = true;
       return true;
     };
-    double tightest = kInf;
+    double tightest = kInf, unused = kInf;
+    auto clear_on = [&](double wx, double wy, double ex, double ey) {
+      return clear_segment(wx, wy, ex, ey, false, unused);
+    };
     if (has_via_ && previous_narrow_) {
       const double wx = via_x_ - pose.x, wy = via_y_ - pose.y;
       if (std::hypot(wx, wy) > kViaMin && take_segment(wx, wy, tightest))
         for (std::size_t e = 0; e < n_ends; e += 2)
-          if (clear_between(wx, wy, ends[e], ends[e + 1])) return take_via(wx, wy);
+          if (clear_on(wx, wy, ends[e], ends[e + 1])) return take_via(wx, wy);
     }
     has_via_ = false;
-    const int m = static_cast<int>(std::floor(R / kViaStep));
+    // The lattice points within R in the field of view (the lattice is built once, in order).
     via_w_.clear();
-    for (int a = -m; a <= m; ++a)
-      for (int c = -m; c <= m; ++c) {
-        const double wx = a * kViaStep, wy = c * kViaStep, r = std::hypot(wx, wy);
-        if (r <= kViaMin || r > R) continue;
-        const double rel = wrap_angle(std::atan2(wy, wx) - theta);
-        if (rel < fov_lo || rel > fov_hi) continue;
-        via_w_.push_back(wx);
-        via_w_.push_back(wy);
-      }
+    for (const ViaPoint& q : via_lattice_) {
+      if (q.r > R) continue;
+      const double rel = wrap_angle(q.angle - theta);
+      if (rel < fov_lo || rel > fov_hi) continue;
+      via_w_.push_back(q.x);
+      via_w_.push_back(q.y);
+    }
     const std::size_t n_w = via_w_.size() / 2;
     via_first_.assign(n_w, -1);  // the segment from the robot: -1 not checked, 0 blocked, 1 clear
     for (std::size_t e = 0; e < n_ends; e += 2) {
@@ -410,7 +409,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       for (const auto& [cost, k] : via_order_) {
         const double wx = via_w_[2 * k], wy = via_w_[2 * k + 1];
         if (via_first_[k] < 0) via_first_[k] = clear_to(wx, wy, tightest) ? 1 : 0;
-        if (via_first_[k] == 0 || !clear_between(wx, wy, ex, ey)) continue;
+        if (via_first_[k] == 0 || !clear_on(wx, wy, ex, ey)) continue;
         return take_via(wx, wy);
       }
     }

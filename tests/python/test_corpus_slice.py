@@ -7,9 +7,10 @@ shared-world variants) that the hybrid explorer finishes today with a margin (>=
 bench/bench_corpus.py over every world and three seeds (BENCHMARKS.md); the slice of
 tests/python/test_corpus.py (every family, layout, pixel size and transform) reaches 0.98 on 9
 of its 10 worlds and ends complete on 3 of them (seed 0). floorplan-09 and -15 replaced
-floorplan-02 and -19 with VFH+'s approach points: those two now end `incomplete` at 0.9999 and
-0.9996, a frontier in a piece of furniture abandoned by the final sweep before the robot got
-there (BENCHMARKS.md, "Corpus with approach points").
+floorplan-02 and -19 when VFH+'s approach points made those two end `incomplete` at 0.9999 and
+0.9996, a frontier abandoned by the final sweep before the robot got there (BENCHMARKS.md,
+"Corpus with approach points"); since the sweep counts only tries the robot got no nearer in,
+both end `complete` again on seeds 0 - 2 ("Corpus with via points").
 """
 
 from __future__ import annotations

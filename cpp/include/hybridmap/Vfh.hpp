@@ -94,7 +94,7 @@ struct VfhParams {
   double segment_take = 1.0;
   double crawl_speed = 0.1;  ///< m/s, > 0
   /// Two-segment ways through narrow passages (m, >= 0; 0 = off). When no segment to the target
-  /// or an approach point (centred or not) is clear, the robot follows a clear segment to a via
+  /// or an approach point is clear, the robot follows a clear segment to a via
   /// point within this distance (and the target's) from which the segment to the target or one
   /// of up to four approach points keeps the clearance too: the shortest such way over a 5 cm
   /// lattice, the previous via point kept while it stays valid. A gap the robot must enter at an
@@ -196,10 +196,14 @@ class VfhPlus {
   std::vector<double> px_, py_, pr_;  // obstacle points of this step: offsets from the robot (world
                                       // axes) and directions relative to the heading
   std::vector<double> beam_angles_, beam_rel_, beam_cos_, beam_sin_;  // cached beam trigonometry
-  std::vector<double> via_w_;                                         // via lattice (scratch)
-  std::vector<int> via_first_;                                        // (scratch)
-  std::vector<std::pair<double, std::size_t>> via_order_;             // (scratch)
-  double via_x_ = 0.0, via_y_ = 0.0;                                  // the previous via point, world
+  struct ViaPoint {
+    double x, y, r, angle;  // offset from the robot (world axes), its length and direction
+  };
+  std::vector<ViaPoint> via_lattice_;                      // within via_radius, built once
+  std::vector<double> via_w_;                              // via points of a step (scratch)
+  std::vector<int> via_first_;                             // (scratch)
+  std::vector<std::pair<double, std::size_t>> via_order_;  // (scratch)
+  double via_x_ = 0.0, via_y_ = 0.0;                       // the previous via point, world
   bool has_via_ = false;
   std::vector<double> mem_x_, mem_y_;  // remembered points, world coordinates, oldest first
   bool has_previous_ = false;

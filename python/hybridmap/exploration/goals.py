@@ -153,21 +153,25 @@ class Visits:
     counts: Counter[tuple[int, int]] = field(default_factory=Counter)
     costs: dict[tuple[int, int], float] = field(default_factory=dict)  # least path costs
 
+    def block_of(self, xy: tuple[float, float]) -> tuple[int, int]:
+        """The block holding the point `xy` (metres)."""
+        return int(xy[0] / self.cell) // self.block, int(xy[1] / self.cell) // self.block
+
     def arrive(self, xy: tuple[float, float]) -> int:
         """Count an arrival at `xy`; returns the arrivals in its block so far."""
-        k = (int(xy[0] / self.cell) // self.block, int(xy[1] / self.cell) // self.block)
+        k = self.block_of(xy)
         self.counts[k] += 1
         return self.counts[k]
 
     def nearer(self, xy: tuple[float, float], cost: float, by: float) -> bool:
         """Whether a path cost `cost` to `xy` is at least `by` below the least one noted in its
         block before (none noted: True); notes it."""
-        k = (int(xy[0] / self.cell) // self.block, int(xy[1] / self.cell) // self.block)
+        k = self.block_of(xy)
         best = self.costs.get(k, math.inf)
         self.costs[k] = min(best, cost)
         return cost < best - by
 
     def near(self, xy: tuple[float, float]) -> int:
         """Arrivals counted in the block of `xy` and the 8 round it (nothing is counted)."""
-        kx, ky = int(xy[0] / self.cell) // self.block, int(xy[1] / self.cell) // self.block
+        kx, ky = self.block_of(xy)
         return sum(self.counts.get((kx + dx, ky + dy), 0) for dx in (-1, 0, 1) for dy in (-1, 0, 1))
