@@ -123,6 +123,35 @@ Immutable.
           "uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y): "
           "8-connected flood fill over pixels with clearance > radius")
       .def(
+          "disc_reachable_mask",
+          [](const WorldRaster& w, double x, double y, double radius) {
+            StateArray mask;
+            {
+              py::gil_scoped_release release;
+              mask = w.disc_reachable_mask(x, y, radius);
+            }
+            return own_mask(std::move(mask));
+          },
+          py::arg("x"), py::arg("y"), py::arg("radius"),
+          "uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y) through "
+          "gaps it truly fits through: 8-connected flood fill over the pixels of disc_fits(radius) (the ground "
+          "truth of coverage_reachable)")
+      .def(
+          "disc_fits",
+          [](const WorldRaster& w, double radius) {
+            StateArray mask;
+            {
+              py::gil_scoped_release release;
+              mask = w.disc_fits(radius);
+            }
+            return own_mask(std::move(mask));
+          },
+          py::arg("radius"),
+          "uint8 mask (height, width), 1 where disc_free(p, radius) at one of the pixel's 3 x 3 samples p "
+          "(its centre and the points a third of a pixel from it): the exact footprint test on a lattice a third "
+          "of a pixel apart; clear_of(radius) (clearance between pixel centres) also passes gaps up to half a pixel "
+          "diagonal narrower than the disc")
+      .def(
           "reachable_free",
           [](const WorldRaster& w, double x, double y, double radius) {
             StateArray mask;
@@ -134,7 +163,7 @@ Immutable.
           },
           py::arg("x"), py::arg("y"), py::arg("radius"),
           "uint8 mask (height, width) of the free pixels a disc robot starting at (x, y) can sweep: free pixels "
-          "within radius + half a pixel diagonal of a reachable_mask centre (the coverage denominator)")
+          "within radius + half a pixel diagonal of a disc_reachable_mask centre (the coverage denominator)")
       .def(
           "max_clearance_point",
           [](const WorldRaster& w) {

@@ -63,7 +63,7 @@ bool swept(const std::vector<std::uint16_t>& col, std::int64_t w, std::int64_t p
 
 ReachableReference reachable_reference(const WorldRaster& world, double cell, double radius, double x, double y) {
   require_positive("cell", cell);
-  const StateArray reach = world.reachable_mask(x, y, radius);  // validates radius and start
+  const StateArray reach = world.disc_reachable_mask(x, y, radius);  // validates radius and start
   const double x0 = world.origin_x();
   const double y0 = world.origin_y();
   ReachableReference ref;

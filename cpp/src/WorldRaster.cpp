@@ -200,12 +200,42 @@ bool WorldRaster::disc_free(double x, double y, double r) const {
   return true;
 }
 
-StateArray WorldRaster::reachable_mask(double x, double y, double radius) const {
-  if (!(std::isfinite(x) && std::isfinite(y))) {
-    throw InvalidArgument("start (" + format_value(x) + ", " + format_value(y) +
-                          ") is invalid; accepted: finite coordinates");
-  }
+StateArray WorldRaster::disc_fits(double radius) const {
   require_radius(radius);
+  if (radius == 0.0) return clear_of(0.0);  // an empty disc fits wherever the pixel is free
+  // A pixel counts if the disc fits (disc_free) at one of its 3 x 3 samples, at offsets of
+  // -1/3, 0, +1/3 of a pixel: over the raster a lattice a third of a pixel apart. The nearest
+  // occupied rectangle lies strictly nearer than the nearest occupied pixel centre (clearance())
+  // and at most half a pixel diagonal nearer, and a sample is at most a third of one from the
+  // centre: only the pixels between those bounds need the exact test.
+  const double third = std::hypot(res_x_, res_y_) / 3.0;
+  const double sure = radius + 0.5 * std::hypot(res_x_, res_y_);
+  const double none = radius - third;
+  const double ox[3] = {0.0, -res_x_ / 3.0, res_x_ / 3.0};
+  const double oy[3] = {0.0, -res_y_ / 3.0, res_y_ / 3.0};
+  StateArray mask(height(), width());
+  const std::int64_t w = width();
+  for_each_clearance_row([&](std::int64_t r, const double* row) {
+    std::uint8_t* out = mask.data() + r * w;
+    const double cy = center_y(r);
+    for (std::int64_t c = 0; c < w; ++c) {
+      const double v = row[c];
+      if (v >= sure) {
+        out[c] = 1;
+        continue;
+      }
+      out[c] = 0;
+      if (v <= none) continue;
+      const double cx = center_x(c);
+      for (int k = 0; k < 9 && out[c] == 0; ++k) {
+        if (disc_free(cx + ox[k % 3], cy + oy[k / 3], radius)) out[c] = 1;
+      }
+    }
+  });
+  return mask;
+}
+
+StateArray WorldRaster::flood_from(StateArray mask, double x, double y) const {
   const std::int64_t sx = pixel_x(x);
   const std::int64_t sy = pixel_y(y);
   if (sx < 0 || sy < 0 || sx >= width() || sy >= height()) {
@@ -215,7 +245,6 @@ StateArray WorldRaster::reachable_mask(double x, double y, double radius) const 
                           format_value(y0_ + height_m()) + "]");
   }
   // 1 = a centre may stand here; the flood marks the reachable ones 2.
-  StateArray mask = clear_of(radius);
   if (mask(sy, sx) == 1) {
     flood(mask, sx, sy, 1, 2);
   } else {
@@ -232,8 +261,26 @@ StateArray WorldRaster::reachable_mask(double x, double y, double radius) const 
   return mask;
 }
 
+void WorldRaster::require_start(double x, double y, double radius) const {
+  if (!(std::isfinite(x) && std::isfinite(y))) {
+    throw InvalidArgument("start (" + format_value(x) + ", " + format_value(y) +
+                          ") is invalid; accepted: finite coordinates");
+  }
+  require_radius(radius);
+}
+
+StateArray WorldRaster::reachable_mask(double x, double y, double radius) const {
+  require_start(x, y, radius);
+  return flood_from(clear_of(radius), x, y);
+}
+
+StateArray WorldRaster::disc_reachable_mask(double x, double y, double radius) const {
+  require_start(x, y, radius);
+  return flood_from(disc_fits(radius), x, y);
+}
+
 StateArray WorldRaster::reachable_free(double x, double y, double radius) const {
-  StateArray centres = reachable_mask(x, y, radius);
+  StateArray centres = disc_reachable_mask(x, y, radius);
   const double reach = radius + 0.5 * std::hypot(res_x_, res_y_);
   const std::int64_t w = width();
   // The transform reads its input before it emits the first row, so the rows are written over

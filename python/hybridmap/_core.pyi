@@ -347,6 +347,10 @@ class WorldRaster:
         """
         (x, y) world centre of the pixel of greatest clearance within the largest region a disc of this radius can reach (regions as reachable_mask; ties: greatest clearance, then first pixel in row-major order); max_clearance_point() when no pixel has clearance > radius
         """
+    def disc_fits(self, radius: typing.SupportsFloat | typing.SupportsIndex) -> numpy.ndarray:
+        """
+        uint8 mask (height, width), 1 where disc_free(p, radius) at one of the pixel's 3 x 3 samples p (its centre and the points a third of a pixel from it): the exact footprint test on a lattice a third of a pixel apart; clear_of(radius) (clearance between pixel centres) also passes gaps up to half a pixel diagonal narrower than the disc
+        """
     def disc_free(
         self,
         x: typing.SupportsFloat | typing.SupportsIndex,
@@ -355,6 +359,15 @@ class WorldRaster:
     ) -> bool:
         """
         True iff no occupied pixel (nor the outside) lies strictly inside the disc (exact rectangle test)
+        """
+    def disc_reachable_mask(
+        self,
+        x: typing.SupportsFloat | typing.SupportsIndex,
+        y: typing.SupportsFloat | typing.SupportsIndex,
+        radius: typing.SupportsFloat | typing.SupportsIndex,
+    ) -> numpy.ndarray:
+        """
+        uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y) through gaps it truly fits through: 8-connected flood fill over the pixels of disc_fits(radius) (the ground truth of coverage_reachable)
         """
     def max_clearance_point(self) -> tuple[float, float]:
         """
@@ -383,7 +396,7 @@ class WorldRaster:
         radius: typing.SupportsFloat | typing.SupportsIndex,
     ) -> numpy.ndarray:
         """
-        uint8 mask (height, width) of the free pixels a disc robot starting at (x, y) can sweep: free pixels within radius + half a pixel diagonal of a reachable_mask centre (the coverage denominator)
+        uint8 mask (height, width) of the free pixels a disc robot starting at (x, y) can sweep: free pixels within radius + half a pixel diagonal of a disc_reachable_mask centre (the coverage denominator)
         """
     def reachable_mask(
         self,

@@ -58,7 +58,9 @@ def reference_free(
     centre the robot's footprint can cover (within its radius of a reachable centre position).
 
     Returns (mask with rows = y, origin cell)."""
-    reach = np.asarray(world.raster.reachable_mask(start_xy[0], start_xy[1], radius), dtype=bool)
+    reach = np.asarray(
+        world.raster.disc_reachable_mask(start_xy[0], start_xy[1], radius), dtype=bool
+    )
     # Footprint sweep: pixels within `radius` of a reachable centre.
     dist = np.asarray(
         _core.distance_transform(reach.astype(np.uint8), world.res_x, world.res_y, False)

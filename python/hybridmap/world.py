@@ -373,10 +373,14 @@ class World:
     def reachable_mask(
         self, start_xy: Sequence[float] | None = None, radius: float = DEFAULT_RADIUS
     ) -> np.ndarray:
-        """Boolean mask of pixel centres a disc of ``radius`` can reach from ``start_xy`` (default:
-        :meth:`default_start`): 8-connected over pixels of clearance > radius."""
+        """Boolean mask of the pixels a disc of ``radius`` can reach from ``start_xy`` (default:
+        :meth:`default_start`): 8-connected over the pixels where the disc fits, by the exact
+        footprint test of the simulator's collisions, at the pixel's centre or a point a third
+        of a pixel from it (``raster.disc_fits``): only through gaps at least 2 ``radius`` wide.
+        ``raster.reachable_mask`` is the looser flood over clearance measured between pixel
+        centres, the explorer's convention on map cells."""
         x, y, r = self._check_start(start_xy, radius)
-        return self._raster.reachable_mask(x, y, r).view(np.bool_)
+        return self._raster.disc_reachable_mask(x, y, r).view(np.bool_)
 
     def reachable_free(
         self, start_xy: Sequence[float] | None = None, radius: float = DEFAULT_RADIUS

@@ -28,7 +28,7 @@ StateArray random_raster(int h, int w, double p_occ, unsigned seed) {
 // centres thresholded at the radius, then every cell's 3 x 3 samples tested one by one.
 StateArray brute_reference(const WorldRaster& w, double cell, double radius, double x, double y, std::int64_t* gx0,
                            std::int64_t* gy0) {
-  const StateArray reach = w.reachable_mask(x, y, radius);
+  const StateArray reach = w.disc_reachable_mask(x, y, radius);
   const auto d = hybridmap::distance_transform(reach, w.res_x(), w.res_y(), false);
   *gx0 = static_cast<std::int64_t>(std::floor(w.origin_x() / cell));
   *gy0 = static_cast<std::int64_t>(std::floor(w.origin_y() / cell));

@@ -222,6 +222,83 @@ TEST(WorldRaster, ReachableMaskDoesNotPassAGapNarrowerThanTheDiameter) {
       }
 }
 
+// disc_fits is disc_free at one of each pixel's 3 x 3 samples (offsets -1/3, 0, +1/3 of a
+// pixel), on random rasters with square and anisotropic pixels, with and without the clearance
+// cached (the bounds that skip the exact test must not change the answer).
+TEST(WorldRaster, DiscFitsIsTheExactFootprintTestAtAPixelsSamples) {
+  const double cases[][3] = {{0.05, 0.05, 0.25}, {0.1, 0.06, 0.27}, {0.025, 0.04, 0.1}, {0.1, 0.1, 0.0}};
+  unsigned seed = 3;
+  for (const auto& k : cases) {
+    const WorldRaster world(random_raster(40, 50, 0.02, seed++), k[0], k[1], 0.37, -1.1);
+    for (int cached = 0; cached < 2; ++cached) {
+      if (cached) (void)world.clearance();
+      const StateArray fits = world.disc_fits(k[2]);
+      const StateArray loose = world.clear_of(k[2]);
+      int n = 0, refused = 0, centre_only = 0;
+      for (int r = 0; r < world.height(); ++r)
+        for (int c = 0; c < world.width(); ++c) {
+          bool expected = false;
+          for (int a = -1; a <= 1 && !expected; ++a)
+            for (int b = -1; b <= 1 && !expected; ++b)
+              expected = world.disc_free(world.center_x(c) + a * k[0] / 3.0, world.center_y(r) + b * k[1] / 3.0, k[2]);
+          if (k[2] == 0.0) expected = !world.occupied(c, r);
+          ASSERT_EQ(fits(r, c) != 0, expected) << "pixel (" << c << ", " << r << "), radius " << k[2];
+          n += fits(r, c);
+          refused += loose(r, c) && !fits(r, c);
+          centre_only += world.disc_free(world.center_x(c), world.center_y(r), k[2]) ? 1 : 0;
+        }
+      EXPECT_GT(n, 100);
+      if (k[2] > 0.0) {
+        EXPECT_GT(refused, 0) << "no centre the clearance between pixel centres admits was refused";
+        EXPECT_GT(n, centre_only) << "the samples off the centre added no pixel";
+      }
+    }
+  }
+}
+
+// A wall with a door in it, at 0.05 m pixels. The loose flood (clearance between pixel centres)
+// passes a door narrower than the disc; the exact one passes only doors the disc fits through, to
+// within the pixel lattice.
+TEST(WorldRaster, DiscReachableMaskPassesOnlyGapsTheDiscFitsThrough) {
+  const double res = 0.05;
+  auto world_with_gap = [&](int gap_px) {
+    StateArray a = StateArray::Zero(80, 120);
+    a.col(60).setOnes();
+    for (int r = 40 - gap_px / 2; r < 40 - gap_px / 2 + gap_px; ++r) a(r, 60) = 0;
+    return WorldRaster(a, res, res);
+  };
+  // 0.24 m disc, gaps of 9 (0.45 m), 10 (0.5 m) and 11 pixels (0.55 m).
+  const double radius = 0.24;
+  const WorldRaster g9 = world_with_gap(9), g10 = world_with_gap(10), g11 = world_with_gap(11);
+  // Pixel-centre clearance: a centre in the 9-pixel door is 5 pixels (0.25 m) from the posts'
+  // centres, > 0.24, so the loose flood goes through a door 3 cm narrower than the disc.
+  EXPECT_EQ(g9.reachable_mask(1.0, 2.0, radius)(40, 100), 1);
+  EXPECT_EQ(g9.disc_reachable_mask(1.0, 2.0, radius)(40, 100), 0);
+  EXPECT_EQ(g9.disc_reachable_mask(1.0, 2.0, radius)(40, 20), 1);
+  // 10 pixels = 0.5 m: a 0.48 m disc fits with its centre within 1 cm of the door's middle line,
+  // a pixel edge 2.5 cm from the nearest pixel centres, but 0.83 cm from the samples a third of a
+  // pixel off them: open. With 0.5 cm of slack each side the band misses every sample, and a
+  // 0.5 m disc fits exactly on the middle line only: closed. 11 pixels: the middle pixel's centre
+  // is 0.275 m from both posts.
+  EXPECT_EQ(g10.disc_reachable_mask(1.0, 2.0, radius)(40, 100), 1);
+  EXPECT_EQ(g10.disc_reachable_mask(1.0, 2.0, 0.245)(40, 100), 0);
+  EXPECT_EQ(g10.disc_reachable_mask(1.0, 2.0, 0.25)(40, 100), 0);
+  EXPECT_EQ(g11.disc_reachable_mask(1.0, 2.0, 0.27)(40, 100), 1);
+  EXPECT_EQ(g11.disc_reachable_mask(1.0, 2.0, 0.28)(40, 100), 0);
+  // Every reached pixel is one where the disc fits.
+  const StateArray m = g11.disc_reachable_mask(1.0, 2.0, 0.27);
+  const StateArray fits = g11.disc_fits(0.27);
+  for (int r = 0; r < 80; ++r)
+    for (int c = 0; c < 120; ++c)
+      if (m(r, c)) {
+        ASSERT_EQ(fits(r, c), 1);
+      }
+  EXPECT_THROW(g9.disc_reachable_mask(-0.5, 0.5, 0.1), InvalidArgument);
+  EXPECT_THROW(g9.disc_reachable_mask(0.5, kNaN, 0.1), InvalidArgument);
+  EXPECT_THROW(g9.disc_reachable_mask(0.5, 0.5, -1.0), InvalidArgument);
+  EXPECT_THROW(g9.disc_fits(kNaN), InvalidArgument);
+}
+
 TEST(WorldRaster, ReachableMaskValidatesItsStart) {
   const WorldRaster world(StateArray::Zero(10, 10), 0.1, 0.1);
   EXPECT_THROW(world.reachable_mask(-0.5, 0.5, 0.1), InvalidArgument);

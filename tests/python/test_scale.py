@@ -104,7 +104,7 @@ def test_default_start_is_the_region_search_answer(name: str) -> None:
 def test_reachable_free_is_unchanged_by_streaming() -> None:
     world = World.builtin("caves")
     x, y, _ = world.default_start()
-    centres = np.asarray(world.raster.reachable_mask(x, y, 0.25))
+    centres = np.asarray(world.raster.disc_reachable_mask(x, y, 0.25))
     d = np.asarray(_core.distance_transform(centres, world.res_x, world.res_y, False))
     expected = (d <= 0.25 + 0.5 * math.hypot(world.res_x, world.res_y)) & ~world.occupancy
     assert np.array_equal(world.reachable_free((x, y), 0.25), expected)

@@ -71,6 +71,49 @@ def test_reference_equals_the_old_reference_for_other_cells_and_radii(cell, radi
     assert np.array_equal(ref.mask, old)
 
 
+def _two_rooms(door_px: int, res: float = 0.07) -> World:
+    """Two 3 m rooms side by side, joined by a door `door_px` pixels high in the wall between."""
+    occ = np.zeros((44, 90), dtype=bool)
+    occ[0, :] = occ[-1, :] = occ[:, 0] = occ[:, -1] = True
+    occ[:, 45] = True
+    occ[22 - door_px // 2 : 22 - door_px // 2 + door_px, 45] = False
+    return World.from_array(occ, res)
+
+
+@pytest.mark.parametrize("door_px, open_", [(7, False), (8, True)])
+def test_the_reference_counts_a_room_only_behind_a_door_the_disc_fits_through(
+    door_px: int, open_: bool
+) -> None:
+    """At 0.07 m pixels a 7-pixel door is 0.49 m, narrower than the 0.5 m disc, although its
+    middle pixel's centre lies 4 pixels (0.28 m) from the jambs' pixel centres: the flood over
+    clearance between pixel centres (`raster.reachable_mask`) goes through it, the reference does
+    not. An 8-pixel door (0.56 m) passes both, although no pixel centre lies 0.25 m from both
+    jambs (the door's middle is a pixel edge): the reference's lattice is a third of a pixel."""
+    world = _two_rooms(door_px)
+    start = (1.5, 1.5)
+    far = (4.6, 1.5)  # the middle of the other room
+    r, c = int(far[1] / 0.07), int(far[0] / 0.07)
+    assert bool(np.asarray(world.raster.reachable_mask(*start, 0.25))[r, c])  # the loose flood
+    assert bool(world.reachable_mask(start, 0.25)[r, c]) is open_
+    ref = reachable_reference(world, 0.07, 0.25, start)
+    gx, gy = int(far[0] / 0.07) - ref.origin[0], int(far[1] / 0.07) - ref.origin[1]
+    assert bool(ref.mask[gy, gx]) is open_
+    # Every pixel the reference's flood reached is one where the simulator's collision test lets
+    # the disc stand at one of the pixel's samples.
+    centres = world.reachable_mask(start, 0.25)
+    fits = np.asarray(world.raster.disc_fits(0.25), dtype=bool)
+    assert not (centres & ~fits).any()
+    third = 0.07 / 3
+    rows, cols = np.nonzero(centres)
+    for rr, cc in zip(rows[::11], cols[::11]):
+        x, y = (cc + 0.5) * 0.07, (rr + 0.5) * 0.07
+        assert any(
+            world.raster.disc_free(x + a * third, y + b * third, 0.25)
+            for a in (-1, 0, 1)
+            for b in (-1, 0, 1)
+        )
+
+
 def test_full_and_empty_maps_score_one_and_zero() -> None:
     """A map marking every cell free scores 1 and leaves nothing unseen; an unknown map scores 0
     and leaves every reference cell unseen."""

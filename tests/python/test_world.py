@@ -159,7 +159,7 @@ def test_builtin_world_is_one_component_explorable_by_the_robot(name: str) -> No
     start = world.default_start()
     centres = world.reachable_mask(start[:2], RADIUS)
     # Every pixel where the disc fits is reachable from the start: no unreachable pockets.
-    assert centres.sum() >= 0.99 * (world.clearance() > RADIUS).sum()
+    assert centres.sum() >= 0.99 * np.asarray(world.raster.disc_fits(RADIUS)).sum()
     # Nearly all free space can be swept by the footprint (all but room corners).
     free = ~world.occupancy
     swept = world.reachable_free(start[:2], RADIUS)

@@ -23,12 +23,12 @@ struct ReachableReference {
 /// raster, of which a cell counts if its 3 x 3 sample points at fractions 0.1, 0.5, 0.9 of its
 /// edge all lie in free pixels and its centre sample's pixel lies within `radius` (Euclidean,
 /// between pixel centres) of a pixel centre the disc's centre can reach
-/// (WorldRaster::reachable_mask). The disc's own radius, not radius + safety: what it can touch.
+/// (WorldRaster::disc_reachable_mask). The disc's own radius, not radius + safety: what it can touch.
 ///
 /// The sweep test is band-limited (only the pixels within `radius` are looked at) and evaluated
 /// only at the centre samples, so memory stays at one byte and one 16-bit distance per pixel.
 /// The squared distances are formed as the exact distance transform forms them, so the result
-/// equals thresholding distance_transform(reachable_mask) at `radius`.
+/// equals thresholding distance_transform(disc_reachable_mask) at `radius`.
 ///
 /// @param[in] world  the world raster
 /// @param[in] cell   map cell edge in metres, finite and > 0

@@ -104,13 +104,34 @@ class WorldRaster {
   /// Pixels whose centre the centre of a disc of the given radius can reach from (x, y):
   /// an 8-connected flood fill over pixels whose clearance() exceeds the radius, seeded at the pixel
   /// containing (x, y) (or, if that pixel does not qualify, at its qualifying 8-neighbours).
-  /// Used as the denominator of coverage.
+  /// The explorer's cell convention (a map cell's clearance is measured between cell centres);
+  /// the coverage denominator uses disc_reachable_mask().
   /// @return H x W mask, 1 = reachable; all zero if nothing qualifies near the start.
   /// @throws InvalidArgument if (x, y) is not finite or outside the raster, or radius < 0 / not finite.
   StateArray reachable_mask(double x, double y, double radius) const;
 
+  /// H x W mask, 1 where a disc of that radius fits, by the exact footprint test the simulator's
+  /// collisions use (disc_free), at one of the pixel's 3 x 3 samples (its centre and the points a
+  /// third of a pixel from it along x, y or both): over the raster a lattice a third of a pixel
+  /// apart, so a gap counts as passable when it is at least 2 r wide and the band of centres the
+  /// disc fits in there meets the lattice (always from a sixth of a pixel of slack each side).
+  /// clear_of(radius) measures the clearance between pixel centres instead, and so also passes
+  /// gaps up to half a pixel diagonal narrower than the disc. The exact test runs only where the
+  /// clearance leaves the answer open. Radius 0: the free pixels.
+  /// @throws InvalidArgument for a bad radius.
+  StateArray disc_fits(double radius) const;
+
+  /// reachable_mask() over disc_fits(radius) instead of clear_of(radius): the pixels a disc of
+  /// that radius can reach from (x, y) through gaps it truly fits through (8-connected, as
+  /// reachable_mask()). A closed gap stays closed: every point of a gap narrower than 2 r lies
+  /// nearer than r to a jamb, so no pixel across it counts. Between the samples of two
+  /// neighbouring pixels the disc's path may pass up to (2 res)^2 / (8 r) nearer to a corner
+  /// than at either end. The ground truth of coverage_reachable.
+  /// @throws InvalidArgument as reachable_mask().
+  StateArray disc_reachable_mask(double x, double y, double radius) const;
+
   /// Free pixels that the footprint of a disc robot starting at (x, y) can sweep: free pixels whose
-  /// centre lies within radius + half a pixel diagonal of a centre in reachable_mask(x, y, radius).
+  /// centre lies within radius + half a pixel diagonal of a centre in disc_reachable_mask(x, y, radius).
   /// This is the "reachable free space" that coverage is measured against: it includes the free
   /// band along walls that the disc centre itself cannot enter.
   /// @return H x W mask, 1 = reachable free pixel.
@@ -124,6 +145,12 @@ class WorldRaster {
   std::pair<double, double> max_clearance_point() const;
 
  private:
+  /// Validates a start's coordinates and a radius (InvalidArgument naming the value).
+  void require_start(double x, double y, double radius) const;
+  /// The 8-connected flood of `mask`'s 1s from the pixel holding (x, y) (or its qualifying
+  /// neighbours): 1 = reached. @throws InvalidArgument for a start outside the raster.
+  StateArray flood_from(StateArray mask, double x, double y) const;
+
   struct ClearanceCache {
     std::once_flag once;
     std::atomic<bool> ready{false};
