@@ -133,7 +133,7 @@ Immutable.
             return own_mask(std::move(mask));
           },
           py::arg("x"), py::arg("y"), py::arg("radius"),
-          "uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y) through "
+          "uint8 mask (height, width) of the pixels a disc of this radius can reach from (x, y) through "
           "gaps it truly fits through: 8-connected flood fill over the pixels of disc_fits(radius) (the ground "
           "truth of coverage_reachable)")
       .def(

@@ -22,8 +22,9 @@ struct ReachableReference {
 /// global frame, cell (i, j) = [i cell, (i+1) cell) x [j cell, (j+1) cell)) that cover the world
 /// raster, of which a cell counts if its 3 x 3 sample points at fractions 0.1, 0.5, 0.9 of its
 /// edge all lie in free pixels and its centre sample's pixel lies within `radius` (Euclidean,
-/// between pixel centres) of a pixel centre the disc's centre can reach
-/// (WorldRaster::disc_reachable_mask). The disc's own radius, not radius + safety: what it can touch.
+/// between pixel centres) of the centre of a pixel the disc can reach
+/// (WorldRaster::disc_reachable_mask: only through gaps the disc fits through, by the exact
+/// footprint test). The disc's own radius, not radius + safety: what it can touch.
 ///
 /// The sweep test is band-limited (only the pixels within `radius` are looked at) and evaluated
 /// only at the centre samples, so memory stays at one byte and one 16-bit distance per pixel.
