@@ -37,6 +37,20 @@ py::array own_mask(StateArray&& m) {
                                    free_when_done);
 }
 
+// A binding of a const WorldRaster method that returns a mask: the method runs without the GIL
+// and numpy takes the mask over.
+template <class... Args>
+auto released_mask(StateArray (WorldRaster::*method)(Args...) const) {
+  return [method](const WorldRaster& w, Args... args) {
+    StateArray mask;
+    {
+      py::gil_scoped_release release;
+      mask = (w.*method)(args...);
+    }
+    return own_mask(std::move(mask));
+  };
+}
+
 StateArray to_occupancy(const py::array& a) {
   if (a.ndim() != 2) {
     throw InvalidArgument("occupancy with " + std::to_string(a.ndim()) +
@@ -109,61 +123,23 @@ Immutable.
           "nearest occupied pixel centre, the ring just outside the raster counting as occupied. Cached.")
       .def("disc_free", &WorldRaster::disc_free, py::arg("x"), py::arg("y"), py::arg("radius"),
            "True iff no occupied pixel (nor the outside) lies strictly inside the disc (exact rectangle test)")
-      .def(
-          "reachable_mask",
-          [](const WorldRaster& w, double x, double y, double radius) {
-            StateArray mask;
-            {
-              py::gil_scoped_release release;
-              mask = w.reachable_mask(x, y, radius);
-            }
-            return own_mask(std::move(mask));
-          },
-          py::arg("x"), py::arg("y"), py::arg("radius"),
-          "uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y): "
-          "8-connected flood fill over pixels with clearance > radius")
-      .def(
-          "disc_reachable_mask",
-          [](const WorldRaster& w, double x, double y, double radius) {
-            StateArray mask;
-            {
-              py::gil_scoped_release release;
-              mask = w.disc_reachable_mask(x, y, radius);
-            }
-            return own_mask(std::move(mask));
-          },
-          py::arg("x"), py::arg("y"), py::arg("radius"),
-          "uint8 mask (height, width) of the pixels a disc of this radius can reach from (x, y) through "
-          "gaps it truly fits through: 8-connected flood fill over the pixels of disc_fits(radius) (the ground "
-          "truth of coverage_reachable)")
-      .def(
-          "disc_fits",
-          [](const WorldRaster& w, double radius) {
-            StateArray mask;
-            {
-              py::gil_scoped_release release;
-              mask = w.disc_fits(radius);
-            }
-            return own_mask(std::move(mask));
-          },
-          py::arg("radius"),
-          "uint8 mask (height, width), 1 where disc_free(p, radius) at one of the pixel's 3 x 3 samples p "
-          "(its centre and the points a third of a pixel from it): the exact footprint test on a lattice a third "
-          "of a pixel apart; clear_of(radius) (clearance between pixel centres) also passes gaps up to half a pixel "
-          "diagonal narrower than the disc")
-      .def(
-          "reachable_free",
-          [](const WorldRaster& w, double x, double y, double radius) {
-            StateArray mask;
-            {
-              py::gil_scoped_release release;
-              mask = w.reachable_free(x, y, radius);
-            }
-            return own_mask(std::move(mask));
-          },
-          py::arg("x"), py::arg("y"), py::arg("radius"),
-          "uint8 mask (height, width) of the free pixels a disc robot starting at (x, y) can sweep: free pixels "
-          "within radius + half a pixel diagonal of a disc_reachable_mask centre (the coverage denominator)")
+      .def("reachable_mask", released_mask(&WorldRaster::reachable_mask), py::arg("x"), py::arg("y"), py::arg("radius"),
+           "uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y): "
+           "8-connected flood fill over pixels with clearance > radius (the explorer's convention on map cells; "
+           "the coverage reference uses disc_reachable_mask)")
+      .def("disc_reachable_mask", released_mask(&WorldRaster::disc_reachable_mask), py::arg("x"), py::arg("y"),
+           py::arg("radius"),
+           "uint8 mask (height, width) of the pixels a disc of this radius can reach from (x, y) through "
+           "gaps it truly fits through: 8-connected flood fill over the pixels of disc_fits(radius) (the ground "
+           "truth of coverage_reachable)")
+      .def("disc_fits", released_mask(&WorldRaster::disc_fits), py::arg("radius"),
+           "uint8 mask (height, width), 1 where disc_free(p, radius) at one of the pixel's 3 x 3 samples p "
+           "(its centre and the points a third of a pixel from it): the exact footprint test on a lattice a third "
+           "of a pixel apart; clear_of(radius) (clearance between pixel centres) also passes gaps up to half a pixel "
+           "diagonal narrower than the disc")
+      .def("reachable_free", released_mask(&WorldRaster::reachable_free), py::arg("x"), py::arg("y"), py::arg("radius"),
+           "uint8 mask (height, width) of the free pixels a disc robot starting at (x, y) can sweep: free pixels "
+           "within radius + half a pixel diagonal of a disc_reachable_mask centre (the coverage denominator)")
       .def(
           "max_clearance_point",
           [](const WorldRaster& w) {
@@ -189,19 +165,9 @@ Immutable.
           "(x, y) world centre of the pixel of greatest clearance within the largest region a disc of this "
           "radius can reach (regions as reachable_mask; ties: greatest clearance, then first pixel in row-major "
           "order); max_clearance_point() when no pixel has clearance > radius")
-      .def(
-          "clear_of",
-          [](const WorldRaster& w, double radius) {
-            StateArray mask;
-            {
-              py::gil_scoped_release release;
-              mask = w.clear_of(radius);
-            }
-            return own_mask(std::move(mask));
-          },
-          py::arg("radius"),
-          "uint8 mask (height, width), 1 where clearance() > radius, streamed from the distance transform "
-          "(no whole-world array of doubles)")
+      .def("clear_of", released_mask(&WorldRaster::clear_of), py::arg("radius"),
+           "uint8 mask (height, width), 1 where clearance() > radius, streamed from the distance transform "
+           "(no whole-world array of doubles)")
       .def(py::pickle(
           [](py::handle self) {
             const auto& w = self.cast<const WorldRaster&>();

@@ -367,7 +367,7 @@ class WorldRaster:
         radius: typing.SupportsFloat | typing.SupportsIndex,
     ) -> numpy.ndarray:
         """
-        uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y) through gaps it truly fits through: 8-connected flood fill over the pixels of disc_fits(radius) (the ground truth of coverage_reachable)
+        uint8 mask (height, width) of the pixels a disc of this radius can reach from (x, y) through gaps it truly fits through: 8-connected flood fill over the pixels of disc_fits(radius) (the ground truth of coverage_reachable)
         """
     def max_clearance_point(self) -> tuple[float, float]:
         """
@@ -405,7 +405,7 @@ class WorldRaster:
         radius: typing.SupportsFloat | typing.SupportsIndex,
     ) -> numpy.ndarray:
         """
-        uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y): 8-connected flood fill over pixels with clearance > radius
+        uint8 mask (height, width) of pixels whose centre a disc of this radius can reach from (x, y): 8-connected flood fill over pixels with clearance > radius (the explorer's convention on map cells; the coverage reference uses disc_reachable_mask)
         """
     @property
     def height(self) -> int:
