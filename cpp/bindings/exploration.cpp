@@ -192,7 +192,8 @@ void register_exploration(py::module_& m) {
                        double v_max, double w_max, double turn_gain, double turn_in_place_angle, double min_turn_radius,
                        double density_max, double slow_distance, double arrival_distance, bool ignore_beyond_target,
                        bool remember_unseen, bool follow_clear_segment, double narrow_speed, double segment_deviation,
-                       double segment_hold, double segment_take, double crawl_speed, double via_radius) {
+                       double segment_hold, double segment_take, double crawl_speed, double via_radius,
+                       double escape_distance) {
              VfhParams p;
              p.robot_radius = robot_radius;
              p.safety_distance = safety_distance;
@@ -222,6 +223,7 @@ void register_exploration(py::module_& m) {
              p.segment_take = segment_take;
              p.crawl_speed = crawl_speed;
              p.via_radius = via_radius;
+             p.escape_distance = escape_distance;
              p.validate();
              return p;
            }),
@@ -237,7 +239,7 @@ void register_exploration(py::module_& m) {
            py::arg("follow_clear_segment") = d.follow_clear_segment, py::arg("narrow_speed") = d.narrow_speed,
            py::arg("segment_deviation") = d.segment_deviation, py::arg("segment_hold") = d.segment_hold,
            py::arg("segment_take") = d.segment_take, py::arg("crawl_speed") = d.crawl_speed,
-           py::arg("via_radius") = d.via_radius)
+           py::arg("via_radius") = d.via_radius, py::arg("escape_distance") = d.escape_distance)
       .def_readwrite("robot_radius", &VfhParams::robot_radius, "robot radius r_r (m)")
       .def_readwrite("safety_distance", &VfhParams::safety_distance, "d_s; obstacles enlarged by r_r + d_s (m)")
       .def_readwrite("window_radius", &VfhParams::window_radius, "active region radius d_max (m)")
@@ -273,6 +275,9 @@ void register_exploration(py::module_& m) {
                      "crawling: a segment is taken when it keeps r_r + segment_take * d_s (in [0, 1])")
       .def_readwrite("via_radius", &VfhParams::via_radius,
                      "narrow passages: two-segment ways through a via point within this distance (m; 0 = off)")
+      .def_readwrite("escape_distance", &VfhParams::escape_distance,
+                     "wedged (no opening, no clear segment): follow a crawl-checked segment of this length in\n"
+                     "the least-cost direction, getting no nearer to any point than the robot is (m; 0 = off)")
       .def_readwrite("crawl_speed", &VfhParams::crawl_speed, "speed cap (m/s) on a segment tighter than r_r + d_s")
       .def_readwrite("segment_hold", &VfhParams::segment_hold,
                      "hysteresis: a followed segment is kept while it keeps r_r + segment_hold * d_s (in [0, 1])")
@@ -281,7 +286,10 @@ void register_exploration(py::module_& m) {
   py::class_<VfhCommand>(m, "VfhCommand", "Output of one VFH+ step.")
       .def_readonly("v", &VfhCommand::v, "forward speed (m/s), in [0, v_max]")
       .def_readonly("w", &VfhCommand::w, "turn rate (rad/s), in [-w_max, w_max]; positive = left")
-      .def_readonly("blocked", &VfhCommand::blocked, "no opening: v = 0 and turning toward the target side")
+      .def_readonly("blocked", &VfhCommand::blocked,
+                    "no opening and no escape: v = 0 and turning toward the target side")
+      .def_readonly("escaping", &VfhCommand::escaping,
+                    "no opening, but an escape segment (VfhParams.escape_distance) is followed")
       .def_readonly("direction", &VfhCommand::direction,
                     "chosen steering direction (world, rad, (-pi, pi]); the target direction when blocked")
       .def_readonly("obstacle_distance", &VfhCommand::obstacle_distance, "nearest scan point (m), inf if none")

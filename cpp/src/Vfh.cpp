@@ -66,6 +66,8 @@ void VfhParams::validate() const {
   require(segment_take >= 0.0 && segment_take <= 1.0, "segment_take", segment_take, "a fraction in [0, 1]");
   require(finite_positive(crawl_speed), "crawl_speed", crawl_speed, "a finite speed > 0 (m/s)");
   require(std::isfinite(via_radius) && via_radius >= 0.0, "via_radius", via_radius, "a finite distance >= 0 (m)");
+  require(std::isfinite(escape_distance) && escape_distance >= 0.0, "escape_distance", escape_distance,
+          "a finite distance >= 0 (m)");
 }
 
 VfhPlus::VfhPlus(const VfhParams& params) : params_(params) {
@@ -93,6 +95,7 @@ void VfhPlus::reset() {
   previous_v_ = 0.0;
   previous_w_ = 0.0;
   previous_narrow_ = false;
+  previous_escape_ = false;
   has_via_ = false;
   mem_x_.clear();
   mem_y_.clear();
@@ -438,6 +441,48 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   };
   // Through a narrow passage the robot heads along the clear segment taken (see step 5).
   bool narrow = free_count == 0 && segment_clear();
+  // 3c. Wedged (VfhParams::escape_distance): no opening and no segment to the target, an approach
+  //     point or a via point is clear. The least-cost direction whose segment passes the
+  //     crawling check from the robot (it gets no nearer to a point inside the band than the
+  //     robot already is) is followed: turning in place until the robot faces it, then at crawl
+  //     speed along a heading whose own segment passes the check.
+  if (free_count == 0 && !narrow && relaxed && P.escape_distance > 0.0) {
+    const double length = std::min(P.escape_distance, reach - rs);
+    double best_cost = kInf, escape_dir = 0.0, tightest = kInf;
+    // The previous step's escape direction is kept while it stays clear: else the robot, having
+    // turned away from the target to leave, turns back as soon as one step opens the way there.
+    if (previous_escape_ && length > 0.0 &&
+        clear_to(length * std::cos(previous_direction_), length * std::sin(previous_direction_), tightest)) {
+      best_cost = -kInf;
+      escape_dir = previous_direction_;
+    }
+    for (int k = 0; length > 0.0 && best_cost > -kInf && k < n_; ++k) {
+      const double c = sector_angle(k);
+      const double cost = P.mu1 * angle_distance(c, target_dir) + P.mu2 * angle_distance(c, theta) +
+                          P.mu3 * angle_distance(c, previous_direction_);
+      if (cost >= best_cost || !clear_to(length * std::cos(c), length * std::sin(c), tightest)) continue;
+      best_cost = cost;
+      escape_dir = c;
+    }
+    if (best_cost < kInf) {
+      double err = wrap_angle(escape_dir - theta);
+      if (std::abs(err) > kReverseTurnAngle && previous_w_ * err < 0.0) err -= std::copysign(kTwoPi, err);
+      cmd.escaping = true;
+      cmd.direction = escape_dir;
+      cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
+      const bool facing = std::abs(err) <= 3.0 * alpha_ && fov_lo <= 0.0 && fov_hi >= 0.0;
+      const bool ahead_clear = facing && clear_to(length * std::cos(theta), length * std::sin(theta), tightest);
+      cmd.v = ahead_clear ? std::min(P.v_max, P.crawl_speed) * (1.0 - std::abs(cmd.w) / P.w_max) : 0.0;
+      has_previous_ = true;
+      previous_direction_ = cmd.direction;
+      previous_v_ = cmd.v;
+      previous_w_ = cmd.w;
+      previous_narrow_ = false;
+      previous_escape_ = true;
+      has_via_ = false;
+      return cmd;
+    }
+  }
   if (free_count == 0 && !narrow) {
     // No opening: stop and turn toward the target side so that the caller can recover.
     const double err = wrap_angle(target_dir - theta);
@@ -448,6 +493,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     previous_v_ = 0.0;
     previous_w_ = cmd.w;
     previous_narrow_ = false;
+    previous_escape_ = false;
     return cmd;
   }
 
@@ -529,6 +575,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   previous_v_ = cmd.v;
   previous_w_ = cmd.w;
   previous_narrow_ = narrow;
+  previous_escape_ = false;
   return cmd;
 }
 

@@ -1128,6 +1128,7 @@ class VfhParams:
         segment_take: typing.SupportsFloat | typing.SupportsIndex = 1.0,
         crawl_speed: typing.SupportsFloat | typing.SupportsIndex = 0.1,
         via_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        escape_distance: typing.SupportsFloat | typing.SupportsIndex = 0.0,
     ) -> None: ...
     def validate(self) -> None:
         """
@@ -1166,6 +1167,14 @@ class VfhParams:
         """
     @density_max.setter
     def density_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def escape_distance(self) -> float:
+        """
+        wedged (no opening, no clear segment): follow a crawl-checked segment of this length in
+        the least-cost direction, getting no nearer to any point than the robot is (m; 0 = off)
+        """
+    @escape_distance.setter
+    def escape_distance(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
     def follow_clear_segment(self) -> bool:
         """
@@ -1343,12 +1352,17 @@ class VfhCommand:
     @property
     def blocked(self) -> bool:
         """
-        no opening: v = 0 and turning toward the target side
+        no opening and no escape: v = 0 and turning toward the target side
         """
     @property
     def direction(self) -> float:
         """
         chosen steering direction (world, rad, (-pi, pi]); the target direction when blocked
+        """
+    @property
+    def escaping(self) -> bool:
+        """
+        no opening, but an escape segment (VfhParams.escape_distance) is followed
         """
     @property
     def obstacle_distance(self) -> float:

@@ -423,6 +423,14 @@ class ExplorationConfig:
         "VFH+ two-segment ways through narrow passages: via points within this distance",
         metavar="M",
     )
+    # A robot wedged inside the safety band (scan points nearer than radius + vfh_safety on both
+    # sides, no clear segment onward) drives out along a segment of this length that gets no
+    # nearer to any point than it already is, instead of standing until the goal is given up.
+    vfh_escape: float = option(
+        0.2,
+        "VFH+ escape from a wedge: length of the escape segment in metres (0 = off)",
+        metavar="M",
+    )
     # With narrow passages, VFH+ enlarges obstacles by radius + this (not + safety_distance):
     # through a door with a few centimetres to spare on each side its histogram stays open.
     vfh_safety: float = option(
@@ -481,6 +489,7 @@ class ExplorationConfig:
                 )
         _non_negative("vfh_safety", self.vfh_safety)
         _non_negative("vfh_via", self.vfh_via)
+        _non_negative("vfh_escape", self.vfh_escape)
         allowance = check_number("plan_cell_allowance", self.plan_cell_allowance)
         if not 0 <= allowance <= 0.5:
             raise ConfigError(

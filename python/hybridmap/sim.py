@@ -124,6 +124,7 @@ def vfh_params(cfg: ExplorationConfig) -> Any:
         vp.safety_distance = min(cfg.vfh_safety, cfg.safety_distance)
         vp.segment_take = cfg.vfh_crawl_take
         vp.via_radius = cfg.vfh_via
+        vp.escape_distance = cfg.vfh_escape
     vp.v_max = cfg.robot.v_max
     vp.w_max = math.radians(cfg.robot.w_max_deg)
     return vp

@@ -688,3 +688,64 @@ TEST(Vfh, AViaRadiusBelowZeroOrNotFiniteIsRefused) {
   p.via_radius = 0.0;
   EXPECT_NO_THROW(VfhPlus{p});
 }
+
+TEST(Vfh, AWedgedRobotEscapesWithoutGettingNearerToAnythingThanItWas) {
+  // A dead-end corridor 0.52 m wide (1 cm to spare each side of the disc; walls y = +-0.26, x in
+  // [-1, 0.6], closed at x = 0.6), the robot in it facing the end, its target beyond the end
+  // wall. Every scan point beside it lies inside r_{r+s} = 0.27 m, so the histogram has no
+  // opening, and no segment to the target is clear. Without an escape the robot stands
+  // blocked; with one it drives (forward while that keeps the crawl clearance, then back out
+  // the way it came after turning in place), never nearer to a wall than its radius and the
+  // 1 cm it started with minus the crawl check's 6 mm, and gets out of the corridor.
+  VfhParams p;
+  p.safety_distance = 0.02;
+  p.segment_take = 0.2;
+  p.remember_unseen = true;  // as explorations drive (else the unseen half is an opening)
+  std::vector<Segment> world;
+  add_block(world, -1.0, 0.6, 0.26, 0.4);
+  add_block(world, -1.0, 0.6, -0.4, -0.26);
+  add_block(world, 0.6, 0.7, -0.4, 0.4);
+  const double tx = 2.0, ty = 0.0;
+  auto run = [&](double escape) {
+    VfhParams q = p;
+    q.escape_distance = escape;
+    VfhPlus vfh(q);
+    Pose2D pose{0.0, 0.0, 0.0};
+    double closest = kInf, least_x = pose.x;
+    int blocked = 0, escaping = 0;
+    for (int i = 0; i < 300; ++i) {
+      const Scan s = cast_scan(pose, world);
+      const VfhCommand c = vfh.compute(pose, s.ranges, s.angles, kMaxRange, tx, ty);
+      blocked += c.blocked ? 1 : 0;
+      escaping += c.escaping ? 1 : 0;
+      EXPECT_FALSE(c.blocked && c.escaping);
+      if (c.escaping) EXPECT_LE(c.v, q.crawl_speed + 1e-12);
+      for (int j = 1; j <= 10; ++j) {
+        const Pose2D m = integrate(pose, c.v, c.w, kDt * j / 10.0);
+        closest = std::min(closest, clearance(m.x, m.y, world));
+      }
+      pose = integrate(pose, c.v, c.w, kDt);
+      least_x = std::min(least_x, pose.x);
+    }
+    return std::make_tuple(closest, least_x, blocked, escaping);
+  };
+  const auto [closest, least_x, blocked, escaping] = run(0.2);
+  EXPECT_GT(escaping, 0);
+  EXPECT_LT(least_x, -1.0) << "out of the corridor";
+  EXPECT_GT(closest, p.robot_radius + 0.004 - 1e-9) << "never nearer than the crawl clearance";
+  const auto [closest0, least_x0, blocked0, escaping0] = run(0.0);
+  EXPECT_EQ(escaping0, 0);
+  EXPECT_GT(blocked0, 0);
+  EXPECT_GT(least_x0, -0.1) << "without an escape the robot stays where it was wedged";
+  (void)closest0;
+}
+
+TEST(Vfh, AnEscapeDistanceBelowZeroOrNotFiniteIsRefused) {
+  VfhParams p;
+  p.escape_distance = -0.1;
+  EXPECT_THROW(VfhPlus{p}, InvalidArgument);
+  p.escape_distance = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_THROW(VfhPlus{p}, InvalidArgument);
+  p.escape_distance = 0.2;
+  EXPECT_NO_THROW(VfhPlus{p});
+}

@@ -100,6 +100,16 @@ struct VfhParams {
   /// lattice, the previous via point kept while it stays valid. A gap the robot must enter at an
   /// angle (a door, then an obstacle just beyond it) is crossed along a straight line through it.
   double via_radius = 0.0;
+  /// Escape from a wedge (m, >= 0; 0 = off; needs segment_take < 1). A robot inside the safety
+  /// band, nearer than r_{r+s} to scan points on both sides, has no opening in the histogram, and
+  /// when no segment to the target, an approach point or a via point is clear it would stand
+  /// there until the caller gives up. It then follows, at crawl_speed, the segment of this
+  /// length in the least-cost direction (VFH+ eq. 11) that the crawling check accepts: it keeps
+  /// r_r + segment_take * d_s from every point, except that it may pass a point nearer than that
+  /// as long as it gets no nearer to it than the robot already is. It only turns (v = 0) until it
+  /// faces that direction, and drives only along a heading whose own segment passes the check.
+  /// The direction is kept from step to step while its segment stays clear.
+  double escape_distance = 0.0;
 
   /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
   double b() const { return (a - 1.0) / (window_radius * window_radius); }
@@ -111,7 +121,8 @@ struct VfhParams {
 struct VfhCommand {
   double v = 0.0;          ///< forward speed, m/s, in [0, v_max] (never backwards)
   double w = 0.0;          ///< turn rate, rad/s, in [-w_max, w_max]; positive = left
-  bool blocked = false;    ///< no opening in the masked histogram: v = 0, turning to the target side
+  bool blocked = false;    ///< no opening in the masked histogram and no escape: v = 0, turning to the target side
+  bool escaping = false;   ///< no opening, but an escape segment (VfhParams::escape_distance) is followed
   double direction = 0.0;  ///< chosen steering direction (world, rad, in (-pi, pi]); target direction when blocked
   double obstacle_distance = 0.0;  ///< nearest scan point (m), +infinity when no beam returned
 };
@@ -211,6 +222,7 @@ class VfhPlus {
   double previous_v_ = 0.0;
   double previous_w_ = 0.0;
   bool previous_narrow_ = false;  // the previous step followed a clear segment
+  bool previous_escape_ = false;  // the previous step escaped a wedge (in previous_direction_)
 };
 
 }  // namespace hybridmap
