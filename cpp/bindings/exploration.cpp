@@ -193,7 +193,7 @@ void register_exploration(py::module_& m) {
                        double density_max, double slow_distance, double arrival_distance, bool ignore_beyond_target,
                        bool remember_unseen, bool follow_clear_segment, double narrow_speed, double segment_deviation,
                        double segment_hold, double segment_take, double crawl_speed, double via_radius,
-                       double escape_distance) {
+                       double escape_distance, int escape_after) {
              VfhParams p;
              p.robot_radius = robot_radius;
              p.safety_distance = safety_distance;
@@ -224,6 +224,7 @@ void register_exploration(py::module_& m) {
              p.crawl_speed = crawl_speed;
              p.via_radius = via_radius;
              p.escape_distance = escape_distance;
+             p.escape_after = escape_after;
              p.validate();
              return p;
            }),
@@ -239,7 +240,8 @@ void register_exploration(py::module_& m) {
            py::arg("follow_clear_segment") = d.follow_clear_segment, py::arg("narrow_speed") = d.narrow_speed,
            py::arg("segment_deviation") = d.segment_deviation, py::arg("segment_hold") = d.segment_hold,
            py::arg("segment_take") = d.segment_take, py::arg("crawl_speed") = d.crawl_speed,
-           py::arg("via_radius") = d.via_radius, py::arg("escape_distance") = d.escape_distance)
+           py::arg("via_radius") = d.via_radius, py::arg("escape_distance") = d.escape_distance,
+           py::arg("escape_after") = d.escape_after)
       .def_readwrite("robot_radius", &VfhParams::robot_radius, "robot radius r_r (m)")
       .def_readwrite("safety_distance", &VfhParams::safety_distance, "d_s; obstacles enlarged by r_r + d_s (m)")
       .def_readwrite("window_radius", &VfhParams::window_radius, "active region radius d_max (m)")
@@ -275,6 +277,8 @@ void register_exploration(py::module_& m) {
                      "crawling: a segment is taken when it keeps r_r + segment_take * d_s (in [0, 1])")
       .def_readwrite("via_radius", &VfhParams::via_radius,
                      "narrow passages: two-segment ways through a via point within this distance (m; 0 = off)")
+      .def_readwrite("escape_after", &VfhParams::escape_after,
+                     "the escape starts after this many consecutive steps without an opening or clear segment")
       .def_readwrite("escape_distance", &VfhParams::escape_distance,
                      "wedged (no opening, no clear segment): follow a crawl-checked segment of this length in\n"
                      "the least-cost direction, getting no nearer to any point than the robot is (m; 0 = off)")

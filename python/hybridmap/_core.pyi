@@ -1129,6 +1129,7 @@ class VfhParams:
         crawl_speed: typing.SupportsFloat | typing.SupportsIndex = 0.1,
         via_radius: typing.SupportsFloat | typing.SupportsIndex = 0.0,
         escape_distance: typing.SupportsFloat | typing.SupportsIndex = 0.0,
+        escape_after: typing.SupportsInt | typing.SupportsIndex = 0,
     ) -> None: ...
     def validate(self) -> None:
         """
@@ -1167,6 +1168,13 @@ class VfhParams:
         """
     @density_max.setter
     def density_max(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def escape_after(self) -> int:
+        """
+        the escape starts after this many consecutive steps without an opening or clear segment
+        """
+    @escape_after.setter
+    def escape_after(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
     @property
     def escape_distance(self) -> float:
         """

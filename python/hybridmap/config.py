@@ -426,6 +426,9 @@ class ExplorationConfig:
     # A robot wedged inside the safety band (scan points nearer than radius + vfh_safety on both
     # sides, no clear segment onward) drives out along a segment of this length that gets no
     # nearer to any point than it already is, instead of standing until the goal is given up.
+    vfh_escape_after: float = option(
+        0.5, "seconds without an opening within 0.1 m before VFH+ escapes a wedge", metavar="S"
+    )
     vfh_escape: float = option(
         0.2,
         "VFH+ escape from a wedge: length of the escape segment in metres (0 = off)",
@@ -490,6 +493,7 @@ class ExplorationConfig:
         _non_negative("vfh_safety", self.vfh_safety)
         _non_negative("vfh_via", self.vfh_via)
         _non_negative("vfh_escape", self.vfh_escape)
+        _non_negative("vfh_escape_after", self.vfh_escape_after)
         allowance = check_number("plan_cell_allowance", self.plan_cell_allowance)
         if not 0 <= allowance <= 0.5:
             raise ConfigError(

@@ -125,6 +125,7 @@ def vfh_params(cfg: ExplorationConfig) -> Any:
         vp.segment_take = cfg.vfh_crawl_take
         vp.via_radius = cfg.vfh_via
         vp.escape_distance = cfg.vfh_escape
+        vp.escape_after = int(min(round(cfg.vfh_escape_after / cfg.dt), 2**31 - 1))
     vp.v_max = cfg.robot.v_max
     vp.w_max = math.radians(cfg.robot.w_max_deg)
     return vp

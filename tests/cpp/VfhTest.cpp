@@ -740,6 +740,37 @@ TEST(Vfh, AWedgedRobotEscapesWithoutGettingNearerToAnythingThanItWas) {
   (void)closest0;
 }
 
+TEST(Vfh, TheEscapeWaitsForEscapeAfterStepsStoodWithoutAnOpening) {
+  // The wedge of the dead-end test, the robot held in place: with escape_after = 20 the first
+  // 20 steps stand blocked (v = 0, the caller's to recover from), and the 21st escapes.
+  VfhParams p;
+  p.safety_distance = 0.02;
+  p.segment_take = 0.2;
+  p.remember_unseen = true;
+  p.escape_distance = 0.2;
+  p.escape_after = 20;
+  std::vector<Segment> world;
+  add_block(world, -1.0, 0.6, 0.26, 0.4);
+  add_block(world, -1.0, 0.6, -0.4, -0.26);
+  add_block(world, 0.1, 0.2, -0.4, 0.4);  // the end wall 0.1 m ahead: no escape forward
+  VfhPlus vfh(p);
+  const Pose2D pose{0.0, 0.0, 0.0};
+  const Scan s = cast_scan(pose, world);
+  int first_escape = -1;
+  for (int i = 0; i < 40 && first_escape < 0; ++i) {
+    const VfhCommand c = vfh.compute(pose, s.ranges, s.angles, kMaxRange, 2.0, 0.0);
+    if (c.escaping) {
+      first_escape = i;
+    } else {
+      EXPECT_TRUE(c.blocked);
+      EXPECT_EQ(c.v, 0.0);
+    }
+  }
+  EXPECT_EQ(first_escape, 20);
+  p.escape_after = -1;
+  EXPECT_THROW(VfhPlus{p}, InvalidArgument);
+}
+
 TEST(Vfh, AnEscapeDistanceBelowZeroOrNotFiniteIsRefused) {
   VfhParams p;
   p.escape_distance = -0.1;
