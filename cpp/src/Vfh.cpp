@@ -15,7 +15,6 @@ namespace {
 constexpr double kViaStep = 0.05;    // m, lattice of via points (VfhParams::via_radius)
 constexpr double kViaMin = 0.1;      // m, a via point nearer than this counts as reached
 constexpr std::size_t kViaEnds = 4;  // approach points a via point may lead to, beside the target
-constexpr double kWedgeMove = 0.1;   // m: a robot that moved this far is no longer wedged (escape_after)
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Heading errors beyond this keep the previous turning sense (150 deg).
@@ -99,7 +98,6 @@ void VfhPlus::reset() {
   previous_narrow_ = false;
   previous_escape_ = false;
   blocked_run_ = 0;
-  wedge_x_ = wedge_y_ = 0.0;
   has_via_ = false;
   mem_x_.clear();
   mem_y_.clear();
@@ -446,20 +444,14 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   // Through a narrow passage the robot heads along the clear segment taken (see step 5).
   bool narrow = free_count == 0 && segment_clear();
   // 3c. Wedged (VfhParams::escape_distance): no opening and no segment to the target, an approach
-  //     point or a via point is clear, for escape_after steps within kWedgeMove of one place (its
-  //     caller's recovery turns and fresh goals in between do not reset the count). The
+  //     point or a via point is clear, and so for more than escape_after steps in a row. The
   //     least-cost direction whose segment passes the crawling check from the robot (it gets no
   //     nearer to a point inside the band than the robot already is) is followed: turning in
   //     place until the robot faces it, then at crawl speed along a heading whose own segment
-  //     passes the check. An escape once begun goes on while there is no way.
+  //     passes the check. The escape goes on while there is no way (the count runs on).
   const bool no_way = free_count == 0 && !narrow;
-  if (std::hypot(pose.x - wedge_x_, pose.y - wedge_y_) > kWedgeMove) {
-    wedge_x_ = pose.x;
-    wedge_y_ = pose.y;
-    blocked_run_ = 0;
-  }
-  if (no_way) ++blocked_run_;
-  if (no_way && relaxed && P.escape_distance > 0.0 && (previous_escape_ || blocked_run_ > P.escape_after)) {
+  blocked_run_ = no_way ? blocked_run_ + 1 : 0;
+  if (no_way && relaxed && P.escape_distance > 0.0 && blocked_run_ > P.escape_after) {
     const double length = std::min(P.escape_distance, reach - rs);
     double best_cost = kInf, escape_dir = 0.0, tightest = kInf;
     // The previous step's escape direction is kept while it stays clear: else the robot, having

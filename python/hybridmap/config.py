@@ -427,7 +427,7 @@ class ExplorationConfig:
     # sides, no clear segment onward) drives out along a segment of this length that gets no
     # nearer to any point than it already is, instead of standing until the goal is given up.
     vfh_escape_after: float = option(
-        0.5, "seconds without an opening within 0.1 m before VFH+ escapes a wedge", metavar="S"
+        0.5, "seconds in a row without a way before VFH+ escapes a wedge", metavar="S"
     )
     vfh_escape: float = option(
         0.2,

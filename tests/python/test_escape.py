@@ -62,7 +62,7 @@ def test_without_the_escape_the_wedged_robot_stays_in_the_corridor() -> None:
 def test_the_escape_distance_reaches_vfh_and_a_bad_one_is_refused_naming_it() -> None:
     assert vfh_params(ExplorationConfig()).escape_distance == pytest.approx(0.2)
     assert vfh_params(ExplorationConfig(vfh_escape=0.0)).escape_distance == 0.0
-    # half a second of 0.1 s steps without a way at one place before the escape
+    # half a second of 0.1 s steps in a row without a way before the escape
     assert vfh_params(ExplorationConfig()).escape_after == 5
     assert vfh_params(ExplorationConfig(vfh_escape_after=1e300)).escape_after == 2**31 - 1
     with pytest.raises(ConfigError, match="vfh_escape_after = -1.0 is invalid"):

@@ -110,10 +110,9 @@ struct VfhParams {
   /// faces that direction, and drives only along a heading whose own segment passes the check.
   /// The direction is kept from step to step while its segment stays clear.
   double escape_distance = 0.0;
-  /// The escape starts only after this many steps (compute() calls) without an opening or a
-  /// clear segment while the robot stays within 0.1 m of one place (>= 0): a robot blocked for
-  /// a while turns, or its caller recovers and tries other goals, as without it; one that stays
-  /// wedged leaves.
+  /// The escape starts only after this many consecutive steps (compute() calls) without an
+  /// opening or a clear segment (>= 0): a robot blocked for a moment turns towards its target, or
+  /// its caller recovers, as without it; one that stays blocked leaves.
   int escape_after = 0;
 
   /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
@@ -228,8 +227,7 @@ class VfhPlus {
   double previous_w_ = 0.0;
   bool previous_narrow_ = false;  // the previous step followed a clear segment
   bool previous_escape_ = false;  // the previous step escaped a wedge (in previous_direction_)
-  int blocked_run_ = 0;           // steps without an opening or a clear segment near (wedge_x_, wedge_y_)
-  double wedge_x_ = 0.0, wedge_y_ = 0.0;
+  int blocked_run_ = 0;           // consecutive steps without an opening or a clear segment
 };
 
 }  // namespace hybridmap
