@@ -79,8 +79,10 @@ class TourParams:
     #: OR-Tools: > 0 continues with guided local search for this many solutions (a count, not
     #: a clock, so results stay deterministic); 0 stops at the first local optimum.
     gls_solutions: int = 0
-    #: LKH: independent runs (more = better tours, linearly slower).
-    lkh_runs: int = 1
+    #: LKH: independent runs (more = better tours, linearly slower). 10, elkai's own default: with
+    #: one run, 2 of 2 408 random sets of 5 - 8 candidates got a longer path than brute force
+    #: (the forbidden arcs of the open-path transform); with 10, none.
+    lkh_runs: int = 10
     #: With gains given, candidates of gain below this are dropped.
     min_gain: float = 0.0
 

@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from hypothesis import given, settings
+from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
 from hybridmap.config import ConfigError
@@ -51,6 +51,7 @@ def test_tour_visits_every_candidate_exactly_once(backend, seed, n, asym):
 @pytest.mark.parametrize("backend", BACKENDS)
 @settings(max_examples=60, deadline=None)
 @given(seed=st.integers(0, 10**6), n=st.integers(1, 8), asym=st.booleans())
+@example(seed=262143, n=6, asym=False)  # LKH with one run missed the optimum here
 def test_tour_cost_equals_the_brute_force_optimum_on_small_sets(backend, seed, n, asym):
     s, c = euclidean_instance(seed, n, asym)
     tour = TourSolver(TourParams(backend=backend)).solve(list(range(n)), s, c)
