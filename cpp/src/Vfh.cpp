@@ -449,6 +449,27 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   //     nearer to a point inside the band than the robot already is) is followed: turning in
   //     place until the robot faces it, then at crawl speed along a heading whose own segment
   //     passes the check. The escape goes on while there is no way (the count runs on).
+  // VFH+ eq. 11: the cost of steering in direction c.
+  auto direction_cost = [&](double c) {
+    return P.mu1 * angle_distance(c, target_dir) + P.mu2 * angle_distance(c, theta) +
+           P.mu3 * angle_distance(c, previous_direction_);
+  };
+  // The heading error towards `direction`; near +-180 deg the shorter way flips with small changes
+  // of the direction, so the robot keeps turning the way the previous step turned.
+  auto steering_error = [&](double direction) {
+    double err = wrap_angle(direction - theta);
+    if (std::abs(err) > kReverseTurnAngle && previous_w_ * err < 0.0) err -= std::copysign(kTwoPi, err);
+    return err;
+  };
+  // The state the next step reads, from a command that moves or turns (not a blocked one).
+  auto remember = [&](bool followed_segment, bool escaped) {
+    has_previous_ = true;
+    previous_direction_ = cmd.direction;
+    previous_v_ = cmd.v;
+    previous_w_ = cmd.w;
+    previous_narrow_ = followed_segment;
+    previous_escape_ = escaped;
+  };
   const bool no_way = free_count == 0 && !narrow;
   blocked_run_ = no_way ? blocked_run_ + 1 : 0;
   if (no_way && relaxed && P.escape_distance > 0.0 && blocked_run_ > P.escape_after) {
@@ -463,27 +484,20 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     }
     for (int k = 0; length > 0.0 && best_cost > -kInf && k < n_; ++k) {
       const double c = sector_angle(k);
-      const double cost = P.mu1 * angle_distance(c, target_dir) + P.mu2 * angle_distance(c, theta) +
-                          P.mu3 * angle_distance(c, previous_direction_);
+      const double cost = direction_cost(c);
       if (cost >= best_cost || !clear_to(length * std::cos(c), length * std::sin(c), tightest)) continue;
       best_cost = cost;
       escape_dir = c;
     }
     if (best_cost < kInf) {
-      double err = wrap_angle(escape_dir - theta);
-      if (std::abs(err) > kReverseTurnAngle && previous_w_ * err < 0.0) err -= std::copysign(kTwoPi, err);
+      const double err = steering_error(escape_dir);
       cmd.escaping = true;
       cmd.direction = escape_dir;
       cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
       const bool facing = std::abs(err) <= 3.0 * alpha_ && fov_lo <= 0.0 && fov_hi >= 0.0;
       const bool ahead_clear = facing && clear_to(length * std::cos(theta), length * std::sin(theta), tightest);
       cmd.v = ahead_clear ? std::min(P.v_max, P.crawl_speed) * (1.0 - std::abs(cmd.w) / P.w_max) : 0.0;
-      has_previous_ = true;
-      previous_direction_ = cmd.direction;
-      previous_v_ = cmd.v;
-      previous_w_ = cmd.w;
-      previous_narrow_ = false;
-      previous_escape_ = true;
+      remember(false, true);
       has_via_ = false;
       return cmd;
     }
@@ -506,8 +520,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   double best_dir = target_dir;
   double best_cost = kInf;
   auto consider = [&](double c) {
-    const double cost = P.mu1 * angle_distance(c, target_dir) + P.mu2 * angle_distance(c, theta) +
-                        P.mu3 * angle_distance(c, previous_direction_);
+    const double cost = direction_cost(c);
     if (cost < best_cost) {
       best_cost = cost;
       best_dir = c;
@@ -541,10 +554,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   if (narrow) best_dir = segment_dir;
 
   // 5. Speed and turn rate.
-  double err = wrap_angle(best_dir - theta);
-  // Near +-180 deg the shorter way flips with small changes of the direction: keep turning the
-  // way the previous step turned.
-  if (std::abs(err) > kReverseTurnAngle && previous_w_ * err < 0.0) err -= std::copysign(kTwoPi, err);
+  const double err = steering_error(best_dir);
   cmd.direction = wrap_angle(best_dir);
   cmd.w = std::clamp(P.turn_gain * err, -P.w_max, P.w_max);
   const double rel_dir = wrap_angle(best_dir - theta);
@@ -575,12 +585,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     v *= std::min(1.0, target_distance / P.arrival_distance);
     cmd.v = std::clamp(v, 0.0, P.v_max);
   }
-  has_previous_ = true;
-  previous_direction_ = cmd.direction;
-  previous_v_ = cmd.v;
-  previous_w_ = cmd.w;
-  previous_narrow_ = narrow;
-  previous_escape_ = false;
+  remember(narrow, false);
   return cmd;
 }
 
