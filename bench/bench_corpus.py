@@ -206,25 +206,48 @@ def family_table(records: list[dict[str, Any]]) -> str:
     return "\n".join(lines)
 
 
-_WIDE: dict[str, float] = {}
+_SHARES: dict[tuple[str, float], float] = {}
+#: Margins of the slack columns: the disc 1 cm and 2 cm larger than the robot's.
+SLACK_MARGINS = (0.01, 0.02)
 
 
-def wide_share(world: str) -> float:
-    """Share of a world's reachable space (the 0.25 m disc) that stays reachable when passages
-    must be 2 (radius + safety + one cell) wide: what a planner that inflates obstacles by
-    radius + safety on the 0.07 m map can reach at best (from the same start)."""
-    if world not in _WIDE:
+def reach_share(world: str, margin: float) -> float:
+    """Share of a world's reachable space (the 0.25 m disc, from its default start) that a disc
+    ``margin`` larger still reaches (:func:`hybridmap.score.reachable_share`): 1 minus it lies
+    only behind passages with less than ``margin`` to spare on each side of the robot."""
+    key = (world, round(margin, 6))
+    if key not in _SHARES:
         from hybridmap import ExplorationConfig, corpus
-        from hybridmap.score import reachable_reference
+        from hybridmap.score import reachable_share
 
         w = corpus.load(world)
         cfg = ExplorationConfig()
         r, cell = cfg.robot.radius, cfg.map.cell_size
-        start = w.default_start(r)[:2]
-        full = reachable_reference(w, cell, r, start).count
-        wide = reachable_reference(w, cell, r + cfg.safety_distance + cell, start).count
-        _WIDE[world] = wide / full if full else 0.0
-    return _WIDE[world]
+        _SHARES[key] = reachable_share(w, cell, r, w.default_start(r)[:2], margin)
+    return _SHARES[key]
+
+
+def wide_share(world: str) -> float:
+    """Share of a world's reachable space that stays reachable when passages must be
+    2 (radius + safety + one cell) wide: what a planner that inflates obstacles by radius +
+    safety on the 0.07 m map can reach at best (from the same start)."""
+    from hybridmap import ExplorationConfig
+
+    cfg = ExplorationConfig()
+    return reach_share(world, cfg.safety_distance + cfg.map.cell_size)
+
+
+def slack_summary(records: list[dict[str, Any]]) -> str:
+    """How many runs below 0.98 are in worlds with more than 2 % of the reachable space behind
+    passages with less than 1 cm (2 cm) to spare each side of the disc."""
+    bad = [r for r in records if r["status"] == "ok" and r["coverage_reachable"] < TARGET]
+    counts = [str(sum(reach_share(r["world"], m) < TARGET for r in bad)) for m in SLACK_MARGINS]
+    cm = " / ".join(f"{m * 100:g} cm" for m in SLACK_MARGINS)
+    return (
+        f"Of the {len(bad)} runs below {TARGET}, {' / '.join(counts)} are in worlds where more "
+        f"than {1 - TARGET:.0%} of the reachable space lies only behind passages with less than "
+        f"{cm} to spare on each side of the disc (the `+1 cm` / `+2 cm` column below {TARGET})."
+    )
 
 
 def failures_table(records: list[dict[str, Any]]) -> str:
@@ -235,19 +258,21 @@ def failures_table(records: list[dict[str, Any]]) -> str:
     ]  # fmt: skip
     bad.sort(key=lambda r: r.get("coverage_reachable", -1.0))
     head = ["world", "mapper", "seed", "termination", "coverage_reachable", "collisions",
-            "path m", "sim s", "wide-passage share", "set aside (reasons)"]  # fmt: skip
+            "path m", "sim s", "wide-passage share", "+1 cm", "+2 cm",
+            "set aside (reasons)"]  # fmt: skip
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for r in bad:
         if r["status"] != "ok":
             lines.append(f"| {r['world']} | {r['mapper']} | {r['seed']} | failed: "
-                         f"{r.get('error', '')[:80]} | | | | | | |")  # fmt: skip
+                         f"{r.get('error', '')[:80]} | | | | | | | | |")  # fmt: skip
             continue
         reasons = ", ".join(f"{k} {v}" for k, v in r["blacklist_reasons"].items())
         lines.append(
             f"| {r['world']} | {r['mapper']} | {r['seed']} | {r['termination']} | "
             f"{r['coverage_reachable']:.3f} | {r['collisions']} | {r['path_length_m']:.0f} | "
             f"{r['sim_time_s']:.0f} | {wide_share(r['world']):.3f} | "
-            f"{r['blacklisted_goals']} ({reasons}) |"
+            + "".join(f"{reach_share(r['world'], m):.3f} | " for m in SLACK_MARGINS)
+            + f"{r['blacklisted_goals']} ({reasons}) |"
         )
     return "\n".join(lines)
 
@@ -277,8 +302,11 @@ def markdown(records: list[dict[str, Any]], meta: dict[str, Any]) -> str:
             f"`{meta['command']}`; {len(records)} runs, {wall:.0f} s of worker wall time.",
             "\n".join(checks),
             family_table(records),
-            "Runs below 0.98, with collisions or failed (worst first):",
+            "Runs below 0.98, with collisions or failed (worst first). `wide-passage share`, "
+            "`+1 cm`, `+2 cm`: the share of the world's reachable space that a disc larger by "
+            "safety + one cell, 1 cm and 2 cm still reaches.",
             failures_table(records),
+            slack_summary(records),
         ]
     )
 

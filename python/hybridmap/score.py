@@ -30,6 +30,7 @@ __all__ = [
     "coverage_of",
     "coverage_reachable",
     "reachable_reference",
+    "reachable_share",
     "reference_by_state",
     "score_map",
     "score_result",
@@ -96,6 +97,37 @@ def reachable_reference(
     _cache.insert(0, (key, world, ref))
     del _cache[_CACHE_SIZE:]
     return ref
+
+
+def reachable_share(
+    world: World, cell: float, radius: float, start_xy: Sequence[float], margin: float
+) -> float:
+    """Share of the reachable free space of a disc of ``radius`` (:func:`reachable_reference`)
+    that a disc ``margin`` larger still reaches from ``start_xy``: 1 minus it is the space that
+    lies only behind passages with less than ``margin`` to spare on each side of the disc.
+
+    Only cells both discs sweep count. A larger disc's footprint pokes further through a gap it
+    cannot pass, so the share need not fall strictly as ``margin`` grows.
+
+    A diagnostic of how hard a world is, not a score: a robot that senses and moves with
+    centimetre errors cannot be expected through gaps with a few millimetres to spare, and this
+    tells how much of a world lies behind them (``bench/bench_corpus.py``'s failure table)."""
+    m = float(margin)
+    if not (math.isfinite(m) and m >= 0.0):
+        raise ValueError(f"margin = {margin!r} is invalid; accepted: a finite number >= 0 (metres)")
+    full = reachable_reference(world, cell, radius, start_xy).count
+    if full == 0:
+        return 0.0
+    if m == 0.0:
+        return 1.0
+    ref = reachable_reference(world, cell, radius, start_xy)
+    wider = reachable_reference(world, cell, radius + m, start_xy)
+    both = _overlap(wider.mask.astype(np.uint8), wider.origin, ref)
+    if both is None:
+        return 0.0
+    (ry, rx), (wy, wx) = both
+    # (a larger disc may sweep a cell the smaller one does not: only cells both reach count)
+    return int(np.count_nonzero(ref.mask[ry, rx] & wider.mask[wy, wx])) / full
 
 
 def _overlap(

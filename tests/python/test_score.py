@@ -10,6 +10,7 @@ from hybridmap import ExplorationConfig, World, _core
 from hybridmap.score import (
     coverage_reachable,
     reachable_reference,
+    reachable_share,
     reference_by_state,
     score_map,
     score_result,
@@ -232,3 +233,45 @@ def test_bad_cell_and_start_are_refused() -> None:
         _core.reachable_reference(world.raster, 0.0, 0.25, 1.0, 1.0)
     with pytest.raises(ValueError, match="start .* is invalid"):
         reachable_reference(world, 0.07, 0.25, (100.0, 1.0))
+
+
+def _rooms_with_door(door: float) -> World:
+    """Two 1.5 x 1.5 m rooms side by side at 0.01 m pixels, a 0.1 m wall between them with a
+    door ``door`` metres wide in its middle."""
+    px = 0.01
+    h, w = 170, 330  # 1.5 m rooms inside a 0.1 m outer wall
+    occ = np.zeros((h, w), bool)
+    occ[:10], occ[-10:], occ[:, :10], occ[:, -10:] = True, True, True, True
+    occ[:, 160:170] = True
+    half = round(door / px / 2)
+    occ[85 - half : 85 + half, 160:170] = False
+    return World.from_array(occ, px)
+
+
+def test_reachable_share_cuts_the_room_behind_a_door_with_one_centimetre_to_spare() -> None:
+    """A 0.52 m door leaves 1 cm each side of the 0.25 m disc: a disc 0.5 cm larger still passes
+    it (nearly all of both rooms), one 1.5 cm larger does not: it reaches about half the space and
+    nothing of the second room beyond the doorway its front pokes into. Here the share never
+    grows with the margin; it is 1 at margin 0."""
+    world = _rooms_with_door(0.52)
+    start = (0.85, 0.85)
+    shares = [reachable_share(world, 0.07, 0.25, start, m) for m in (0.0, 0.005, 0.015, 0.03)]
+    assert shares[0] == 1.0
+    assert shares[1] > 0.98
+    assert 0.4 < shares[2] < 0.6
+    assert all(a >= b for a, b in zip(shares, shares[1:], strict=False))
+    wider = reachable_reference(world, 0.07, 0.265, start)
+    xs = (np.nonzero(wider.mask)[1] + wider.origin[0] + 0.5) * 0.07
+    # The wall spans x 1.6 - 1.7 m; a disc of 0.265 m touching the jambs of the 0.52 m door
+    # from the first room stands at x = 1.549 and reaches x = 1.814.
+    assert xs.max() < 1.85
+
+
+def test_reachable_share_refuses_a_bad_margin_and_is_zero_where_the_wider_disc_cannot_stand() -> (
+    None
+):
+    world = _rooms_with_door(0.52)
+    for bad in (-0.01, float("nan"), float("inf")):
+        with pytest.raises(ValueError, match="margin"):
+            reachable_share(world, 0.07, 0.25, (0.85, 0.85), bad)
+    assert reachable_share(world, 0.07, 0.25, (0.85, 0.85), 0.6) == 0.0
