@@ -115,19 +115,18 @@ def reachable_share(
     m = float(margin)
     if not (math.isfinite(m) and m >= 0.0):
         raise ValueError(f"margin = {margin!r} is invalid; accepted: a finite number >= 0 (metres)")
-    full = reachable_reference(world, cell, radius, start_xy).count
-    if full == 0:
+    ref = reachable_reference(world, cell, radius, start_xy)
+    if ref.count == 0:
         return 0.0
     if m == 0.0:
         return 1.0
-    ref = reachable_reference(world, cell, radius, start_xy)
     wider = reachable_reference(world, cell, radius + m, start_xy)
-    both = _overlap(wider.mask.astype(np.uint8), wider.origin, ref)
+    both = _overlap(wider.mask, wider.origin, ref)
     if both is None:
         return 0.0
     (ry, rx), (wy, wx) = both
     # (a larger disc may sweep a cell the smaller one does not: only cells both reach count)
-    return int(np.count_nonzero(ref.mask[ry, rx] & wider.mask[wy, wx])) / full
+    return int(np.count_nonzero(ref.mask[ry, rx] & wider.mask[wy, wx])) / ref.count
 
 
 def _overlap(
