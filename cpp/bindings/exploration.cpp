@@ -279,6 +279,8 @@ void register_exploration(py::module_& m) {
                      "narrow passages: two-segment ways through a via point within this distance (m; 0 = off)")
       .def_readwrite("escape_after", &VfhParams::escape_after,
                      "the escape starts after this many consecutive steps without an opening or clear segment")
+      .def_readwrite("near_miss", &VfhParams::near_miss,
+                     "m: a segment failing the crawl check by less than this is reported (VfhCommand.near_miss)")
       .def_readwrite("escape_distance", &VfhParams::escape_distance,
                      "wedged (no opening, no clear segment): follow a crawl-checked segment of this length in\n"
                      "the least-cost direction, getting no nearer to any point than the robot is (m; 0 = off)")
@@ -294,6 +296,9 @@ void register_exploration(py::module_& m) {
                     "no opening and no escape: v = 0 and turning toward the target side")
       .def_readonly("escaping", &VfhCommand::escaping,
                     "no opening, but an escape segment (VfhParams.escape_distance) is followed")
+      .def_readonly("shut", &VfhCommand::shut, "the way to the target was shut in the histogram")
+      .def_readonly("near_miss", &VfhCommand::near_miss,
+                    "a segment failed the crawl check by less than VfhParams.near_miss, and none was clear")
       .def_readonly("direction", &VfhCommand::direction,
                     "chosen steering direction (world, rad, (-pi, pi]); the target direction when blocked")
       .def_readonly("obstacle_distance", &VfhCommand::obstacle_distance, "nearest scan point (m), inf if none")

@@ -45,6 +45,15 @@ void register_simulation(py::module_& m) {
                      "pass VFH+ the path points between the robot and the target: a clear segment to one of them is\n"
                      "followed when the target's is not (from beside a narrow passage, onto the path first)");
 
+  py::class_<LookParams>(m, "LookParams", "Looking before tight passages (Simulation.set_look)")
+      .def(py::init([](int scans, double hop, double hop_time) {
+             return LookParams{scans, hop, hop_time};
+           }),
+           py::arg("scans") = 0, py::arg("hop") = 0.1, py::arg("hop_time") = 2.0)
+      .def_readwrite("scans", &LookParams::scans, "scans averaged from one pose (0 or 1: off)")
+      .def_readwrite("hop", &LookParams::hop, "m driven on one averaged scan")
+      .def_readwrite("hop_time", &LookParams::hop_time, "s at most on one averaged scan");
+
   py::class_<Simulation>(m, "Simulation", R"doc(
 The per-step loop in C++: scan (LaserSimulator) -> map (Window + SuperGrid, or DenseGrid) ->
 path following with VFH+ -> Robot, repeated until an event needs a decision from Python.
@@ -86,6 +95,10 @@ The simulation keeps references to the world and the attached maps.
                                const GridKey k = s.current_key();
                                return py::make_tuple(k.ix, k.iy);
                              })
+      .def("set_look", &Simulation::set_look, py::arg("params"),
+           "where VFH+'s histogram is shut, stand and average scans from one pose, then steer on them")
+      .def_property_readonly("looks", &Simulation::looks, "looks taken before tight passages")
+      .def_property_readonly("look_steps", &Simulation::look_steps, "steps spent standing for looks")
       .def("last_ranges",
            [](const Simulation& s) {
              const auto& r = s.last_ranges();

@@ -5,6 +5,8 @@
 #include <cmath>
 #include <sstream>
 
+#include "hybridmap/Angles.hpp"
+
 namespace hybridmap {
 
 namespace {
@@ -86,6 +88,103 @@ void Simulation::set_command(double v, double w, double duration) {
   cmd_w_ = w;
   cmd_until_ = t_ + duration;
   blocked_time_ = 0.0;
+}
+
+void Simulation::set_look(const LookParams& params) {
+  if (params.scans < 0) {
+    throw InvalidArgument("look scans = " + std::to_string(params.scans) + " is invalid; accepted: an integer >= 0");
+  }
+  if (!(std::isfinite(params.hop) && params.hop > 0.0)) {
+    std::ostringstream os;
+    os << "look hop = " << params.hop << " is invalid; accepted: a finite distance > 0 (m)";
+    throw InvalidArgument(os.str());
+  }
+  if (!(std::isfinite(params.hop_time) && params.hop_time > 0.0)) {
+    std::ostringstream os;
+    os << "look hop_time = " << params.hop_time << " is invalid; accepted: a finite time > 0 (s)";
+    throw InvalidArgument(os.str());
+  }
+  look_ = params;
+  look_state_ = Look::Off;
+  looked_ = false;
+}
+
+void Simulation::add_to_look() {
+  const double maxr = laser_.max_range();
+  for (std::size_t i = 0; i < ranges_.size(); ++i) {
+    const double r = ranges_[i];
+    if (std::isfinite(r) && r > 0.0 && r < maxr) {
+      look_sum_[i] += r;
+      ++look_cnt_[i];
+    }
+  }
+  ++look_n_;
+}
+
+VfhCommand Simulation::steer_with_look(const Pose2D& p, double tx, double ty, bool& hold) {
+  hold = false;
+  if (look_state_ == Look::Looking && !(p.x == look_pose_.x && p.y == look_pose_.y && p.theta == look_pose_.theta)) {
+    look_state_ = Look::Off;  // moved by a command in between: the scans are not of one pose
+  }
+  if (look_state_ == Look::Looking) {
+    add_to_look();  // this step's scan, from the same pose (the robot stood)
+    if (look_n_ < look_.scans) {
+      hold = true;
+      return VfhCommand{};
+    }
+    // The averaged scan as world points: the beams that returned on most of the scans.
+    snap_x_.clear();
+    snap_y_.clear();
+    const std::vector<double>& ang = laser_.angles();
+    for (std::size_t i = 0; i < ranges_.size(); ++i) {
+      if (2 * look_cnt_[i] <= look_n_) continue;
+      const double r = look_sum_[i] / look_cnt_[i];
+      const double phi = look_pose_.theta + ang[i];
+      snap_x_.push_back(look_pose_.x + r * std::cos(phi));
+      snap_y_.push_back(look_pose_.y + r * std::sin(phi));
+    }
+    look_state_ = Look::Hopping;
+    look_end_t_ = t_;
+  }
+  if (look_state_ == Look::Hopping) {
+    if (std::hypot(p.x - look_pose_.x, p.y - look_pose_.y) > look_.hop || t_ - look_end_t_ > look_.hop_time) {
+      look_state_ = Look::Off;
+    } else {
+      // The averaged points as a scan from here, at their exact bearings: VFH+ places them exactly.
+      pseudo_r_.clear();
+      pseudo_a_.clear();
+      for (std::size_t k = 0; k < snap_x_.size(); ++k) {
+        const double dx = snap_x_[k] - p.x, dy = snap_y_[k] - p.y;
+        const double d = std::hypot(dx, dy);
+        if (!(d > 0.0) || d >= laser_.max_range()) continue;
+        pseudo_r_.push_back(d);
+        pseudo_a_.push_back(wrap_angle(std::atan2(dy, dx) - p.theta));
+      }
+      const ScanView view{pseudo_r_.data(), pseudo_a_.data(), pseudo_r_.size(), laser_.max_range()};
+      const VfhCommand cmd = vfh_.compute(p, view, tx, ty, approach_);
+      if (!cmd.shut) look_state_ = Look::Off;  // out of the tight part: the laser again next step
+      return cmd;
+    }
+  }
+  const ScanView view{ranges_.data(), laser_.angles().data(), ranges_.size(), laser_.max_range()};
+  const VfhCommand cmd = vfh_.compute(p, view, tx, ty, approach_);
+  // A segment the laser's noisy scan failed by less than the noise could explain: look, unless
+  // the robot looked just here (a passage the averaged scan did not open either is left to the
+  // blocked handling).
+  const bool again = !looked_ || std::hypot(p.x - look_pose_.x, p.y - look_pose_.y) >= 0.5 * look_.hop ||
+                     t_ - look_end_t_ >= look_.hop_time;
+  if (cmd.near_miss && again) {
+    look_state_ = Look::Looking;
+    look_pose_ = p;
+    looked_ = true;
+    look_sum_.assign(ranges_.size(), 0.0);
+    look_cnt_.assign(ranges_.size(), 0);
+    look_n_ = 0;
+    add_to_look();
+    ++looks_;
+    hold = true;
+  }
+  return cmd;
 }
 
 void Simulation::scan_and_map() {
@@ -206,12 +305,21 @@ SimEvent Simulation::run(std::int64_t max_steps) {
         return SimEvent::ReplanDue;
       }
       const auto a = Clock::now();
-      const ScanView view{ranges_.data(), laser_.angles().data(), ranges_.size(), laser_.max_range()};
-      const VfhCommand cmd = vfh_.compute(p, view, tx, ty, approach_);  // (none: FollowParams.approach off)
+      bool hold = false;
+      VfhCommand cmd;
+      if (look_.scans > 1) {
+        cmd = steer_with_look(p, tx, ty, hold);
+      } else {
+        const ScanView view{ranges_.data(), laser_.angles().data(), ranges_.size(), laser_.max_range()};
+        cmd = vfh_.compute(p, view, tx, ty, approach_);  // (none: FollowParams.approach off)
+      }
       timings_.vfh += seconds(a, Clock::now());
       v = cmd.v;
       w = cmd.w;
-      if (cmd.blocked) {
+      if (hold) {
+        v = w = 0.0;  // standing for a look: neither blocked nor free
+        ++look_steps_;
+      } else if (cmd.blocked) {
         blocked_time_ += dt_;
         ++blocked_total_;
         if (blocked_time_ > follow_.stuck_time / 2) {

@@ -12,9 +12,11 @@ namespace hybridmap {
 
 namespace {
 
-constexpr double kViaStep = 0.05;    // m, lattice of via points (VfhParams::via_radius)
-constexpr double kViaMin = 0.1;      // m, a via point nearer than this counts as reached
-constexpr std::size_t kViaEnds = 4;  // approach points a via point may lead to, beside the target
+constexpr double kViaStep = 0.05;      // m, lattice of via points (VfhParams::via_radius)
+constexpr double kViaMin = 0.1;        // m, a via point nearer than this counts as reached
+constexpr std::size_t kViaEnds = 4;    // approach points a via point may lead to, beside the target
+constexpr double kCentreStep = 0.005;  // m, sideways steps of a near-missed segment's end (near_miss)
+constexpr int kCentreSteps = 6;        // ... up to 3 cm each side
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 /// Heading errors beyond this keep the previous turning sense (150 deg).
@@ -69,6 +71,7 @@ void VfhParams::validate() const {
   require(std::isfinite(escape_distance) && escape_distance >= 0.0, "escape_distance", escape_distance,
           "a finite distance >= 0 (m)");
   require(escape_after >= 0, "escape_after", escape_after, "a number of steps >= 0");
+  require(std::isfinite(near_miss) && near_miss >= 0.0, "near_miss", near_miss, "a finite distance >= 0 (m)");
 }
 
 VfhPlus::VfhPlus(const VfhParams& params) : params_(params) {
@@ -420,6 +423,26 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     }
     return false;
   };
+  // Whether the segment from the robot to (sx, sy), in view and within the reach, is kept from
+  // passing the crawl check only by points less than near_miss inside `keep`.
+  auto missed_by_little = [&](double sx, double sy) {
+    const double length = std::hypot(sx, sy);
+    const double rel = wrap_angle(std::atan2(sy, sx) - theta);
+    if (length <= 0.0 || rel < fov_lo || rel > fov_hi || length + rs > reach + 1e-9) return false;
+    const double ux = sx / length, uy = sy / length;
+    const double inner = std::max(0.0, keep - P.near_miss);
+    bool blocked = false;
+    for (std::size_t i = 0; i < px_.size(); ++i) {
+      const double qx = px_[i], qy = py_[i];
+      const double along = std::clamp(qx * ux + qy * uy, 0.0, length);
+      const double ex = qx - along * ux, ey = qy - along * uy;
+      const double e2 = ex * ex + ey * ey;
+      if (e2 >= keep * keep || (relaxed && e2 >= qx * qx + qy * qy - 1e-12)) continue;
+      if (e2 < inner * inner) return false;  // blocked by more than the noise could explain
+      blocked = true;
+    }
+    return blocked;
+  };
   auto segment_clear = [&]() {
     const double target_rel = wrap_angle(target_dir - theta);
     if (!P.follow_clear_segment || target_distance <= 0.0 || target_rel < fov_lo || target_rel > fov_hi ||
@@ -428,11 +451,32 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     // The target, then the approach points in turn.
     const std::size_t n_points = 1 + approach.size() / 2;
     for (std::size_t j = 0; j < n_points; ++j) {
-      const double sx = j == 0 ? tdx : approach[2 * j - 2] - pose.x;
-      const double sy = j == 0 ? tdy : approach[2 * j - 1] - pose.y;
+      double sx = j == 0 ? tdx : approach[2 * j - 2] - pose.x;
+      double sy = j == 0 ? tdy : approach[2 * j - 1] - pose.y;
       if (j > 0 && std::hypot(sx, sy) < 1e-6) continue;
       double tightest = kInf;
-      if (!take_segment(sx, sy, tightest)) continue;
+      if (!take_segment(sx, sy, tightest)) {
+        if (P.near_miss <= 0.0 || !missed_by_little(sx, sy)) continue;
+        cmd.near_miss = true;
+        // Centring: a gap with millimetres to spare is missed by a segment aimed a little to
+        // one side (path points lie on cell centres). Its end moved sideways in kCentreStep
+        // steps up to kCentreMax, nearest first; the first clear one is followed.
+        const double len = std::hypot(sx, sy);
+        const double nx = -sy / len, ny = sx / len;
+        bool centred = false;
+        for (int k = 1; !centred && k <= kCentreSteps; ++k) {
+          for (const double side : {1.0, -1.0}) {
+            const double ox = sx + side * k * kCentreStep * nx, oy = sy + side * k * kCentreStep * ny;
+            if (take_segment(ox, oy, tightest)) {
+              sx = ox;
+              sy = oy;
+              centred = true;
+              break;
+            }
+          }
+        }
+        if (!centred) continue;
+      }
       crawling = relaxed && tightest < rs * rs;
       segment_dir = std::atan2(sy, sx);
       to_approach = j > 0;
@@ -443,6 +487,7 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   };
   // Through a narrow passage the robot heads along the clear segment taken (see step 5).
   bool narrow = free_count == 0 && segment_clear();
+  cmd.shut = free_count == 0;
   // 3c. Wedged (VfhParams::escape_distance): no opening and no segment to the target, an approach
   //     point or a via point is clear, and so for more than escape_after steps in a row. The
   //     least-cost direction whose segment passes the crawling check from the robot (it gets no
@@ -550,7 +595,10 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     }
   }
 
-  if (!narrow && angle_distance(best_dir, target_dir) > P.segment_deviation) narrow = segment_clear();
+  if (!narrow && angle_distance(best_dir, target_dir) > P.segment_deviation) {
+    cmd.shut = true;  // the histogram leads away from the target: its segment decides
+    narrow = segment_clear();
+  }
   if (narrow) best_dir = segment_dir;
 
   // 5. Speed and turn rate.

@@ -439,6 +439,22 @@ class ExplorationConfig:
     vfh_safety: float = option(
         0.02, "clearance VFH+ keeps beyond the radius with narrow passages, in metres", metavar="M"
     )
+    # Where VFH+'s histogram is shut on the laser's scan (a passage tighter than radius +
+    # vfh_safety), the robot stands and averages this many scans from that one pose, then steers
+    # on the averaged scan's points while within vfh_look_hop of it: 1 cm of range noise
+    # averaged over 25 scans is 2 mm, so gaps with millimetres to spare open. 0: off.
+    vfh_look_scans: int = option(
+        25, "scans averaged from one pose before a tight passage (0 = off)", metavar="N"
+    )
+    vfh_look_hop: float = option(
+        0.1, "metres driven on one averaged scan before looking again", metavar="M"
+    )
+    # Before the run ends with frontiers only a disc a cell smaller reaches (a wall's cell holds
+    # the wall anywhere in it, so a gap a few centimetres wider than the robot can measure a cell
+    # short), each is driven to once on such a plan, VFH+ deciding on the laser.
+    probe_passages: bool = option(
+        True, "probe passages the map may draw too narrow before the run ends"
+    )
     # The planner's clearance is measured between cell centres; the wall an occupied cell holds
     # lies anywhere in it, so a gap a few centimetres wider than the disc can measure up to half
     # a cell short where it runs at an angle to the grid. The hard limit (radius + vfh_safety)
@@ -485,12 +501,14 @@ class ExplorationConfig:
         _positive("dt", self.dt)
         _positive("max_sim_time", self.max_sim_time)
         _non_negative("safety_distance", self.safety_distance)
-        for name in ("vfh_memory", "vfh_clear_segment", "vfh_approach", "narrow_passages"):
+        for name in ("vfh_memory", "vfh_clear_segment", "vfh_approach", "narrow_passages", "probe_passages"):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(
                     f"{name} = {getattr(self, name)!r} is invalid; accepted: True or False"
                 )
         _non_negative("vfh_safety", self.vfh_safety)
+        _int_at_least("vfh_look_scans", self.vfh_look_scans, 0)
+        _positive("vfh_look_hop", self.vfh_look_hop)
         _non_negative("vfh_via", self.vfh_via)
         _non_negative("vfh_escape", self.vfh_escape)
         _non_negative("vfh_escape_after", self.vfh_escape_after)

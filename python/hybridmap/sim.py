@@ -126,6 +126,9 @@ def vfh_params(cfg: ExplorationConfig) -> Any:
         vp.via_radius = cfg.vfh_via
         vp.escape_distance = cfg.vfh_escape
         vp.escape_after = int(min(round(cfg.vfh_escape_after / cfg.dt), 2**31 - 1))
+        if cfg.vfh_look_scans > 1:
+            # a crawl check failed by less than the range noise could explain: look first
+            vp.near_miss = 3.0 * cfg.laser.noise_sigma
     vp.v_max = cfg.robot.v_max
     vp.w_max = math.radians(cfg.robot.w_max_deg)
     return vp
@@ -191,6 +194,11 @@ def _checked_start(
     return pose
 
 
+def _path_length(path: np.ndarray) -> float:
+    p = np.asarray(path, dtype=np.float64).reshape(-1, 2)
+    return float(np.hypot(np.diff(p[:, 0]), np.diff(p[:, 1])).sum())
+
+
 def _follow_params(cfg: ExplorationConfig) -> dict[GoalKind, Any]:
     """How each kind of goal is followed. Re-planning periods: a frontier goal every
     replan_period; a fallback goal (planned over the whole map, tens of ms) less often; a
@@ -200,6 +208,7 @@ def _follow_params(cfg: ExplorationConfig) -> dict[GoalKind, Any]:
         GoalKind.FRONTIER: tu.replan_period,
         GoalKind.FALLBACK: tu.fallback_replan_period,
         GoalKind.GATEWAY: 0.0,
+        GoalKind.PROBE: 0.0,
     }
     out = {}
     for kind, period in replan.items():
@@ -237,6 +246,8 @@ class _Run:
         )
         vfh = _core.VfhPlus(vfh_params(cfg))
         self.loop = _core.Simulation(world.raster, laser, robot, vfh, cfg.dt)
+        if cfg.vfh_look_scans > 1:
+            self.loop.set_look(_core.LookParams(cfg.vfh_look_scans, cfg.vfh_look_hop))
         self.hmap: Any
         self.explorer: Any
         if cfg.mapper == "hybrid":
@@ -314,7 +325,15 @@ class _Run:
         elif explorer.goal is not before or event is Event.REPLAN_DUE:
             g = explorer.goal
             path = g.path if len(g.path) else np.array([g.xy])
-            loop.set_path(path, self.follow[g.kind], explorer.keep_progress)
+            follow = self.follow[g.kind]
+            if g.kind is GoalKind.PROBE:
+                # One try, never re-planned, from anywhere on the map: time for the whole path.
+                follow = _core.FollowParams(
+                    follow.goal_tolerance, follow.lookahead, 0.0, follow.stuck_time,
+                    follow.goal_timeout + 2.0 * _path_length(path) / self.cfg.robot.v_max,
+                )  # fmt: skip
+                follow.approach = self.cfg.vfh_approach
+            loop.set_path(path, follow, explorer.keep_progress)
             if self.recorder is not None:
                 self.recorder.on_path(int(loop.scans), path)
         return None

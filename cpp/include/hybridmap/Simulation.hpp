@@ -53,6 +53,18 @@ struct FollowParams {
   bool approach = true;
 };
 
+/// Looking before a tight passage (Simulation::set_look). Where VFH+'s histogram is shut on the
+/// laser's scan (VfhCommand::shut), the robot stands and averages `scans` scans from that one
+/// pose: the same beams hit the same points, so the average is unbiased and its noise falls by
+/// sqrt(scans). It then steers on the averaged scan's points (VFH+ fed them as a scan from
+/// wherever the robot is) while it stays within `hop` of that pose and `hop_time` of the look,
+/// and back on the laser once the histogram opens. The map integrates every scan as before.
+struct LookParams {
+  int scans = 0;          ///< scans averaged from one pose (>= 0; 0 or 1: off)
+  double hop = 0.1;       ///< m the robot drives on one averaged scan (> 0)
+  double hop_time = 2.0;  ///< s at most on one averaged scan (> 0)
+};
+
 class Simulation {
  public:
   /// @param[in] world the raster (kept by reference: it must outlive the simulation)
@@ -74,6 +86,12 @@ class Simulation {
   /// Steps until an event or `max_steps` steps. Each step: scan at the current pose, integrate
   /// it, check events, compute (v, w), move the robot, advance time.
   SimEvent run(std::int64_t max_steps);
+
+  /// Looks before tight passages (LookParams). @throws InvalidArgument for bad parameters.
+  void set_look(const LookParams& params);
+  /// Looks taken, and steps spent standing for them.
+  std::int64_t looks() const { return looks_; }
+  std::int64_t look_steps() const { return look_steps_; }
 
   /// Keep every scan fed to the map with its pose (for a reference map built afterwards).
   void set_recording(bool on) { recording_ = on; }
@@ -97,6 +115,9 @@ class Simulation {
 
  private:
   void scan_and_map();
+  /// VFH+'s command for this step with looking (LookParams); `hold`: stand still for the look.
+  VfhCommand steer_with_look(const Pose2D& p, double tx, double ty, bool& hold);
+  void add_to_look();
   bool target(double& tx, double& ty);
 
   const WorldRaster& world_;
@@ -128,6 +149,19 @@ class Simulation {
   bool recording_ = false;
   std::vector<double> rec_poses_, rec_ranges_;
   SimTimings timings_;
+  // Looking (set_look)
+  enum class Look : std::uint8_t { Off, Looking, Hopping };
+  LookParams look_;
+  Look look_state_ = Look::Off;
+  int look_n_ = 0;
+  std::vector<double> look_sum_;
+  std::vector<int> look_cnt_;
+  Pose2D look_pose_;
+  bool looked_ = false;
+  double look_end_t_ = 0.0;
+  std::vector<double> snap_x_, snap_y_;      // world points of the averaged scan
+  std::vector<double> pseudo_r_, pseudo_a_;  // those points as a scan from the robot's pose
+  std::int64_t looks_ = 0, look_steps_ = 0;
 };
 
 }  // namespace hybridmap

@@ -114,6 +114,10 @@ struct VfhParams {
   /// opening or a clear segment (>= 0): a robot blocked for a moment turns towards its target, or
   /// its caller recovers, as without it; one that stays blocked leaves.
   int escape_after = 0;
+  /// A segment to the target or an approach point that fails the crawl check by less than this
+  /// (m, >= 0: its nearest point lies within `near_miss` inside the clearance it must keep) is
+  /// reported in VfhCommand::near_miss: with range noise it may be clear. 0: never reported.
+  double near_miss = 0.0;
 
   /// b = (a - 1) / window_radius^2 (VFH+ eq. 2 with a - b d_max^2 = 1).
   double b() const { return (a - 1.0) / (window_radius * window_radius); }
@@ -123,10 +127,17 @@ struct VfhParams {
 
 /// Output of one VFH+ step.
 struct VfhCommand {
-  double v = 0.0;          ///< forward speed, m/s, in [0, v_max] (never backwards)
-  double w = 0.0;          ///< turn rate, rad/s, in [-w_max, w_max]; positive = left
-  bool blocked = false;    ///< no opening in the masked histogram and no escape: v = 0, turning to the target side
-  bool escaping = false;   ///< no opening, but an escape segment (VfhParams::escape_distance) is followed
+  double v = 0.0;         ///< forward speed, m/s, in [0, v_max] (never backwards)
+  double w = 0.0;         ///< turn rate, rad/s, in [-w_max, w_max]; positive = left
+  bool blocked = false;   ///< no opening in the masked histogram and no escape: v = 0, turning to the target side
+  bool escaping = false;  ///< no opening, but an escape segment (VfhParams::escape_distance) is followed
+  /// The way to the target is shut in the histogram: it had no opening, or its best one led
+  /// more than segment_deviation away from the target; the clear-segment rule decided (a
+  /// passage tighter than r_{r+s} on the way, or the robot in one).
+  bool shut = false;
+  /// A segment to the target or an approach point failed the crawl check by less than
+  /// VfhParams::near_miss (and none was clear).
+  bool near_miss = false;
   double direction = 0.0;  ///< chosen steering direction (world, rad, in (-pi, pi]); target direction when blocked
   double obstacle_distance = 0.0;  ///< nearest scan point (m), +infinity when no beam returned
 };

@@ -28,14 +28,16 @@ class GlobalExplorer(Explorer):
         self.dense = dense
         self.model = model
 
-    def whole_map_search(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+    def whole_map_search(
+        self, pose: Pose, shrink: float = 0.0
+    ) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
         arr = np.asarray(self.dense.array())
         o = self.dense.origin
         origin = (int(o[0]), int(o[1]))
         start = self.dense.world_to_cell(pose[0], pose[1])
         planner = PatchPlanner(
             arr, origin, self.cell, self.cfg, self.model, None, (int(start[0]), int(start[1])),
-            closed=self.closed.array(), passed=self.trail.cells(),
+            closed=self.closed.array(), passed=self.trail.cells(), shrink=shrink,
         )  # fmt: skip
         return planner, arr, origin
 

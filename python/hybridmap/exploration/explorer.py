@@ -101,6 +101,7 @@ class Explorer:
         self.trail = Trail(self.cell)
         self.visits = Visits(self.cell, self.tuning.visit_block_cells)
         self.sweep_visits = Visits(self.cell, self.tuning.visit_block_cells)  # sweep's choices
+        self.probed: list[tuple[float, float]] = []  # frontiers probed (`probe`)
         self.progress = Progress(self.tuning.moved_m)
         self.t = 0.0
         self.stuck = False
@@ -317,7 +318,7 @@ class Explorer:
         g = self.goal
         assert g is not None
         self.goals_reached += 1
-        if g.kind in (GoalKind.FRONTIER, GoalKind.FALLBACK) and g.look_at is not None:
+        if g.kind in (GoalKind.FRONTIER, GoalKind.FALLBACK, GoalKind.PROBE) and g.look_at is not None:
             if self.visits.arrive(g.look_at) >= self.tuning.frontier_visits:
                 self.set_aside.add_point(g.look_at, "frontier", "unresolved")
         self.goal = None
@@ -326,7 +327,7 @@ class Explorer:
         """Face the frontier a goal served: the laser sees only ahead, so a frontier beside or
         behind the robot is resolved by turning towards it."""
         la = goal.look_at
-        if goal.kind not in (GoalKind.FRONTIER, GoalKind.FALLBACK) or la is None:
+        if goal.kind not in (GoalKind.FRONTIER, GoalKind.FALLBACK, GoalKind.PROBE) or la is None:
             return None
         err = wrap_angle(math.atan2(la[1] - pose[1], la[0] - pose[0]) - pose[2])
         if abs(err) <= math.radians(self.tuning.look_min_deg):
@@ -395,8 +396,11 @@ class Explorer:
 
     # -- the end of a run -------------------------------------------------------------------
 
-    def whole_map_search(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
-        """One search from the robot over the whole map: (planner, log-odds, origin)."""
+    def whole_map_search(
+        self, pose: Pose, shrink: float = 0.0
+    ) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+        """One search from the robot over the whole map: (planner, log-odds, origin); `shrink`
+        metres off the planner's disc (a probe's)."""
         raise NotImplementedError
 
     def known_near(self, x: float, y: float) -> int:
@@ -444,6 +448,8 @@ class Explorer:
             self.goal = Goal.along(GoalKind.FALLBACK, planner.path_world(cell), look_at=look)
             moves.to(State.MOVING_LOCAL, "final sweep: a frontier tried again")
             return True
+        if self.probe(moves, pose, planner):
+            return True
         self.account_for_frontiers(planner, arr, origin)
         why = (
             f"{len(self.abandoned)} reachable frontier(s) abandoned, "
@@ -453,6 +459,40 @@ class Explorer:
         )
         moves.to(State.DONE, why)
         return False
+
+    def probe(self, moves: Moves, pose: Pose, planner: PatchPlanner) -> bool:
+        """Nothing the planner reaches is left: drive once to a frontier only a disc a cell
+        smaller reaches (`probe_passages`), through a passage the map may draw too narrow (a
+        wall's cell holds the wall anywhere in it, so a gap a few centimetres wider than the
+        robot can measure a cell short). The path is never re-planned; VFH+ decides on the
+        laser (looking first where the passage is tight: `vfh_look_scans`). Each place is
+        probed once (`tuning.same_goal_m`); returns whether a probe was set."""
+        if not self.cfg.probe_passages:
+            return False
+        wide, arr, origin = self.whole_map_search(pose, shrink=self.cell)
+        options, _ = frontier_options(
+            wide, arr, origin, None, self.cfg, self.model_of(), self.set_aside, True
+        )
+        if not options:
+            return False
+        cells = np.asarray([o.cell for o in options], dtype=np.int64)
+        normal = planner.cost_at(cells)  # planner's map may be older: only its reach matters
+        fresh = [
+            o
+            for o, c in zip(options, normal, strict=True)
+            if not np.isfinite(c)
+            and not any(
+                math.hypot(o.look[0] - q[0], o.look[1] - q[1]) < self.tuning.same_goal_m
+                for q in self.probed
+            )
+        ]
+        best = self.strategy.pick_frontier(fresh, pose, wide)
+        if best is None:
+            return False
+        self.probed.append(best.look)
+        self.goal = Goal.along(GoalKind.PROBE, wide.path_world(best.cell), look_at=best.look)
+        moves.to(State.MOVING_LOCAL, "final sweep: probe a passage the map may draw too narrow")
+        return True
 
     def sweep_nearer(
         self, planner: PatchPlanner, choice: tuple[tuple[int, int], tuple[float, float]]

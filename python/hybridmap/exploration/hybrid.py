@@ -375,21 +375,25 @@ class HybridExplorer(Explorer):
             moves.to(State.LOCAL_EXPLORATION, "fallback goal explored")
             self.decide(moves, pose)
 
-    def whole_map_search(self, pose: Pose) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
+    def whole_map_search(
+        self, pose: Pose, shrink: float = 0.0
+    ) -> tuple[PatchPlanner, np.ndarray, tuple[int, int]]:
         """One search from the robot over the super grid's dense view (a rare rescue, without
-        the zigzag term: half the search)."""
+        the zigzag term: half the search); `shrink` metres off the planner's disc."""
         arr, origin = self.hmap.dense()
         start = self.hmap.supergrid.world_to_cell(pose[0], pose[1])
-        return self.search_from(arr, origin, (int(start[0]), int(start[1]))), arr, origin
+        return self.search_from(arr, origin, (int(start[0]), int(start[1])), shrink), arr, origin
 
     def search_from(
-        self, patch: np.ndarray, origin: tuple[int, int], start: tuple[int, int]
+        self, patch: np.ndarray, origin: tuple[int, int], start: tuple[int, int],
+        shrink: float = 0.0,
     ) -> PatchPlanner:
         """A search from `start` over a patch wider than a grid (no grid edge to keep off), without
         the zigzag term: half the search."""
         return PatchPlanner(
             patch, origin, self.cell, self.cfg, self.hmap.model, None, start,
             turn_penalty=False, closed=self.closed.array(), passed=self.trail.cells(),
+            shrink=shrink,
         )  # fmt: skip
 
     def map_patch(self, origin: tuple[int, int], side: int) -> np.ndarray:

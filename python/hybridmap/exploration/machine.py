@@ -163,9 +163,9 @@ def _recovered(ex: Explorer, moves: Moves, step: Step) -> Flow:
 
 def _replan(ex: Explorer, moves: Moves, step: Step) -> Flow:
     """Re-decide a frontier goal (unless it holds: `Explorer.goal_holds`), re-plan a fallback
-    goal; a gateway leg is never re-planned."""
+    goal; a gateway leg and a probe are never re-planned."""
     old = ex.goal
-    if old is None or old.kind is GoalKind.GATEWAY:
+    if old is None or old.kind in (GoalKind.GATEWAY, GoalKind.PROBE):
         return Flow.DECIDE
     if old.kind is GoalKind.FALLBACK:
         ex.timed_plan(lambda: ex.replan_fallback(moves, step.pose))

@@ -12,6 +12,12 @@ from .. import _core
 from ..config import ExplorationConfig
 
 
+#: Safety-band weight of a probe's search (`shrink`): a cell below the normal disc's limit
+#: costs hundreds of free ones, so a probe's path takes a narrow place only where no way
+#: round it exists (a narrow place the robot cannot pass, on the way, would end the probe).
+PROBE_W_SAFETY = 1000.0
+
+
 class PatchPlanner:
     """One C++ LocalPlanner search on a patch; costs and paths to many goals at once."""
 
@@ -27,13 +33,15 @@ class PatchPlanner:
         turn_penalty: bool = True,
         closed: np.ndarray | None = None,
         passed: np.ndarray | None = None,
+        shrink: float = 0.0,
     ) -> None:
         """`turn_penalty` False: no zigzag term (w_turn = 0), a search over cells instead of
         (cell, heading) states, about half the time. `closed`: world points (k, 2) of passages
         the robot failed to get through (`Explorer.close_bottleneck`); the search treats the
         3 x 3 cells round each as occupied (the patch itself, read for frontiers, is kept).
         `passed`: global cells (k, 2) the robot's centre has been in (`Trail`); those not
-        occupied (nor closed) are traversable whatever their clearance."""
+        occupied (nor closed) are traversable whatever their clearance. `shrink`: metres off
+        the disc's hard limit (a probe through a passage the map may draw too narrow)."""
         p = cfg.planner
         params = _core.PlannerParams()
         # Narrow passages: the disc must fit with the clearance VFH+ keeps there (radius +
@@ -45,6 +53,12 @@ class PatchPlanner:
             params.w_safety = p.w_safety
         else:
             params.robot_radius = cfg.robot.radius + cfg.safety_distance
+        if shrink > 0.0:
+            # A probe: the disc `shrink` smaller, and the band it gains costs as much as the
+            # safety band at its steepest, so the path takes a narrow place only where it must.
+            params.robot_radius = max(0.0, params.robot_radius - shrink)
+            params.safety_margin += shrink
+            params.w_safety = max(params.w_safety, PROBE_W_SAFETY)
         params.w_turn = p.w_turn if turn_penalty else 0.0
         params.w_obstacle = p.w_obstacle
         params.obstacle_influence = p.obstacle_influence
