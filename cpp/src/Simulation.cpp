@@ -12,6 +12,7 @@ namespace hybridmap {
 namespace {
 using Clock = std::chrono::steady_clock;
 double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+constexpr double kHopTurn = 0.35;  // rad (20 deg): a hop ends when the heading turns this far from the look
 }  // namespace
 
 Simulation::Simulation(const WorldRaster& world, const LaserSimulator& laser, const Robot& robot, const VfhPlus& vfh,
@@ -80,6 +81,7 @@ void Simulation::clear_path() {
 }
 
 void Simulation::set_command(double v, double w, double duration) {
+  look_state_ = Look::Off;  // (a look is of one pose, and the averaged points of the way ahead)
   if (!(std::isfinite(v) && std::isfinite(w) && std::isfinite(duration) && duration >= 0.0)) {
     throw InvalidArgument("command (v, w, duration) must be finite with duration >= 0");
   }
@@ -111,10 +113,11 @@ void Simulation::set_look(const LookParams& params) {
 
 void Simulation::add_to_look() {
   const double maxr = laser_.max_range();
+  const auto per = static_cast<std::size_t>(look_.scans);
   for (std::size_t i = 0; i < ranges_.size(); ++i) {
     const double r = ranges_[i];
-    if (std::isfinite(r) && r > 0.0 && r < maxr) {
-      look_sum_[i] += r;
+    if (std::isfinite(r) && r > 0.0 && r < maxr && look_cnt_[i] < look_.scans) {
+      look_ranges_[i * per + static_cast<std::size_t>(look_cnt_[i])] = r;
       ++look_cnt_[i];
     }
   }
@@ -132,13 +135,28 @@ VfhCommand Simulation::steer_with_look(const Pose2D& p, double tx, double ty, bo
       hold = true;
       return VfhCommand{};
     }
-    // The averaged scan as world points: the beams that returned on most of the scans.
+    // The averaged scan as world points. A beam grazing an edge returns from two surfaces in
+    // turn; only the nearest is kept (its returns within 4 sigma of the beam's least), so no
+    // average lies between them. A surface seen on any of the scans counts.
     snap_x_.clear();
     snap_y_.clear();
     const std::vector<double>& ang = laser_.angles();
+    const auto per = static_cast<std::size_t>(look_.scans);
+    const double band = 4.0 * laser_.noise_sigma();
     for (std::size_t i = 0; i < ranges_.size(); ++i) {
-      if (2 * look_cnt_[i] <= look_n_) continue;
-      const double r = look_sum_[i] / look_cnt_[i];
+      const auto n = static_cast<std::size_t>(look_cnt_[i]);
+      if (n == 0) continue;
+      const double* q = look_ranges_.data() + i * per;
+      const double least = *std::min_element(q, q + n);
+      double sum = 0.0;
+      int k = 0;
+      for (std::size_t j = 0; j < n; ++j) {
+        if (q[j] <= least + band) {
+          sum += q[j];
+          ++k;
+        }
+      }
+      const double r = sum / k;
       const double phi = look_pose_.theta + ang[i];
       snap_x_.push_back(look_pose_.x + r * std::cos(phi));
       snap_y_.push_back(look_pose_.y + r * std::sin(phi));
@@ -147,18 +165,23 @@ VfhCommand Simulation::steer_with_look(const Pose2D& p, double tx, double ty, bo
     look_end_t_ = t_;
   }
   if (look_state_ == Look::Hopping) {
-    if (std::hypot(p.x - look_pose_.x, p.y - look_pose_.y) > look_.hop || t_ - look_end_t_ > look_.hop_time) {
+    // Over when the robot has driven or turned off the pose it looked from: points the look
+    // did not see (beyond its field of view) would be missing, not remembered.
+    if (std::hypot(p.x - look_pose_.x, p.y - look_pose_.y) > look_.hop || t_ - look_end_t_ > look_.hop_time ||
+        std::abs(wrap_angle(p.theta - look_pose_.theta)) > kHopTurn) {
       look_state_ = Look::Off;
     } else {
       // The averaged points as a scan from here, at their exact bearings: VFH+ places them exactly.
       pseudo_r_.clear();
       pseudo_a_.clear();
+      const double lo = laser_.angles().front(), hi = laser_.angles().back();  // the laser's view now
       for (std::size_t k = 0; k < snap_x_.size(); ++k) {
         const double dx = snap_x_[k] - p.x, dy = snap_y_[k] - p.y;
         const double d = std::hypot(dx, dy);
-        if (!(d > 0.0) || d >= laser_.max_range()) continue;
+        const double rel = wrap_angle(std::atan2(dy, dx) - p.theta);
+        if (!(d > 0.0) || d >= laser_.max_range() || rel < lo || rel > hi) continue;
         pseudo_r_.push_back(d);
-        pseudo_a_.push_back(wrap_angle(std::atan2(dy, dx) - p.theta));
+        pseudo_a_.push_back(rel);
       }
       const ScanView view{pseudo_r_.data(), pseudo_a_.data(), pseudo_r_.size(), laser_.max_range()};
       const VfhCommand cmd = vfh_.compute(p, view, tx, ty, approach_);
@@ -177,7 +200,7 @@ VfhCommand Simulation::steer_with_look(const Pose2D& p, double tx, double ty, bo
     look_state_ = Look::Looking;
     look_pose_ = p;
     looked_ = true;
-    look_sum_.assign(ranges_.size(), 0.0);
+    look_ranges_.assign(ranges_.size() * static_cast<std::size_t>(look_.scans), 0.0);
     look_cnt_.assign(ranges_.size(), 0);
     look_n_ = 0;
     add_to_look();

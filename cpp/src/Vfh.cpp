@@ -455,18 +455,19 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       double sy = j == 0 ? tdy : approach[2 * j - 1] - pose.y;
       if (j > 0 && std::hypot(sx, sy) < 1e-6) continue;
       double tightest = kInf;
+      bool centred = false;
       if (!take_segment(sx, sy, tightest)) {
         if (P.near_miss <= 0.0 || !missed_by_little(sx, sy)) continue;
         cmd.near_miss = true;
         // Centring: a gap with millimetres to spare is missed by a segment aimed a little to
-        // one side (path points lie on cell centres). Its end moved sideways in kCentreStep
-        // steps up to kCentreMax, nearest first; the first clear one is followed.
+        // one side (path points lie on cell centres). Its end is turned about the robot by
+        // kCentreStep steps sideways (its distance kept: the reach), up to kCentreSteps,
+        // nearest first; the first clear one is followed.
         const double len = std::hypot(sx, sy);
-        const double nx = -sy / len, ny = sx / len;
-        bool centred = false;
         for (int k = 1; !centred && k <= kCentreSteps; ++k) {
           for (const double side : {1.0, -1.0}) {
-            const double ox = sx + side * k * kCentreStep * nx, oy = sy + side * k * kCentreStep * ny;
+            const double turn = side * k * kCentreStep / len, c = std::cos(turn), sn = std::sin(turn);
+            const double ox = c * sx - sn * sy, oy = sn * sx + c * sy;
             if (take_segment(ox, oy, tightest)) {
               sx = ox;
               sy = oy;
@@ -479,7 +480,8 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       }
       crawling = relaxed && tightest < rs * rs;
       segment_dir = std::atan2(sy, sx);
-      to_approach = j > 0;
+      // (a centred segment has millimetres to spare: the heading must pass its check too)
+      to_approach = j > 0 || centred;
       has_via_ = false;
       return true;
     }

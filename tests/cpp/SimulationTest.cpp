@@ -202,3 +202,84 @@ TEST(Simulation, RejectsBadArguments) {
   EXPECT_THROW(sim.attach_supergrid(nullptr, nullptr), InvalidArgument);
   EXPECT_THROW(sim.attach_dense(nullptr), InvalidArgument);
 }
+
+namespace {
+
+// A 6 m x 6 m room of 1 cm pixels split at y = 3 m by a 5 cm wall with one gap, `gap` wide,
+// centred on x = 3 m.
+WorldRaster wall_with_gap(double gap) {
+  const double res = 0.01;
+  StateArray a = StateArray::Zero(600, 600);
+  const int half = static_cast<int>(std::lround(gap / res / 2.0));
+  a.block(300, 0, 5, 300 - half).setOnes();
+  a.block(300, 300 + half, 5, 300 - half).setOnes();
+  return WorldRaster(a, res, res);
+}
+
+// VFH+ as the explorer drives it through narrow passages (sim.vfh_params): r + 2 cm in the
+// histogram, crawl segments keeping r + 4 mm, near misses reported within 3 cm.
+VfhParams narrow_vfh() {
+  VfhParams p;
+  p.robot_radius = 0.25;
+  p.safety_distance = 0.02;
+  p.segment_take = 0.2;
+  p.near_miss = 0.03;
+  return p;
+}
+
+// Drives from (x0, 2 m) straight up through the gap to (3, 4 m), with 1 cm of range noise.
+struct GapRun {
+  SimEvent event;
+  Pose2D end;
+  std::int64_t collisions, looks;
+};
+GapRun drive_through(double gap, int look_scans, double x0, std::uint64_t seed) {
+  const WorldRaster world = wall_with_gap(gap);
+  LaserParams lp;
+  lp.noise_sigma = 0.01;
+  lp.seed = seed;
+  Simulation sim(world, LaserSimulator(lp), Robot(Pose2D{x0, 2.0, kPi / 2}, 0.25, 0.5), VfhPlus(narrow_vfh()), kDt);
+  if (look_scans > 0) sim.set_look(LookParams{look_scans, 0.1, 2.0});
+  FollowParams f = quiet();
+  f.stuck_time = 20.0;
+  sim.set_path(straight_path(x0, 2.0, 3.0, 4.0), f);
+  const SimEvent e = sim.run(3000);
+  return {e, sim.robot().pose(), sim.robot().collisions(), sim.looks()};
+}
+
+}  // namespace
+
+TEST(Simulation, LooksLetTheRobotThroughAGapWithMillimetresToSpare) {
+  // 0.516 m: 8 mm to spare each side of the disc, 4 mm beyond the crawl clearance; the laser's
+  // 1 cm of noise shuts it, 25 scans averaged from one pose (2 mm) open it.
+  int through_with = 0, through_without = 0;
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const GapRun with = drive_through(0.516, 25, 3.0, seed);
+    EXPECT_EQ(with.collisions, 0);
+    EXPECT_GT(with.looks, 0);
+    through_with += with.event == SimEvent::Arrived ? 1 : 0;
+    const GapRun without = drive_through(0.516, 0, 3.0, seed);
+    EXPECT_EQ(without.collisions, 0);
+    through_without += without.event == SimEvent::Arrived ? 1 : 0;
+  }
+  EXPECT_EQ(through_with, 3);
+  EXPECT_EQ(through_without, 0);
+}
+
+TEST(Simulation, ANearMissedSegmentIsCentredOnTheGap) {
+  // The path runs 2 cm beside the gap's centre (as a path on 7 cm cells does): the segment to
+  // it misses the 8 mm the disc has; moved sideways, it passes.
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const GapRun run = drive_through(0.516, 25, 3.02, seed);
+    EXPECT_EQ(run.event, SimEvent::Arrived) << "seed " << seed;
+    EXPECT_EQ(run.collisions, 0);
+  }
+}
+
+TEST(Simulation, SetLookRefusesBadParameters) {
+  const WorldRaster world = room();
+  Simulation sim = make_sim(world, Pose2D{1.0, 1.0, 0.0});
+  EXPECT_THROW(sim.set_look(LookParams{-1, 0.1, 2.0}), InvalidArgument);
+  EXPECT_THROW(sim.set_look(LookParams{25, 0.0, 2.0}), InvalidArgument);
+  EXPECT_THROW(sim.set_look(LookParams{25, 0.1, std::nan("")}), InvalidArgument);
+}

@@ -154,7 +154,7 @@ class Simulation {
   LookParams look_;
   Look look_state_ = Look::Off;
   int look_n_ = 0;
-  std::vector<double> look_sum_;
+  std::vector<double> look_ranges_;  // beam-major: up to `scans` returns per beam
   std::vector<int> look_cnt_;
   Pose2D look_pose_;
   bool looked_ = false;

@@ -217,7 +217,7 @@ class Explorer:
     def give_up(self, reason: str) -> None:
         """Set the current goal aside (its place, its gateway and its candidate)."""
         g = self.goal
-        if g is not None:
+        if g is not None and g.kind is not GoalKind.PROBE:  # (a probe is tried once: `probed`)
             if g.node is not None and g.kind is GoalKind.GATEWAY:
                 self.set_aside.nodes.add(g.node)
             if g.target is not None:
@@ -237,6 +237,9 @@ class Explorer:
         final sweep opens every closed passage again (`sweep`). Else the goal is
         set aside (`give_up`); a failed gateway leg also cuts the way to that gateway
         (`leg_failed`). Returns what was done, for the log."""
+        if self.goal is not None and self.goal.kind is GoalKind.PROBE:
+            self.give_up(reason)  # a probe's passage is the question, not a way to close
+            return f"probe given up ({reason})"
         if self.close_bottleneck(pose):
             self.goal = None
             self.progress.failures += 1
