@@ -20,6 +20,7 @@ __all__: list[str] = [
     "GatewayParams",
     "LaserSimulator",
     "LocalPlanner",
+    "LookParams",
     "OctomapReference",
     "PlannerParams",
     "Pose2D",
@@ -1233,6 +1234,13 @@ class VfhParams:
     @narrow_speed.setter
     def narrow_speed(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
     @property
+    def near_miss(self) -> float:
+        """
+        m: a segment failing the crawl check by less than this is reported (VfhCommand.near_miss)
+        """
+    @near_miss.setter
+    def near_miss(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
     def remember_unseen(self) -> bool:
         """
         remember scan points (within the window) while they are outside the field of view
@@ -1373,9 +1381,19 @@ class VfhCommand:
         no opening, but an escape segment (VfhParams.escape_distance) is followed
         """
     @property
+    def near_miss(self) -> bool:
+        """
+        a segment failed the crawl check by less than VfhParams.near_miss, and none was clear
+        """
+    @property
     def obstacle_distance(self) -> float:
         """
         nearest scan point (m), inf if none
+        """
+    @property
+    def shut(self) -> bool:
+        """
+        the way to the target was shut in the histogram
         """
     @property
     def v(self) -> float:
@@ -1660,6 +1678,38 @@ class FollowParams:
     @stuck_time.setter
     def stuck_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
 
+class LookParams:
+    """
+    Looking before tight passages (Simulation.set_look)
+    """
+    def __init__(
+        self,
+        scans: typing.SupportsInt | typing.SupportsIndex = 0,
+        hop: typing.SupportsFloat | typing.SupportsIndex = 0.1,
+        hop_time: typing.SupportsFloat | typing.SupportsIndex = 2.0,
+    ) -> None: ...
+    @property
+    def hop(self) -> float:
+        """
+        m driven on one averaged scan
+        """
+    @hop.setter
+    def hop(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def hop_time(self) -> float:
+        """
+        s at most on one averaged scan
+        """
+    @hop_time.setter
+    def hop_time(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None: ...
+    @property
+    def scans(self) -> int:
+        """
+        scans averaged from one pose (0 or 1: off)
+        """
+    @scans.setter
+    def scans(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None: ...
+
 class Simulation:
     """
     The per-step loop in C++: scan (LaserSimulator) -> map (Window + SuperGrid, or DenseGrid) ->
@@ -1694,6 +1744,10 @@ class Simulation:
         w: typing.SupportsFloat | typing.SupportsIndex,
         duration: typing.SupportsFloat | typing.SupportsIndex,
     ) -> None: ...
+    def set_look(self, params: LookParams) -> None:
+        """
+        where VFH+'s histogram is shut, stand and average scans from one pose, then steer on them
+        """
     def set_path(
         self,
         xy: typing.Annotated[numpy.typing.ArrayLike, numpy.float64],
@@ -1718,6 +1772,16 @@ class Simulation:
     def has_path(self) -> bool: ...
     @property
     def key(self) -> tuple[int, int]: ...
+    @property
+    def look_steps(self) -> int:
+        """
+        steps spent standing for looks
+        """
+    @property
+    def looks(self) -> int:
+        """
+        looks taken before tight passages
+        """
     @property
     def path_length(self) -> float: ...
     @property

@@ -444,7 +444,7 @@ class ExplorationConfig:
     # on the averaged scan's points while within vfh_look_hop of it: 1 cm of range noise
     # averaged over 25 scans is 2 mm, so gaps with millimetres to spare open. 0: off.
     vfh_look_scans: int = option(
-        25, "scans averaged from one pose before a tight passage (0 = off)", metavar="N"
+        0, "scans averaged from one pose before a tight passage (0 = off)", metavar="N"
     )
     vfh_look_hop: float = option(
         0.1, "metres driven on one averaged scan before looking again", metavar="M"
@@ -453,7 +453,7 @@ class ExplorationConfig:
     # the wall anywhere in it, so a gap a few centimetres wider than the robot can measure a cell
     # short), each is driven to once on such a plan, VFH+ deciding on the laser.
     probe_passages: bool = option(
-        True, "probe passages the map may draw too narrow before the run ends"
+        False, "probe passages the map may draw too narrow before the run ends"
     )
     # The planner's clearance is measured between cell centres; the wall an occupied cell holds
     # lies anywhere in it, so a gap a few centimetres wider than the disc can measure up to half
@@ -501,7 +501,13 @@ class ExplorationConfig:
         _positive("dt", self.dt)
         _positive("max_sim_time", self.max_sim_time)
         _non_negative("safety_distance", self.safety_distance)
-        for name in ("vfh_memory", "vfh_clear_segment", "vfh_approach", "narrow_passages", "probe_passages"):
+        for name in (
+            "vfh_memory",
+            "vfh_clear_segment",
+            "vfh_approach",
+            "narrow_passages",
+            "probe_passages",
+        ):
             if not isinstance(getattr(self, name), bool):
                 raise ConfigError(
                     f"{name} = {getattr(self, name)!r} is invalid; accepted: True or False"

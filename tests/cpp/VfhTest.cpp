@@ -792,17 +792,16 @@ TEST(Vfh, ANearMissIsReportedOnlyWithinItsBandOfTheCrawlClearance) {
     p.segment_take = 0.2;
     p.near_miss = near_miss;
     VfhPlus vfh(p);
-    const std::vector<Segment> world = {{-2.0, 0.6, -half, 0.6}, {half, 0.6, 2.0, 0.6},
-                                        {-half, 0.6, -half, 0.65}, {half, 0.6, half, 0.65},
-                                        {-2.0, 0.65, -half, 0.65}, {half, 0.65, 2.0, 0.65}};
+    const std::vector<Segment> world = {{-2.0, 0.6, -half, 0.6}, {half, 0.6, 2.0, 0.6},     {-half, 0.6, -half, 0.65},
+                                        {half, 0.6, half, 0.65}, {-2.0, 0.65, -half, 0.65}, {half, 0.65, 2.0, 0.65}};
     const Pose2D pose{offset, 0.0, kPi / 2};
     const Scan s = cast_scan(pose, world);
     return vfh.compute(pose, s.ranges, s.angles, kMaxRange, offset + tx_off, 1.2);
   };
-  EXPECT_TRUE(command(0.24, 0.0, 0.03).near_miss);    // 1.4 cm inside: may be noise
-  EXPECT_FALSE(command(0.20, 0.0, 0.03).near_miss);   // 5.4 cm inside: a closed gap
-  EXPECT_FALSE(command(0.24, 0.0, 0.0).near_miss);    // off
-  EXPECT_FALSE(command(0.30, 0.0, 0.03).near_miss);   // clear: nothing missed
+  EXPECT_TRUE(command(0.24, 0.0, 0.03).near_miss);   // 1.4 cm inside: may be noise
+  EXPECT_FALSE(command(0.20, 0.0, 0.03).near_miss);  // 5.4 cm inside: a closed gap
+  EXPECT_FALSE(command(0.24, 0.0, 0.0).near_miss);   // off
+  EXPECT_FALSE(command(0.30, 0.0, 0.03).near_miss);  // clear: nothing missed
   // 0.264 m jambs, robot and target 1 cm to the side: the straight segment passes 0.254 from
   // one jamb and is clear; 2 cm to the side it misses, and centring moves it onto the gap.
   const VfhCommand off = command(0.264, 0.02, 0.03);

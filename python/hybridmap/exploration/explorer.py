@@ -321,7 +321,10 @@ class Explorer:
         g = self.goal
         assert g is not None
         self.goals_reached += 1
-        if g.kind in (GoalKind.FRONTIER, GoalKind.FALLBACK, GoalKind.PROBE) and g.look_at is not None:
+        if (
+            g.kind in (GoalKind.FRONTIER, GoalKind.FALLBACK, GoalKind.PROBE)
+            and g.look_at is not None
+        ):
             if self.visits.arrive(g.look_at) >= self.tuning.frontier_visits:
                 self.set_aside.add_point(g.look_at, "frontier", "unresolved")
         self.goal = None

@@ -18,7 +18,9 @@ class GoalKind(str, Enum):
     FRONTIER = "frontier"  # a frontier of the current grid, re-decided every replan period
     GATEWAY = "gateway"  # the next leg of a global path: cross a gateway, never re-planned
     FALLBACK = "fallback"  # a frontier planned over the whole map, followed to its end
-    PROBE = "probe"  # a frontier only a disc a cell smaller reaches: driven to once, never re-planned
+    PROBE = (
+        "probe"  # a frontier only a disc a cell smaller reaches: driven to once, never re-planned
+    )
 
 
 @dataclass

@@ -385,7 +385,10 @@ class HybridExplorer(Explorer):
         return self.search_from(arr, origin, (int(start[0]), int(start[1])), shrink), arr, origin
 
     def search_from(
-        self, patch: np.ndarray, origin: tuple[int, int], start: tuple[int, int],
+        self,
+        patch: np.ndarray,
+        origin: tuple[int, int],
+        start: tuple[int, int],
         shrink: float = 0.0,
     ) -> PatchPlanner:
         """A search from `start` over a patch wider than a grid (no grid edge to keep off), without

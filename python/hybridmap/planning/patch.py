@@ -11,7 +11,6 @@ import numpy as np
 from .. import _core
 from ..config import ExplorationConfig
 
-
 #: Safety-band weight of a probe's search (`shrink`): a cell below the normal disc's limit
 #: costs hundreds of free ones, so a probe's path takes a narrow place only where no way
 #: round it exists (a narrow place the robot cannot pass, on the way, would end the probe).
