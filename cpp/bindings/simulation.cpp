@@ -49,7 +49,7 @@ void register_simulation(py::module_& m) {
       .def(py::init([](int scans, double hop, double hop_time) {
              return LookParams{scans, hop, hop_time};
            }),
-           py::arg("scans") = 0, py::arg("hop") = 0.1, py::arg("hop_time") = 2.0)
+           py::arg("scans") = 0, py::arg("hop") = 0.25, py::arg("hop_time") = 4.0)
       .def_readwrite("scans", &LookParams::scans, "scans averaged from one pose (0 or 1: off)")
       .def_readwrite("hop", &LookParams::hop, "m driven on one averaged scan")
       .def_readwrite("hop_time", &LookParams::hop_time, "s at most on one averaged scan");

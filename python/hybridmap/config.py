@@ -447,7 +447,7 @@ class ExplorationConfig:
         0, "scans averaged from one pose before a tight passage (0 = off)", metavar="N"
     )
     vfh_look_hop: float = option(
-        0.1, "metres driven on one averaged scan before looking again", metavar="M"
+        0.25, "metres driven on one averaged scan before looking again", metavar="M"
     )
     # Before the run ends with frontiers only a disc a cell smaller reaches (a wall's cell holds
     # the wall anywhere in it, so a gap a few centimetres wider than the robot can measure a cell

@@ -61,8 +61,8 @@ struct FollowParams {
 /// and back on the laser once the histogram opens. The map integrates every scan as before.
 struct LookParams {
   int scans = 0;          ///< scans averaged from one pose (>= 0; 0 or 1: off)
-  double hop = 0.1;       ///< m the robot drives on one averaged scan (> 0)
-  double hop_time = 2.0;  ///< s at most on one averaged scan (> 0)
+  double hop = 0.25;      ///< m the robot drives on one averaged scan (> 0)
+  double hop_time = 4.0;  ///< s at most on one averaged scan (> 0)
 };
 
 class Simulation {
