@@ -194,8 +194,8 @@ VfhCommand Simulation::steer_with_look(const Pose2D& p, double tx, double ty, bo
   // A segment the laser's noisy scan failed by less than the noise could explain: look, unless
   // the robot looked just here (a passage the averaged scan did not open either is left to the
   // blocked handling).
-  const bool again = !looked_ || std::hypot(p.x - look_pose_.x, p.y - look_pose_.y) >= look_.hop ||
-                     t_ - look_end_t_ >= look_.hop_time;
+  const bool again =
+      !looked_ || std::hypot(p.x - look_pose_.x, p.y - look_pose_.y) >= look_.hop || t_ - look_end_t_ >= look_.hop_time;
   if (cmd.near_miss && again) {
     look_state_ = Look::Looking;
     look_pose_ = p;

@@ -1685,8 +1685,8 @@ class LookParams:
     def __init__(
         self,
         scans: typing.SupportsInt | typing.SupportsIndex = 0,
-        hop: typing.SupportsFloat | typing.SupportsIndex = 0.1,
-        hop_time: typing.SupportsFloat | typing.SupportsIndex = 2.0,
+        hop: typing.SupportsFloat | typing.SupportsIndex = 0.25,
+        hop_time: typing.SupportsFloat | typing.SupportsIndex = 4.0,
     ) -> None: ...
     @property
     def hop(self) -> float:
