@@ -332,7 +332,8 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
   // `from_robot`: the segment starts at the robot, and crawling, a point nearer than `keep`
   // blocks only a segment that comes closer to it than the robot already is (a robot inside a
   // tight gap can always leave it).
-  auto clear_segment = [&](double ax, double ay, double bx, double by, bool from_robot, double& tightest) {
+  auto clear_segment_keeping = [&](double ax, double ay, double bx, double by, bool from_robot, double clearance,
+                                   double& tightest) {
     const double length = std::hypot(bx - ax, by - ay);
     if (length <= 0.0 || std::max(std::hypot(ax, ay), std::hypot(bx, by)) + rs > reach + 1e-9) return false;
     const double ux = (bx - ax) / length, uy = (by - ay) / length;
@@ -343,10 +344,13 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
       const double along = std::clamp(qx * ux + qy * uy, 0.0, length);
       const double ex = qx - along * ux, ey = qy - along * uy;
       const double e2 = ex * ex + ey * ey;
-      if (e2 < keep * keep && !(relax && e2 >= qx * qx + qy * qy - 1e-12)) return false;
+      if (e2 < clearance * clearance && !(relax && e2 >= qx * qx + qy * qy - 1e-12)) return false;
       tightest = std::min(tightest, e2);
     }
     return true;
+  };
+  auto clear_segment = [&](double ax, double ay, double bx, double by, bool from_robot, double& tightest) {
+    return clear_segment_keeping(ax, ay, bx, by, from_robot, keep, tightest);
   };
   auto clear_to = [&](double sx, double sy, double& tightest) {
     return clear_segment(0.0, 0.0, sx, sy, true, tightest);
@@ -423,25 +427,13 @@ VfhCommand VfhPlus::compute(const Pose2D& pose, const ScanView& scan, double tar
     }
     return false;
   };
-  // Whether the segment from the robot to (sx, sy), in view and within the reach, is kept from
-  // passing the crawl check only by points less than near_miss inside `keep`.
+  // Whether the segment from the robot to (sx, sy), which failed the crawl check, fails it only
+  // by points less than near_miss inside `keep`: in view, and clear at keep - near_miss.
   auto missed_by_little = [&](double sx, double sy) {
-    const double length = std::hypot(sx, sy);
     const double rel = wrap_angle(std::atan2(sy, sx) - theta);
-    if (length <= 0.0 || rel < fov_lo || rel > fov_hi || length + rs > reach + 1e-9) return false;
-    const double ux = sx / length, uy = sy / length;
-    const double inner = std::max(0.0, keep - P.near_miss);
-    bool blocked = false;
-    for (std::size_t i = 0; i < px_.size(); ++i) {
-      const double qx = px_[i], qy = py_[i];
-      const double along = std::clamp(qx * ux + qy * uy, 0.0, length);
-      const double ex = qx - along * ux, ey = qy - along * uy;
-      const double e2 = ex * ex + ey * ey;
-      if (e2 >= keep * keep || (relaxed && e2 >= qx * qx + qy * qy - 1e-12)) continue;
-      if (e2 < inner * inner) return false;  // blocked by more than the noise could explain
-      blocked = true;
-    }
-    return blocked;
+    double unused = kInf;
+    return rel >= fov_lo && rel <= fov_hi &&
+           clear_segment_keeping(0.0, 0.0, sx, sy, true, std::max(0.0, keep - P.near_miss), unused);
   };
   auto segment_clear = [&]() {
     const double target_rel = wrap_angle(target_dir - theta);

@@ -439,10 +439,10 @@ class ExplorationConfig:
     vfh_safety: float = option(
         0.02, "clearance VFH+ keeps beyond the radius with narrow passages, in metres", metavar="M"
     )
-    # Where VFH+'s histogram is shut on the laser's scan (a passage tighter than radius +
-    # vfh_safety), the robot stands and averages this many scans from that one pose, then steers
-    # on the averaged scan's points while within vfh_look_hop of it: 1 cm of range noise
-    # averaged over 25 scans is 2 mm, so gaps with millimetres to spare open. 0: off.
+    # Where a crawl segment fails VFH+'s check by less than 3 sigma of the range noise, the robot
+    # stands and averages this many scans from that one pose, then steers on the averaged
+    # points while within vfh_look_hop of it: 1 cm of range noise averaged over 25 scans is
+    # 2 mm, so gaps with millimetres to spare open. 0: off.
     vfh_look_scans: int = option(
         0, "scans averaged from one pose before a tight passage (0 = off)", metavar="N"
     )

@@ -21,6 +21,7 @@ from .exploration import Event, GlobalExplorer, GoalKind, HybridExplorer, State
 from .globalmap import GlobalGridMap
 from .mapper import Mapper
 from .mapping import HybridMap
+from .planning import path_length_m
 from .score import coverage_of
 from .stats import exploration_run_stats
 from .world import World
@@ -194,11 +195,6 @@ def _checked_start(
     return pose
 
 
-def _path_length(path: np.ndarray) -> float:
-    p = np.asarray(path, dtype=np.float64).reshape(-1, 2)
-    return float(np.hypot(np.diff(p[:, 0]), np.diff(p[:, 1])).sum())
-
-
 def _follow_params(cfg: ExplorationConfig) -> dict[GoalKind, Any]:
     """How each kind of goal is followed. Re-planning periods: a frontier goal every
     replan_period; a fallback goal (planned over the whole map, tens of ms) less often; a
@@ -330,7 +326,7 @@ class _Run:
                 # One try, never re-planned, from anywhere on the map: time for the whole path.
                 follow = _core.FollowParams(
                     follow.goal_tolerance, follow.lookahead, 0.0, follow.stuck_time,
-                    follow.goal_timeout + 2.0 * _path_length(path) / self.cfg.robot.v_max,
+                    follow.goal_timeout + 2.0 * path_length_m(path, 1.0) / self.cfg.robot.v_max,
                 )  # fmt: skip
                 follow.approach = self.cfg.vfh_approach
             loop.set_path(path, follow, explorer.keep_progress)

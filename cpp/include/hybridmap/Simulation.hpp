@@ -53,12 +53,13 @@ struct FollowParams {
   bool approach = true;
 };
 
-/// Looking before a tight passage (Simulation::set_look). Where VFH+'s histogram is shut on the
-/// laser's scan (VfhCommand::shut), the robot stands and averages `scans` scans from that one
-/// pose: the same beams hit the same points, so the average is unbiased and its noise falls by
-/// sqrt(scans). It then steers on the averaged scan's points (VFH+ fed them as a scan from
-/// wherever the robot is) while it stays within `hop` of that pose and `hop_time` of the look,
-/// and back on the laser once the histogram opens. The map integrates every scan as before.
+/// Looking before a tight passage (Simulation::set_look). Where a crawl segment on the laser's
+/// scan fails its check by less than the noise could explain (VfhCommand::near_miss), the robot
+/// stands and averages `scans` scans from that one pose (each beam's returns from its nearest
+/// surface): the same beams hit the same points, so the noise falls by sqrt(scans). It then
+/// steers on the averaged points (VFH+ fed them as a scan from wherever the robot is) while it
+/// stays within `hop` and 20 degrees of that pose and `hop_time` of the look, and back on the
+/// laser once the histogram opens (VfhCommand::shut false). The map integrates every scan.
 struct LookParams {
   int scans = 0;          ///< scans averaged from one pose (>= 0; 0 or 1: off)
   double hop = 0.25;      ///< m the robot drives on one averaged scan (> 0)

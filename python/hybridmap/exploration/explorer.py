@@ -28,6 +28,8 @@ T = TypeVar("T")
 LOOKED_AT = frozenset({"unresolved", "retried by the final sweep"})
 #: Why a frontier no search reaches was left: the first makes the run incomplete.
 MAYBE_PASSABLE = "unreachable: a passage the map may draw too narrow"
+#: Goals that serve a frontier: faced on arrival, counted as visits to it.
+FACES_FRONTIER = frozenset({GoalKind.FRONTIER, GoalKind.FALLBACK, GoalKind.PROBE})
 NO_PASSAGE = "unreachable: no passage the robot fits through"
 #: How far ahead of a stuck robot its path is searched for a narrow passage, and how close two
 #: closed passages may be before they count as one (metres).
@@ -237,9 +239,6 @@ class Explorer:
         final sweep opens every closed passage again (`sweep`). Else the goal is
         set aside (`give_up`); a failed gateway leg also cuts the way to that gateway
         (`leg_failed`). Returns what was done, for the log."""
-        if self.goal is not None and self.goal.kind is GoalKind.PROBE:
-            self.give_up(reason)  # a probe's passage is the question, not a way to close
-            return f"probe given up ({reason})"
         if self.close_bottleneck(pose):
             self.goal = None
             self.progress.failures += 1
@@ -257,8 +256,10 @@ class Explorer:
         closed before; the only way to the goal is kept open the first time it fails and closed
         the second; returns whether it did."""
         g = self.goal
-        if g is None or g.kind is GoalKind.GATEWAY or len(g.path) < 2:
-            return False  # (a gateway leg's path comes from the hierarchical planner)
+        if g is None or g.kind in (GoalKind.GATEWAY, GoalKind.PROBE) or len(g.path) < 2:
+            # (a gateway leg's path comes from the hierarchical planner; a probe's passage is
+            # the question it asks, not a way to close)
+            return False
         path = np.asarray(g.path, dtype=np.float64)
         d = np.hypot(path[:, 0] - pose[0], path[:, 1] - pose[1])
         i = int(np.argmin(d))
@@ -321,10 +322,7 @@ class Explorer:
         g = self.goal
         assert g is not None
         self.goals_reached += 1
-        if (
-            g.kind in (GoalKind.FRONTIER, GoalKind.FALLBACK, GoalKind.PROBE)
-            and g.look_at is not None
-        ):
+        if g.kind in FACES_FRONTIER and g.look_at is not None:
             if self.visits.arrive(g.look_at) >= self.tuning.frontier_visits:
                 self.set_aside.add_point(g.look_at, "frontier", "unresolved")
         self.goal = None
@@ -333,7 +331,7 @@ class Explorer:
         """Face the frontier a goal served: the laser sees only ahead, so a frontier beside or
         behind the robot is resolved by turning towards it."""
         la = goal.look_at
-        if goal.kind not in (GoalKind.FRONTIER, GoalKind.FALLBACK, GoalKind.PROBE) or la is None:
+        if goal.kind not in FACES_FRONTIER or la is None:
             return None
         err = wrap_angle(math.atan2(la[1] - pose[1], la[0] - pose[0]) - pose[2])
         if abs(err) <= math.radians(self.tuning.look_min_deg):
