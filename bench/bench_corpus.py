@@ -45,6 +45,7 @@ RUNS = RESULTS / "tmp" / "corpus_runs"
 def _run_dir(r: dict[str, Any]) -> str:
     variant = f"_sd{r['safety_distance']:g}" if "safety_distance" in r else ""
     variant += f"_{r['strategy']}" if "strategy" in r else ""
+    variant += "_probes" if r.get("probe_passages") else ""
     return f"{r['world']}_{r['mapper']}_s{r['seed']}{variant}"
 
 
@@ -76,7 +77,7 @@ def run_one(task: dict[str, Any]) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
         world = corpus.load(task["world"])
-        extra = {k: task[k] for k in ("safety_distance", "strategy") if k in task}
+        extra = {k: task[k] for k in ("safety_distance", "strategy", "probe_passages") if k in task}
         cfg = ExplorationConfig(mapper=task["mapper"], max_sim_time=task["max_sim_time"], **extra)
         result = explore(world, cfg, seed=task["seed"])
         if task.get("save"):
@@ -399,6 +400,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--safety-distance", type=float, help="override the config's (0.05 m)")
     p.add_argument("--strategy", help="every mapper's strategy instead of its default (e.g. tour)")
+    p.add_argument("--probe-passages", action="store_true",
+                   help="probes that measure the passages they do not pass (opt-in)")  # fmt: skip
     p.add_argument("--resume", action="store_true", help="skip runs already in --out")
     p.add_argument("--report-only", action="store_true",
                    help="run nothing: write the tables and the sheet from --out")  # fmt: skip
@@ -426,6 +429,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.strategy is not None:
         for t in tasks:
             t["strategy"] = args.strategy
+    if args.probe_passages:
+        for t in tasks:
+            t["probe_passages"] = True
     if not args.no_save:
         for t in tasks:
             t["save"] = str(RUNS / _run_dir(t))

@@ -126,22 +126,32 @@ The simulation keeps references to the world and the attached maps.
       .def_property(
           "recording", [](const Simulation&) { return false; }, &Simulation::set_recording,
           "keep every scan fed to the map (write-only switch)")
+      .def_property_readonly(
+          "recorded_count", [](const Simulation& s) { return static_cast<py::ssize_t>(s.recorded_poses().size() / 3); },
+          "scans recorded so far")
       .def(
           "recorded_scans",
-          [](const Simulation& s) {
+          [](const Simulation& s, py::ssize_t start) {
             const auto& p = s.recorded_poses();
             const auto& r = s.recorded_ranges();
-            const py::ssize_t n = static_cast<py::ssize_t>(p.size() / 3);
-            const py::ssize_t b = n > 0 ? static_cast<py::ssize_t>(r.size()) / n : 0;
+            const py::ssize_t total = static_cast<py::ssize_t>(p.size() / 3);
+            if (start < 0 || start > total) {
+              std::ostringstream os;
+              os << "start = " << start << " is invalid; accepted: 0 <= start <= " << total << " (scans recorded)";
+              throw InvalidArgument(os.str());
+            }
+            const py::ssize_t n = total - start;
+            const py::ssize_t b = total > 0 ? static_cast<py::ssize_t>(r.size()) / total : 0;
             py::array_t<double> poses({n, static_cast<py::ssize_t>(3)});
             py::array_t<double> ranges({n, b});
             if (n > 0) {
-              std::memcpy(poses.mutable_data(), p.data(), p.size() * sizeof(double));
-              std::memcpy(ranges.mutable_data(), r.data(), r.size() * sizeof(double));
+              std::memcpy(poses.mutable_data(), p.data() + 3 * start, static_cast<std::size_t>(3 * n) * sizeof(double));
+              std::memcpy(ranges.mutable_data(), r.data() + b * start,
+                          static_cast<std::size_t>(b * n) * sizeof(double));
             }
             return py::make_tuple(poses, ranges);
           },
-          "(poses (n, 3), ranges (n, beams)) of every recorded scan")
+          py::arg("start") = 0, "(poses (n, 3), ranges (n, beams)) of every recorded scan from index start on")
       .def("timings", [](const Simulation& s) {
         const SimTimings& t = s.timings();
         py::dict d;

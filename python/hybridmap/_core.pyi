@@ -1729,10 +1729,10 @@ class Simulation:
     def clear_path(self) -> None: ...
     def last_ranges(self) -> numpy.typing.NDArray[numpy.float64]: ...
     def recorded_scans(
-        self,
+        self, start: typing.SupportsInt | typing.SupportsIndex = 0
     ) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
         """
-        (poses (n, 3), ranges (n, beams)) of every recorded scan
+        (poses (n, 3), ranges (n, beams)) of every recorded scan from index start on
         """
     def run(self, max_steps: typing.SupportsInt | typing.SupportsIndex) -> SimEvent:
         """
@@ -1786,6 +1786,11 @@ class Simulation:
     def path_length(self) -> float: ...
     @property
     def pose(self) -> tuple[float, float, float]: ...
+    @property
+    def recorded_count(self) -> int:
+        """
+        scans recorded so far
+        """
     @property
     def recording(self) -> bool:
         """

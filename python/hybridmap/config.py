@@ -317,6 +317,7 @@ class ExplorerTuning:
     retry_probe_cells: int = 7  # half side (cells) of the square whose change retries a place
     spin_events: int = 200  # decisions at one instant before the run counts as stuck
     spin_give_up: int = 20  # ... and every this many, the goal is set aside
+    measure_scans: int = 25  # scans averaged to measure a passage a probe did not pass
 
     def __post_init__(self) -> None:
         for f in dataclasses.fields(self):
@@ -449,9 +450,15 @@ class ExplorationConfig:
     vfh_look_hop: float = option(
         0.25, "metres driven on one averaged scan before looking again", metavar="M"
     )
-    # Before the run ends with frontiers only a disc a cell smaller reaches (a wall's cell holds
-    # the wall anywhere in it, so a gap a few centimetres wider than the robot can measure a cell
-    # short), each is driven to once on such a plan, VFH+ deciding on the laser.
+    # Before the run ends with frontiers behind a passage the map may draw too narrow (a wall's
+    # cell holds the wall anywhere in it, so a gap a few centimetres wider than the robot can
+    # measure a cell short), each is driven to once on a plan for a disc 1.5 cells smaller, VFH+
+    # deciding on the laser. Where the robot does not get through, it stands before the passage
+    # and measures it on averaged scans: a passage narrower than the robot is closed, so the
+    # frontiers behind it leave the run complete; one it may fit through keeps it incomplete.
+    # With probes, the end-of-run check also samples the disc's centre at half cells (a 0.525 m
+    # door drawn six 7 cm cells wide is "maybe"). Off by default: on the corpus the whole does
+    # not improve (fewer runs complete, longer paths; BENCHMARKS.md, "Probes that measure").
     probe_passages: bool = option(
         False, "probe passages the map may draw too narrow before the run ends"
     )

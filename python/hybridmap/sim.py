@@ -156,7 +156,7 @@ def explore(
     pose0 = _checked_start(world, cfg, seed, start)
     wall0 = time.perf_counter()
     run = _Run(world, cfg, seed, pose0, progress, progress_every, recorder)
-    run.loop.recording = record_scans
+    run.loop.recording = run.user_recording = record_scans
     termination = run.drive()
     if isinstance(run.explorer, HybridExplorer):
         # Gateways detected while the grid across was unknown never matched their counterparts:
@@ -255,6 +255,9 @@ class _Run:
             self.explorer = GlobalExplorer(self.hmap.grid, self.hmap.model, cfg, self.cpu)
             self.loop.attach_dense(self.hmap.grid)
         self.follow = _follow_params(cfg)
+        self.angles = np.asarray(laser.angles, dtype=np.float64)
+        self.user_recording = False  # every scan kept for the caller (`record_scans`)
+        self.measure_from: int | None = None  # first scan recorded for the explorer's request
         self.explorer_time = 0.0
         self.trail_from = 0  # poses of the loop's trajectory already in the explorer's trail
         self.next_progress = progress_every
@@ -308,8 +311,17 @@ class _Run:
         poses = loop.trajectory(self.trail_from)
         self.trail_from += len(poses)
         explorer.trail.extend(poses)
+        if self.measure_from is not None:  # the scans the explorer asked for, taken standing
+            scan_poses, ranges = loop.recorded_scans(self.measure_from)
+            explorer.take_scans(scan_poses, ranges, self.angles)
+            loop.recording = self.user_recording
+            self.measure_from = None
         before = explorer.goal
         explorer.react(event, loop.pose, tuple(loop.key) if self.cfg.mapper == "hybrid" else None)
+        if explorer.scan_request:
+            self.measure_from = int(loop.recorded_count)
+            loop.recording = True
+            explorer.scan_request = 0
         if explorer.state == State.DONE:
             return "stuck" if explorer.stuck else str(explorer.outcome)
         if explorer.command is not None:

@@ -73,8 +73,11 @@ class ExplorationSection:
     # Reachable frontiers the robot looked at without resolving them (not "abandoned").
     looked_at_frontiers: list[dict[str, Any]] = field(default_factory=list)
     # Narrow passages the robot failed to get through, closed to the planners: {x, y,
-    # reopened} (reopened: opened again by the final sweep).
+    # reopened} (reopened: opened again by the final sweep), or {x, y, measured} for one the
+    # laser measured narrower than the robot (closed for good).
     closed_passages: list[dict[str, Any]] = field(default_factory=list)
+    # Passages a probe did not pass, measured on averaged scans: {x, y, clearance_m, verdict}.
+    measured_passages: list[dict[str, Any]] = field(default_factory=list)
 
 
 @dataclass
@@ -188,6 +191,7 @@ _EXPLORATION_DECISIONS = (
     "unreachable_frontiers",
     "looked_at_frontiers",
     "closed_passages",
+    "measured_passages",
     "state_transitions",
 )
 
@@ -259,6 +263,7 @@ def exploration_run_stats(
         unreachable_frontiers=list(explorer.unreachable),
         looked_at_frontiers=list(explorer.looked_at),
         closed_passages=explorer.closed.records(),
+        measured_passages=list(explorer.measured),
         seed=seed,
     )
     return RunStats(

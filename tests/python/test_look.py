@@ -1,5 +1,5 @@
 """Looking before a tight passage and probing passages the map may draw too narrow (issue 15;
-opt-in: `--vfh-look-scans`, `--probe-passages`).
+opt-in: `--vfh-look-scans`, `--probe-passages`; probes' measurements: test_measure.py).
 
 With 1 cm of range noise VFH+'s crawl check (radius + 4 mm from every scan point) shuts a
 door with 1 cm to spare each side of the disc; 25 scans averaged from one pose (2 mm) open it.
@@ -53,7 +53,8 @@ def test_a_probe_reaches_a_room_behind_a_door_the_map_draws_a_cell_too_narrow() 
     assert probed.stats["collisions"] == 0
     # in the second room (what it leaves unseen there: BENCHMARKS, "honest termination")
     assert probed.stats["coverage_reachable"] > 0.9
-    unprobed = sim.explore(world, ExplorationConfig(vfh_look_scans=25), seed=0, start=START)
+    cfg = ExplorationConfig(vfh_look_scans=25, probe_passages=False)
+    unprobed = sim.explore(world, cfg, seed=0, start=START)
     assert unprobed.stats["coverage_reachable"] < 0.6  # the first room and what the door shows
 
 

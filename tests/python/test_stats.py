@@ -14,13 +14,13 @@ from hybridmap.stats import RunStats
 
 # The keys stats.json has always had, in order (before RunStats existed), with those added since:
 # coverage_reachable, strategy, the frontiers a run left (abandoned, unreachable, looked at) and
-# the goals held without a decision.
+# the goals held without a decision, the passages a probe did not pass, measured.
 EXPLORE_KEYS = [
     "world", "mapper", "start", "termination", "sim_time_s", "wall_time_s", "real_time_factor",
     "path_length_m", "coverage", "coverage_reachable", "collisions", "grids", "area_nodes", "gateway_nodes",
     "area_gateway_edges", "passage_edges", "map_memory_bytes", "steps", "scans", "planning_cpu_s",
     "plans", "held_goals", "goals_reached", "recoveries", "fallback_plans", "blacklisted_goals", "blacklist",
-    "strategy", "abandoned_frontiers", "unreachable_frontiers", "looked_at_frontiers", "closed_passages", "state_transitions", "timings_s", "seed", "parameters", "version", "topology_events",
+    "strategy", "abandoned_frontiers", "unreachable_frontiers", "looked_at_frontiers", "closed_passages", "measured_passages", "state_transitions", "timings_s", "seed", "parameters", "version", "topology_events",
 ]  # fmt: skip
 LOG_KEYS = [
     "world", "mapper", "start", "scans", "beams", "beams_per_scan", "beams_used",

@@ -14,8 +14,17 @@ from .. import _core
 from ..config import ExplorationConfig
 from ..geometry import wrap_angle
 from ..planning import PatchPlanner
-from ..planning.patch import ClosedPassages, Trail
-from .frontiers import Region, frontier_options, leads_to_room, passable_mask
+from ..planning.patch import ClosedPassages, Trail, close_cells
+from .frontiers import (
+    MEASURED_NARROW,
+    Region,
+    averaged_points,
+    frontier_options,
+    leads_to_room,
+    passable_clearance_verdict,
+    passable_mask,
+    passage_clearance,
+)
 from .goals import Goal, GoalKind, SetAside, Visits
 from .machine import Event, Flow, Moves, State, StateMachine, Step, handler_for, tail
 from .strategies import Strategy, make_strategy
@@ -31,10 +40,21 @@ MAYBE_PASSABLE = "unreachable: a passage the map may draw too narrow"
 #: Goals that serve a frontier: faced on arrival, counted as visits to it.
 FACES_FRONTIER = frozenset({GoalKind.FRONTIER, GoalKind.FALLBACK, GoalKind.PROBE})
 NO_PASSAGE = "unreachable: no passage the robot fits through"
+#: Why a frontier behind a passage the map may draw too narrow does not keep the run incomplete.
+PROBED_LOOKED_AT = "reached by a probe and faced"
+#: The probe's disc, this many cells smaller than the robot's. `maybe_mask` keeps its disc's
+#: centre (sampled at half cells) a cell less half a cell from the occupied half cells' centres,
+#: a quarter cell inside their cell; the planner measures between cell centres, half a cell
+#: inside, and its centre lies up to 0.36 cells from the mask's: with 1.5 cells off, the probe's
+#: planner reaches every frontier `maybe_mask` reaches.
+PROBE_SHRINK_CELLS = 1.5
 #: How far ahead of a stuck robot its path is searched for a narrow passage, and how close two
 #: closed passages may be before they count as one (metres).
 BOTTLENECK_AHEAD = 1.0
 BOTTLENECK_SAME_M = 0.3
+#: Most samples of the end-of-run check for passages the map may draw too narrow at half a cell
+#: (4 a cell); a larger map is checked at cell centres.
+PASSABLE_SUB_CELLS_MAX = 64_000_000
 #: Margin round the robot and its goal of the search that checks a detour exists (metres).
 DETOUR_MARGIN = 8.0
 #: Largest side (cells) of that search; beyond it the goal counts as not reachable round the
@@ -104,6 +124,14 @@ class Explorer:
         self.visits = Visits(self.cell, self.tuning.visit_block_cells)
         self.sweep_visits = Visits(self.cell, self.tuning.visit_block_cells)  # sweep's choices
         self.probed: list[tuple[float, float]] = []  # frontiers probed (`probe`)
+        self.probes_reached: list[tuple[float, float]] = []  # ... and reached and faced
+        # A passage a probe did not pass, to measure with the laser: (point, heading of the way).
+        self.measure_at: tuple[tuple[float, float], float] | None = None
+        self.measuring_stand = False  # standing for the scans (`stand_to_measure`)
+        self.scan_request = 0  # scans to take standing still (handed over by `take_scans`)
+        self.scans: tuple[np.ndarray, ...] | None = None  # (poses, ranges, angles) taken
+        self.measured: list[dict[str, Any]] = []  # every passage measured, for stats.json
+        self.pose: Pose = (0.0, 0.0, 0.0)  # at the last event
         self.progress = Progress(self.tuning.moved_m)
         self.t = 0.0
         self.stuck = False
@@ -126,6 +154,7 @@ class Explorer:
         """One decision, on an event of the step loop."""
         if self.first_xy is None:
             self.first_xy = (pose[0], pose[1])
+        self.pose = pose
         self.progress.note(pose, self.t)
         self.command = None
         self.keep_progress = False
@@ -219,6 +248,12 @@ class Explorer:
     def give_up(self, reason: str) -> None:
         """Set the current goal aside (its place, its gateway and its candidate)."""
         g = self.goal
+        if g is not None and g.kind is GoalKind.PROBE and len(g.path) >= 2:
+            # Measure the narrowest place on the rest of its path before the run goes on
+            # (`start_measure`): VFH+ may have stopped the robot metres from it.
+            ahead = self.narrowest_ahead(np.asarray(g.path, dtype=np.float64), self.pose, math.inf)
+            if ahead is not None and ahead[2] < self.narrow_clearance():
+                self.measure_at = (ahead[0], ahead[1])
         if g is not None and g.kind is not GoalKind.PROBE:  # (a probe is tried once: `probed`)
             if g.node is not None and g.kind is GoalKind.GATEWAY:
                 self.set_aside.nodes.add(g.node)
@@ -260,27 +295,10 @@ class Explorer:
             # (a gateway leg's path comes from the hierarchical planner; a probe's passage is
             # the question it asks, not a way to close)
             return False
-        path = np.asarray(g.path, dtype=np.float64)
-        d = np.hypot(path[:, 0] - pose[0], path[:, 1] - pose[1])
-        i = int(np.argmin(d))
-        step = np.hypot(np.diff(path[i:, 0]), np.diff(path[i:, 1]))
-        along = d[i] + np.concatenate([[0.0], np.cumsum(step)])
-        ahead = path[i:][along <= BOTTLENECK_AHEAD]
-        if len(ahead) == 0:
+        ahead = self.narrowest_ahead(np.asarray(g.path, dtype=np.float64), pose)
+        if ahead is None or not ahead[2] < self.narrow_clearance():
             return False
-        k = int(math.ceil((BOTTLENECK_AHEAD + 1.0) / self.cell))
-        c0 = int(np.floor(pose[0] / self.cell)) - k
-        c1 = int(np.floor(pose[1] / self.cell)) - k
-        patch = self.map_patch((c0, c1), 2 * k + 1)
-        occupied = (patch > self.model_of().occupied_threshold).astype(np.uint8)
-        clearance = _core.distance_transform(occupied) * self.cell
-        cells = np.floor(ahead / self.cell).astype(np.int64) - (c0, c1)
-        clr = clearance[cells[:, 1], cells[:, 0]]
-        j = int(np.argmin(clr))
-        narrow = self.cfg.robot.radius + self.cfg.safety_distance + self.cell
-        if not clr[j] < narrow:
-            return False
-        b = (float(ahead[j, 0]), float(ahead[j, 1]))
+        b = ahead[0]
         if math.hypot(b[0] - pose[0], b[1] - pose[1]) < self.cfg.robot.radius + 2 * self.cell:
             return False  # the robot stands in it: closing it would wall the robot in
         if self.closed.seen_near(b, BOTTLENECK_SAME_M):
@@ -292,6 +310,98 @@ class Explorer:
             self.closed.keep_open()  # the only way there: keep it open, set the goal aside
             return False
         return True
+
+    def narrow_clearance(self) -> float:
+        """Map clearance (m) under which a place on a path is a narrow passage: radius + safety
+        + a cell, where VFH+'s enlarged obstacles can shut the opening although the planner's
+        disc fits."""
+        return self.cfg.robot.radius + self.cfg.safety_distance + self.cell
+
+    def narrowest_ahead(
+        self, path: np.ndarray, pose: Pose, reach: float = BOTTLENECK_AHEAD
+    ) -> tuple[tuple[float, float], float, float] | None:
+        """The point of `path` (world, (k, 2)) with the least clearance in the map within
+        `reach` metres of path ahead of the robot's nearest path point: (point, heading of the
+        path there, clearance in metres), or None when no path point lies that near."""
+        d = np.hypot(path[:, 0] - pose[0], path[:, 1] - pose[1])
+        i = int(np.argmin(d))
+        step = np.hypot(np.diff(path[i:, 0]), np.diff(path[i:, 1]))
+        along = d[i] + np.concatenate([[0.0], np.cumsum(step)])
+        ahead = path[i:][along <= reach]
+        if len(ahead) == 0:
+            return None
+        cells = np.floor(ahead / self.cell).astype(np.int64)
+        margin = int(math.ceil(1.0 / self.cell))  # the walls a metre round the points
+        lo = cells.min(axis=0) - margin
+        side = int((cells.max(axis=0) - lo).max()) + margin + 1
+        patch = self.map_patch((int(lo[0]), int(lo[1])), side)
+        occupied = (patch > self.model_of().occupied_threshold).astype(np.uint8)
+        clearance = _core.distance_transform(occupied) * self.cell
+        cells -= lo
+        clr = clearance[cells[:, 1], cells[:, 0]]
+        j = int(np.argmin(clr))
+        a, b = path[i + max(j - 1, 0)], path[min(i + j + 1, len(path) - 1)]
+        heading = math.atan2(b[1] - a[1], b[0] - a[0])
+        return (float(ahead[j, 0]), float(ahead[j, 1])), heading, float(clr[j])
+
+    def start_measure(self, moves: Moves, pose: Pose) -> None:
+        """Turn to face the passage a probe did not pass (`measure_at`), then stand for
+        `tuning.measure_scans` scans of it (`stand_to_measure`)."""
+        assert self.measure_at is not None
+        (x, y), _ = self.measure_at
+        moves.to(State.MEASURING, "face a passage the probe did not pass")
+        err = wrap_angle(math.atan2(y - pose[1], x - pose[0]) - pose[2])
+        w = math.copysign(self.turn_rate(self.tuning.look_turn), err)
+        self.measuring_stand = False
+        self.command = (0.0, w, abs(err) / abs(w))
+
+    def stand_to_measure(self) -> bool:
+        """Facing the passage: stand still for the scans (True), or they are taken (False)."""
+        if self.measuring_stand:
+            return False
+        self.measuring_stand = True
+        self.scans = None
+        self.scan_request = self.tuning.measure_scans
+        self.command = (0.0, 0.0, self.tuning.measure_scans * self.cfg.dt)
+        return True
+
+    def take_scans(self, poses: np.ndarray, ranges: np.ndarray, angles: np.ndarray) -> None:
+        """The scans the loop took while the robot stood (`scan_request`), and the laser's
+        beam angles."""
+        self.scans = (poses, ranges, angles)
+
+    def measure(self, pose: Pose) -> str:
+        """Measure the passage a probe did not pass on the scans taken standing before it: each
+        beam's returns averaged (`averaged_points`: 1 cm of noise becomes 2 mm over 25 scans),
+        the most a disc's centre can keep from them on its best way through
+        (`passage_clearance`). Narrower than the robot's radius by more than the averaged noise
+        could explain: closed for good, and the frontiers behind it are unreachable, with no
+        passage (the run can be complete). Else, or not in view, the passage stays what the map
+        says: a frontier behind it keeps the run incomplete. Returns what was found, for the
+        log; every measurement goes to stats.json (`measured_passages`)."""
+        assert self.measure_at is not None
+        neck, heading = self.measure_at
+        self.measure_at, self.measuring_stand = None, False
+        laser, r = self.cfg.laser, self.cfg.robot.radius
+        points = None
+        if self.scans is not None and len(self.scans[0]):
+            poses, ranges, angles = self.scans
+            points = averaged_points(poses, ranges, angles, laser.max_range, laser.noise_sigma)
+        n = 0 if self.scans is None else len(self.scans[0])
+        self.scans = None
+        clearance = None if points is None else passage_clearance(points, neck, heading, r)
+        verdict = passable_clearance_verdict(clearance, r, laser.noise_sigma, n)
+        self.measured.append(
+            {
+                "x": round(neck[0], 3),
+                "y": round(neck[1], 3),
+                "clearance_m": None if clearance is None else round(clearance, 4),
+                "verdict": verdict,
+            }
+        )
+        if verdict == MEASURED_NARROW:
+            self.closed.close_measured(neck)
+        return f"passage measured: {verdict}"
 
     def goal_reachable(self, pose: Pose, xy: tuple[float, float]) -> bool:
         """Whether a search from the robot over the map round it and `xy` (a square with
@@ -322,6 +432,8 @@ class Explorer:
         g = self.goal
         assert g is not None
         self.goals_reached += 1
+        if g.kind is GoalKind.PROBE and g.look_at is not None:
+            self.probes_reached.append(g.look_at)
         if g.kind in FACES_FRONTIER and g.look_at is not None:
             if self.visits.arrive(g.look_at) >= self.tuning.frontier_visits:
                 self.set_aside.add_point(g.look_at, "frontier", "unresolved")
@@ -465,15 +577,16 @@ class Explorer:
         return False
 
     def probe(self, moves: Moves, pose: Pose, planner: PatchPlanner) -> bool:
-        """Nothing the planner reaches is left: drive once to a frontier only a disc a cell
-        smaller reaches (`probe_passages`), through a passage the map may draw too narrow (a
-        wall's cell holds the wall anywhere in it, so a gap a few centimetres wider than the
-        robot can measure a cell short). The path is never re-planned; VFH+ decides on the
-        laser (looking first where the passage is tight: `vfh_look_scans`). Each place is
-        probed once (`tuning.same_goal_m`); returns whether a probe was set."""
+        """Nothing the planner reaches is left: drive once to a frontier behind a passage the
+        map may draw too narrow (`maybe_mask`: a wall's cell holds the wall anywhere in it, so
+        a gap a few centimetres wider than the robot can measure a cell short), on a plan for a
+        disc `PROBE_SHRINK_CELLS` cells smaller (`probe_passages`). The path is never
+        re-planned; VFH+ decides on the laser (looking first where the passage is tight:
+        `vfh_look_scans`). Each place is probed once (`tuning.same_goal_m`); a probe that does
+        not get through measures the passage (`give_up`). Returns whether a probe was set."""
         if not self.cfg.probe_passages:
             return False
-        wide, arr, origin = self.whole_map_search(pose, shrink=self.cell)
+        wide, arr, origin = self.whole_map_search(pose, shrink=PROBE_SHRINK_CELLS * self.cell)
         options, _ = frontier_options(
             wide, arr, origin, None, self.cfg, self.model_of(), self.set_aside, True
         )
@@ -489,6 +602,12 @@ class Explorer:
                 math.hypot(o.look[0] - q[0], o.look[1] - q[1]) < self.tuning.same_goal_m
                 for q in self.probed
             )
+        ]
+        if not fresh:
+            return False
+        maybe = self.maybe_mask(wide.start, arr, origin)  # only what would leave it incomplete
+        fresh = [
+            o for o in fresh if maybe[o.cells[:, 1] - origin[1], o.cells[:, 0] - origin[0]].any()
         ]
         best = self.strategy.pick_frontier(fresh, pose, wide)
         if best is None:
@@ -516,11 +635,14 @@ class Explorer:
 
         * *abandoned* (the run is incomplete): a reachable frontier the robot gave up for
           another reason than having looked at it (no progress, timeout, blocked);
-        * *unreachable*: no search from the robot reaches it; the run is incomplete too when a
-          disc of the robot's radius less half a map cell could reach it, from the robot or
-          from where the run started, over every cell not marked occupied (`passable_mask`: a
-          passage the map may draw too narrow, or one through unknown cells), but not when
-          even that disc cannot (a door narrower than the robot);
+        * *unreachable*: no search from the robot reaches it; the run is incomplete too when
+          a disc a little smaller than the robot's could reach it, from the robot or from
+          where the run started, over every cell not marked occupied (`maybe_mask`: a passage
+          the map may draw too narrow, or one through unknown cells), but not when even that
+          disc cannot (a door narrower than the robot). A door a centimetre narrower than the
+          robot can look the same on the map as one a centimetre wider: only going there can
+          tell them apart. With probes (`probe_passages`) both count until measured, and a
+          frontier a probe reached and faced is looked at; without, neither counts;
         * *looked at*: reached and faced `frontier_visits` times, or retried by the final
           sweep `set_aside_tries` times after the robot had once reached it, without going
           away (a sweep goal the robot never reached stays abandoned); or bordering unknown
@@ -547,17 +669,48 @@ class Explorer:
             else:
                 self.abandoned.append(_frontier_record(o.look, o.size, reason))
         if left:
-            # From the robot, and from where the run started: a robot that crawled into a pocket
-            # whose way out the map now draws too narrow must not call the rest unreachable.
-            starts = [planner.start]
-            if self.first_xy is not None:
-                fx, fy = (int(np.floor(v / self.cell)) for v in self.first_xy)
-                starts.append((fx, fy))
-            passable = passable_mask(arr, origin, model, starts, slack, self.cell)
+            passable = self.maybe_mask(planner.start, arr, origin)
             for xy, cells in left:
                 cx, cy = cells[:, 0] - origin[0], cells[:, 1] - origin[1]
-                why = MAYBE_PASSABLE if passable[cy, cx].any() else NO_PASSAGE
-                self.unreachable.append(_frontier_record(xy, len(cells), why))
+                if not passable[cy, cx].any():
+                    self.unreachable.append(_frontier_record(xy, len(cells), NO_PASSAGE))
+                elif self.probe_reached_near(xy):
+                    self.looked_at.append(_frontier_record(xy, len(cells), PROBED_LOOKED_AT))
+                else:
+                    self.unreachable.append(_frontier_record(xy, len(cells), MAYBE_PASSABLE))
+
+    def maybe_mask(
+        self, start: tuple[int, int], arr: np.ndarray, origin: tuple[int, int]
+    ) -> np.ndarray:
+        """The cells of `arr` (log-odds, first cell `origin`) the robot's disc could reach, were
+        every wall as far as its occupied cell allows, from `start` (a cell) or from where the
+        run started, passages the laser measured narrower than the robot closed: a frontier
+        there the planner does not reach lies behind a passage the map may draw too narrow
+        (`MAYBE_PASSABLE`)."""
+        model = self.model_of()
+        # From the robot, and from where the run started: a robot that crawled into a pocket
+        # whose way out the map now draws too narrow must not call the rest unreachable.
+        starts = [start]
+        if self.first_xy is not None:
+            fx, fy = (int(np.floor(v / self.cell)) for v in self.first_xy)
+            starts.append((fx, fy))
+        # With probes to settle them (`probe_passages`), the disc's centre also between cell
+        # centres (the middle of a gap an even number of cells wide lies on a cell boundary),
+        # the walls a cell beyond the occupied cells' near edges at most: a 0.525 m door drawn
+        # six 7 cm cells wide is "maybe". Without, at cell centres, half a cell off the disc.
+        fine = self.cfg.probe_passages and arr.size * 4 <= PASSABLE_SUB_CELLS_MAX
+        sub = 2 if fine else 1
+        thin = self.cfg.robot.radius - self.cell + 0.5 * self.cell / sub
+        if self.closed.measured:  # passages the laser measured narrower than the robot
+            arr = close_cells(arr, origin, self.cell, np.asarray(self.closed.measured), model)
+        return passable_mask(arr, origin, model, starts, thin, self.cell, sub)
+
+    def probe_reached_near(self, xy: tuple[float, float]) -> bool:
+        """Whether a probe reached the frontier at `xy` and faced it (`probes_reached`)."""
+        return any(
+            math.hypot(xy[0] - q[0], xy[1] - q[1]) < self.tuning.same_goal_m
+            for q in self.probes_reached
+        )
 
     def model_of(self) -> Any:
         raise NotImplementedError

@@ -27,6 +27,7 @@ class State(str, Enum):
     MOVING_GATEWAY = "MOVING_GATEWAY"  # following a local path to cross a gateway
     LOOKING = "LOOKING"  # turning on the spot to see: the first full turn, or to face a frontier
     RECOVERY = "RECOVERY"  # half a turn on the spot after a blocked or failing goal
+    MEASURING = "MEASURING"  # facing a passage a probe did not pass, standing to measure it
     DONE = "DONE"
 
 
@@ -151,6 +152,14 @@ def _looked(ex: Explorer, moves: Moves, step: Step) -> Flow:
     return Flow.DECIDE
 
 
+def _measured(ex: Explorer, moves: Moves, step: Step) -> Flow:
+    """Facing the passage: stand and scan it; the scans taken: measure it (`Explorer.measure`)."""
+    if ex.stand_to_measure():
+        return Flow.HOLD
+    moves.to(State.LOCAL_EXPLORATION, ex.measure(step.pose))
+    return Flow.DECIDE
+
+
 def _recovered(ex: Explorer, moves: Moves, step: Step) -> Flow:
     """The recovery turn is done. A goal VFH+ found no opening towards is set aside (DESIGN §3:
     a stuck robot recovers, then sets the goal aside)."""
@@ -187,6 +196,7 @@ HANDLERS: dict[tuple[State | None, Event], Handler] = {
     (None, Event.NO_PROGRESS): _failing,
     (None, Event.TIMEOUT): _failing,
     (State.LOOKING, Event.COMMAND_DONE): _looked,
+    (State.MEASURING, Event.COMMAND_DONE): _measured,
     (None, Event.COMMAND_DONE): _recovered,
     (None, Event.REPLAN_DUE): _replan,
     (None, Event.IDLE): _idle,
@@ -208,6 +218,10 @@ def tail(ex: Explorer, moves: Moves, pose: Pose) -> None:
         # A first turn on the spot: the laser sees 180 degrees, the map starts with all around.
         ex.command = ex.full_turn()
         moves.to(State.LOOKING, "first turn")
+        return
+    if ex.goal is None and ex.measure_at is not None:
+        # A probe did not pass a passage the map may draw too narrow: measure it first.
+        ex.start_measure(moves, pose)
         return
     if ex.goal is None:
         ex.timed_plan(lambda: ex.decide(moves, pose))

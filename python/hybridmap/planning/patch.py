@@ -189,6 +189,9 @@ class ClosedPassages:
     reopened: list[tuple[float, float]] = field(default_factory=list)
     # Passages left open once because they were the only way to the goal (`kept_open_near`).
     kept_open: list[tuple[float, float]] = field(default_factory=list)
+    # Passages the laser measured narrower than the robot (`Explorer.measured_passage`): closed
+    # for good, never reopened.
+    measured: list[tuple[float, float]] = field(default_factory=list)
     version: int = 0
 
     def __bool__(self) -> bool:
@@ -215,6 +218,11 @@ class ClosedPassages:
         self.kept_open.append(self.points[-1])
         self.drop_last()
 
+    def close_measured(self, xy: tuple[float, float]) -> None:
+        """Close, for good, a passage the laser measured narrower than the robot."""
+        self.measured.append(xy)
+        self.version += 1
+
     def reopen_all(self) -> None:
         """Open every closed passage again, for good (none is closed twice)."""
         self.reopened += self.points
@@ -223,12 +231,14 @@ class ClosedPassages:
 
     def array(self) -> np.ndarray | None:
         """The closed passages as world points (k, 2) for `PatchPlanner(closed=)`, or None."""
-        return np.asarray(self.points, dtype=np.float64) if self.points else None
+        pts = self.points + self.measured
+        return np.asarray(pts, dtype=np.float64) if pts else None
 
     def records(self) -> list[dict[str, Any]]:
-        """For stats.json: {x, y, reopened} of every passage closed in the run."""
+        """For stats.json: {x, y, reopened} of every passage closed in the run (`measured`
+        for the ones the laser measured narrower than the robot)."""
         return [
             {"x": round(x, 3), "y": round(y, 3), "reopened": again}
             for pts, again in ((self.points, False), (self.reopened, True))
             for x, y in pts
-        ]
+        ] + [{"x": round(x, 3), "y": round(y, 3), "measured": True} for x, y in self.measured]
