@@ -296,7 +296,7 @@ class _Run:
                 and same_time_events % cfg.tuning.spin_give_up == 0
                 and self.explorer.goal is not None
             ):
-                self.explorer.give_up("no_progress")
+                self.explorer.give_up("no_progress", loop.pose)
             t0 = time.perf_counter()
             ended = self._react(Event.of(ev))
             self.explorer_time += time.perf_counter() - t0

@@ -14,7 +14,7 @@ from .. import _core
 from ..config import ExplorationConfig
 from ..geometry import wrap_angle
 from ..planning import PatchPlanner
-from ..planning.patch import ClosedPassages, Trail, close_cells
+from ..planning.patch import ClosedPassages, Trail, any_near, close_cells
 from .frontiers import (
     MEASURED_NARROW,
     Region,
@@ -129,9 +129,10 @@ class Explorer:
         self.measure_at: tuple[tuple[float, float], float] | None = None
         self.measuring_stand = False  # standing for the scans (`stand_to_measure`)
         self.scan_request = 0  # scans to take standing still (handed over by `take_scans`)
-        self.scans: tuple[np.ndarray, ...] | None = None  # (poses, ranges, angles) taken
+        self.scans: tuple[np.ndarray, np.ndarray, np.ndarray] | None = (
+            None  # (poses, ranges, angles) taken
+        )
         self.measured: list[dict[str, Any]] = []  # every passage measured, for stats.json
-        self.pose: Pose = (0.0, 0.0, 0.0)  # at the last event
         self.progress = Progress(self.tuning.moved_m)
         self.t = 0.0
         self.stuck = False
@@ -154,7 +155,6 @@ class Explorer:
         """One decision, on an event of the step loop."""
         if self.first_xy is None:
             self.first_xy = (pose[0], pose[1])
-        self.pose = pose
         self.progress.note(pose, self.t)
         self.command = None
         self.keep_progress = False
@@ -245,13 +245,14 @@ class Explorer:
 
     # -- shared mechanics -----------------------------------------------------------------
 
-    def give_up(self, reason: str) -> None:
-        """Set the current goal aside (its place, its gateway and its candidate)."""
+    def give_up(self, reason: str, pose: Pose) -> None:
+        """Set the current goal aside (its place, its gateway and its candidate); a probe's
+        passage is measured first (`start_measure`)."""
         g = self.goal
         if g is not None and g.kind is GoalKind.PROBE and len(g.path) >= 2:
             # Measure the narrowest place on the rest of its path before the run goes on
             # (`start_measure`): VFH+ may have stopped the robot metres from it.
-            ahead = self.narrowest_ahead(np.asarray(g.path, dtype=np.float64), self.pose, math.inf)
+            ahead = self.narrowest_ahead(np.asarray(g.path, dtype=np.float64), pose, math.inf)
             if ahead is not None and ahead[2] < self.narrow_clearance():
                 self.measure_at = (ahead[0], ahead[1])
         if g is not None and g.kind is not GoalKind.PROBE:  # (a probe is tried once: `probed`)
@@ -281,7 +282,7 @@ class Explorer:
         g = self.goal
         if g is not None and g.kind is GoalKind.GATEWAY and g.node is not None:
             self.leg_failed(g.node)
-        self.give_up(reason)
+        self.give_up(reason, pose)
         return f"goal given up ({reason})"
 
     def close_bottleneck(self, pose: Pose) -> bool:
@@ -383,12 +384,11 @@ class Explorer:
         neck, heading = self.measure_at
         self.measure_at, self.measuring_stand = None, False
         laser, r = self.cfg.laser, self.cfg.robot.radius
+        scans, self.scans = self.scans, None
+        n = 0 if scans is None else len(scans[0])
         points = None
-        if self.scans is not None and len(self.scans[0]):
-            poses, ranges, angles = self.scans
-            points = averaged_points(poses, ranges, angles, laser.max_range, laser.noise_sigma)
-        n = 0 if self.scans is None else len(self.scans[0])
-        self.scans = None
+        if scans is not None:
+            points = averaged_points(*scans, laser.max_range, laser.noise_sigma)
         clearance = None if points is None else passage_clearance(points, neck, heading, r)
         verdict = passable_clearance_verdict(clearance, r, laser.noise_sigma, n)
         self.measured.append(
@@ -597,11 +597,7 @@ class Explorer:
         fresh = [
             o
             for o, c in zip(options, normal, strict=True)
-            if not np.isfinite(c)
-            and not any(
-                math.hypot(o.look[0] - q[0], o.look[1] - q[1]) < self.tuning.same_goal_m
-                for q in self.probed
-            )
+            if not np.isfinite(c) and not any_near(self.probed, o.look, self.tuning.same_goal_m)
         ]
         if not fresh:
             return False
@@ -707,10 +703,7 @@ class Explorer:
 
     def probe_reached_near(self, xy: tuple[float, float]) -> bool:
         """Whether a probe reached the frontier at `xy` and faced it (`probes_reached`)."""
-        return any(
-            math.hypot(xy[0] - q[0], xy[1] - q[1]) < self.tuning.same_goal_m
-            for q in self.probes_reached
-        )
+        return any_near(self.probes_reached, xy, self.tuning.same_goal_m)
 
     def model_of(self) -> Any:
         raise NotImplementedError

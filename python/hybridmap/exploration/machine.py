@@ -137,7 +137,7 @@ def _failing(ex: Explorer, moves: Moves, step: Step) -> Flow:
         if step.event is Event.NO_PROGRESS:
             why = ex.fail_goal(step.event.value, step.pose)
         else:
-            ex.give_up(step.event.value)
+            ex.give_up(step.event.value, step.pose)
             why = f"goal given up ({step.event.value})"
         if not repeated:
             moves.to(State.LOCAL_EXPLORATION, why)

@@ -174,7 +174,8 @@ class Trail:
         return self._buf[: self._n] if self._n else None
 
 
-def _any_near(points: list[tuple[float, float]], xy: tuple[float, float], within: float) -> bool:
+def any_near(points: list[tuple[float, float]], xy: tuple[float, float], within: float) -> bool:
+    """Whether one of `points` lies within `within` metres of `xy`."""
     return any(math.hypot(xy[0] - q[0], xy[1] - q[1]) < within for q in points)
 
 
@@ -189,7 +190,7 @@ class ClosedPassages:
     reopened: list[tuple[float, float]] = field(default_factory=list)
     # Passages left open once because they were the only way to the goal (`kept_open_near`).
     kept_open: list[tuple[float, float]] = field(default_factory=list)
-    # Passages the laser measured narrower than the robot (`Explorer.measured_passage`): closed
+    # Passages the laser measured narrower than the robot (`Explorer.measure`): closed
     # for good, never reopened.
     measured: list[tuple[float, float]] = field(default_factory=list)
     version: int = 0
@@ -199,11 +200,11 @@ class ClosedPassages:
 
     def seen_near(self, xy: tuple[float, float], within: float) -> bool:
         """Whether a passage closed now or before lies within `within` metres of `xy`."""
-        return _any_near(self.points + self.reopened, xy, within)
+        return any_near(self.points + self.reopened, xy, within)
 
     def kept_open_near(self, xy: tuple[float, float], within: float) -> bool:
         """Whether a passage within `within` metres of `xy` was kept open before."""
-        return _any_near(self.kept_open, xy, within)
+        return any_near(self.kept_open, xy, within)
 
     def add(self, xy: tuple[float, float]) -> None:
         self.points.append(xy)
