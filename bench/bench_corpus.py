@@ -46,6 +46,7 @@ def _run_dir(r: dict[str, Any]) -> str:
     variant = f"_sd{r['safety_distance']:g}" if "safety_distance" in r else ""
     variant += f"_{r['strategy']}" if "strategy" in r else ""
     variant += "_probes" if r.get("probe_passages") else ""
+    variant += f"_looks{r['vfh_look_scans']}" if "vfh_look_scans" in r else ""
     return f"{r['world']}_{r['mapper']}_s{r['seed']}{variant}"
 
 
@@ -77,7 +78,8 @@ def run_one(task: dict[str, Any]) -> dict[str, Any]:
     t0 = time.perf_counter()
     try:
         world = corpus.load(task["world"])
-        extra = {k: task[k] for k in ("safety_distance", "strategy", "probe_passages") if k in task}
+        keys = ("safety_distance", "strategy", "probe_passages", "vfh_look_scans")
+        extra = {k: task[k] for k in keys if k in task}
         cfg = ExplorationConfig(mapper=task["mapper"], max_sim_time=task["max_sim_time"], **extra)
         result = explore(world, cfg, seed=task["seed"])
         if task.get("save"):
@@ -402,6 +404,8 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--strategy", help="every mapper's strategy instead of its default (e.g. tour)")
     p.add_argument("--probe-passages", action="store_true",
                    help="probes that measure the passages they do not pass (opt-in)")  # fmt: skip
+    p.add_argument("--look-scans", type=int, metavar="N",
+                   help="scans averaged before a tight passage (vfh_look_scans; opt-in)")  # fmt: skip
     p.add_argument("--resume", action="store_true", help="skip runs already in --out")
     p.add_argument("--report-only", action="store_true",
                    help="run nothing: write the tables and the sheet from --out")  # fmt: skip
@@ -432,6 +436,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.probe_passages:
         for t in tasks:
             t["probe_passages"] = True
+    if args.look_scans is not None:
+        for t in tasks:
+            t["vfh_look_scans"] = args.look_scans
     if not args.no_save:
         for t in tasks:
             t["save"] = str(RUNS / _run_dir(t))

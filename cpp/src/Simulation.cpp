@@ -191,12 +191,13 @@ VfhCommand Simulation::steer_with_look(const Pose2D& p, double tx, double ty, bo
   }
   const ScanView view{ranges_.data(), laser_.angles().data(), ranges_.size(), laser_.max_range()};
   const VfhCommand cmd = vfh_.compute(p, view, tx, ty, approach_);
-  // A segment the laser's noisy scan failed by less than the noise could explain: look, unless
-  // the robot looked just here (a passage the averaged scan did not open either is left to the
-  // blocked handling).
+  // A segment the laser's noisy scan failed by less than the noise could explain, or no way at
+  // all (a robot wedged in a tight place it crawled into on averaged points cannot leave it on
+  // noisy ones): look, unless the robot looked just here (a passage the averaged scan did not
+  // open either is left to the blocked handling).
   const bool again =
       !looked_ || std::hypot(p.x - look_pose_.x, p.y - look_pose_.y) >= look_.hop || t_ - look_end_t_ >= look_.hop_time;
-  if (cmd.near_miss && again) {
+  if ((cmd.near_miss || cmd.blocked) && again) {
     look_state_ = Look::Looking;
     look_pose_ = p;
     looked_ = true;
@@ -340,7 +341,11 @@ SimEvent Simulation::run(std::int64_t max_steps) {
       v = cmd.v;
       w = cmd.w;
       if (hold) {
-        v = w = 0.0;  // standing for a look: neither blocked nor free
+        // Standing for a look: neither blocked nor free, and no time lost (the progress and
+        // goal clocks stand still with the robot).
+        v = w = 0.0;
+        best_time_ += dt_;
+        path_set_time_ += dt_;
         ++look_steps_;
       } else if (cmd.blocked) {
         blocked_time_ += dt_;

@@ -440,10 +440,11 @@ class ExplorationConfig:
     vfh_safety: float = option(
         0.02, "clearance VFH+ keeps beyond the radius with narrow passages, in metres", metavar="M"
     )
-    # Where a crawl segment fails VFH+'s check by less than 3 sigma of the range noise, the robot
-    # stands and averages this many scans from that one pose, then steers on the averaged
-    # points while within vfh_look_hop of it: 1 cm of range noise averaged over 25 scans is
-    # 2 mm, so gaps with millimetres to spare open. 0: off.
+    # Where a crawl segment fails VFH+'s check by less than 3 sigma of the range noise, or VFH+
+    # finds no way at all (wedged where it crawled in), the robot stands and averages this many
+    # scans from that one pose, then steers on the averaged points while within vfh_look_hop of
+    # it: 1 cm of range noise averaged over 100 scans is 1 mm, so gaps with millimetres to spare
+    # open. The goal's clocks stand still while it looks. 0: off.
     vfh_look_scans: int = option(
         0, "scans averaged from one pose before a tight passage (0 = off)", metavar="N"
     )

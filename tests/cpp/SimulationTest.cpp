@@ -177,6 +177,23 @@ TEST(Simulation, BlockedWhenVfhFindsNoOpeningForHalfTheStuckTime) {
   EXPECT_EQ(sim.robot().collisions(), 0);  // blocked means v = 0: the robot never hit the box
 }
 
+TEST(Simulation, WithLooksARobotWithNoOpeningLooksOnceBeforeItIsBlocked) {
+  // The same closed box: the noisy scan shows no way, so the robot averages 10 scans first
+  // (a way the noise hid would open); the averaged scan shows none either, and the loop
+  // reports Blocked after half the stuck time, without looking again from the same pose.
+  const WorldRaster world = room_with_box();
+  const LaserSimulator ring = laser(2.0 * kPi, 361);
+  Simulation sim = make_sim(world, Pose2D{5.0, 5.0, 0.0}, 0.5, ring);
+  sim.set_look(LookParams{10, 0.1, 2.0});
+  FollowParams f = quiet();
+  f.stuck_time = 1.0;
+  sim.set_path(straight_path(5.0, 5.0, 8.0, 5.0), f);
+  EXPECT_EQ(sim.run(1000), SimEvent::Blocked);
+  EXPECT_EQ(sim.looks(), 1);
+  EXPECT_GE(sim.time(), 10 * kDt - 1e-9);  // it stood for the look first
+  EXPECT_EQ(sim.robot().collisions(), 0);
+}
+
 TEST(Simulation, RecordsOnePoseAndOneRangeSetPerScan) {
   const WorldRaster world = room();
   DenseGrid dense(0.07);
@@ -233,7 +250,7 @@ struct GapRun {
   Pose2D end;
   std::int64_t collisions, looks;
 };
-GapRun drive_through(double gap, int look_scans, double x0, std::uint64_t seed) {
+GapRun drive_through(double gap, int look_scans, double x0, std::uint64_t seed, double stuck_time = 20.0) {
   const WorldRaster world = wall_with_gap(gap);
   LaserParams lp;
   lp.noise_sigma = 0.01;
@@ -241,7 +258,7 @@ GapRun drive_through(double gap, int look_scans, double x0, std::uint64_t seed) 
   Simulation sim(world, LaserSimulator(lp), Robot(Pose2D{x0, 2.0, kPi / 2}, 0.25, 0.5), VfhPlus(narrow_vfh()), kDt);
   if (look_scans > 0) sim.set_look(LookParams{look_scans, 0.1, 2.0});
   FollowParams f = quiet();
-  f.stuck_time = 20.0;
+  f.stuck_time = stuck_time;
   sim.set_path(straight_path(x0, 2.0, 3.0, 4.0), f);
   const SimEvent e = sim.run(3000);
   return {e, sim.robot().pose(), sim.robot().collisions(), sim.looks()};
@@ -271,6 +288,17 @@ TEST(Simulation, ANearMissedSegmentIsCentredOnTheGap) {
   // it misses the 8 mm the disc has; moved sideways, it passes.
   for (std::uint64_t seed = 1; seed <= 3; ++seed) {
     const GapRun run = drive_through(0.516, 25, 3.02, seed);
+    EXPECT_EQ(run.event, SimEvent::Arrived) << "seed " << seed;
+    EXPECT_EQ(run.collisions, 0);
+  }
+}
+
+TEST(Simulation, ALookLongerThanTheStuckTimeIsNotALackOfProgress) {
+  // 100 scans at 10 Hz stand the robot 10 s, longer than its 4 s stuck time: the progress
+  // clock stands still with it, so the path is followed through the gap, not given up.
+  for (std::uint64_t seed = 1; seed <= 3; ++seed) {
+    const GapRun run = drive_through(0.516, 100, 3.0, seed, 4.0);
+    EXPECT_GT(run.looks, 0) << "seed " << seed;
     EXPECT_EQ(run.event, SimEvent::Arrived) << "seed " << seed;
     EXPECT_EQ(run.collisions, 0);
   }

@@ -54,12 +54,14 @@ struct FollowParams {
 };
 
 /// Looking before a tight passage (Simulation::set_look). Where a crawl segment on the laser's
-/// scan fails its check by less than the noise could explain (VfhCommand::near_miss), the robot
+/// scan fails its check by less than the noise could explain (VfhCommand::near_miss), or VFH+
+/// finds no way at all (VfhCommand::blocked: a robot wedged where it crawled in), the robot
 /// stands and averages `scans` scans from that one pose (each beam's returns from its nearest
 /// surface): the same beams hit the same points, so the noise falls by sqrt(scans). It then
 /// steers on the averaged points (VFH+ fed them as a scan from wherever the robot is) while it
 /// stays within `hop` and 20 degrees of that pose and `hop_time` of the look, and back on the
 /// laser once the histogram opens (VfhCommand::shut false). The map integrates every scan.
+/// Standing for a look costs no progress: the goal and no-progress clocks stand still too.
 struct LookParams {
   int scans = 0;          ///< scans averaged from one pose (>= 0; 0 or 1: off)
   double hop = 0.25;      ///< m the robot drives on one averaged scan (> 0)
