@@ -216,6 +216,16 @@ def _follow_params(cfg: ExplorationConfig) -> dict[GoalKind, Any]:
     return out
 
 
+def whole_map_timeout(cfg: ExplorationConfig, path_m: float, kept: float | None) -> float:
+    """Seconds a goal planned over the whole map (a probe, a fallback frontier) is given: the
+    config's goal_timeout plus its path at half the top speed, since it may lie anywhere on the
+    map (a fixed 60 s gives up a fallback frontier 30 m away before the robot can get there).
+    `kept`: the time given to the same goal before a re-plan, whose clock the loop keeps; never
+    less than that."""
+    timeout = cfg.goal_timeout + 2.0 * path_m / cfg.robot.v_max
+    return timeout if kept is None else max(timeout, kept)
+
+
 class _Run:
     """One exploration run: the C++ step loop, the map it feeds and the explorer that reacts to
     the loop's events. :meth:`drive` runs it to its end; :meth:`result` gathers what it made."""
@@ -255,6 +265,7 @@ class _Run:
             self.explorer = GlobalExplorer(self.hmap.grid, self.hmap.model, cfg, self.cpu)
             self.loop.attach_dense(self.hmap.grid)
         self.follow = _follow_params(cfg)
+        self.goal_timeout = cfg.goal_timeout  # s: the whole-map goal's (PROBE, FALLBACK) last
         self.angles = np.asarray(laser.angles, dtype=np.float64)
         self.user_recording = False  # every scan kept for the caller (`record_scans`)
         self.measure_from: int | None = None  # first scan recorded for the explorer's request
@@ -334,11 +345,16 @@ class _Run:
             g = explorer.goal
             path = g.path if len(g.path) else np.array([g.xy])
             follow = self.follow[g.kind]
-            if g.kind is GoalKind.PROBE:
-                # One try, never re-planned, from anywhere on the map: time for the whole path.
+            if g.kind in (GoalKind.PROBE, GoalKind.FALLBACK):
+                # Planned over the whole map, from anywhere on it: time for the whole path at
+                # half speed. A re-plan of the same goal keeps the clock it started (the loop
+                # keeps its progress), so it keeps the time it was given too.
+                kept = self.goal_timeout if explorer.keep_progress else None
+                timeout = whole_map_timeout(self.cfg, path_length_m(path, 1.0), kept)
+                self.goal_timeout = timeout
                 follow = _core.FollowParams(
-                    follow.goal_tolerance, follow.lookahead, 0.0, follow.stuck_time,
-                    follow.goal_timeout + 2.0 * path_length_m(path, 1.0) / self.cfg.robot.v_max,
+                    follow.goal_tolerance, follow.lookahead, follow.replan_period,
+                    follow.stuck_time, timeout,
                 )  # fmt: skip
                 follow.approach = self.cfg.vfh_approach
             loop.set_path(path, follow, explorer.keep_progress)

@@ -145,3 +145,21 @@ def test_chord_tolerance_must_be_non_negative(building: World) -> None:
     bad.chord_tolerance = -0.1
     with pytest.raises(ValueError, match="chord_tolerance = -0.1 is invalid"):
         loop.set_path(PATH, bad, False)
+
+
+def test_a_goal_over_the_whole_map_is_given_time_for_its_whole_path() -> None:
+    """A fallback frontier or probe 50 m away gets more time than the robot needs to drive there
+    at full speed (a fixed goal_timeout of 60 s gives up any such goal beyond 30 m), and a
+    re-plan of the same goal, whose clock the loop keeps, never shortens the time it was given."""
+    from hybridmap.sim import whole_map_timeout
+
+    cfg = ExplorationConfig()
+    v = cfg.robot.v_max
+    far = whole_map_timeout(cfg, 50.0, None)
+    assert far > 50.0 / v
+    assert far == pytest.approx(cfg.goal_timeout + 100.0 / v)
+    assert whole_map_timeout(cfg, 0.0, None) == cfg.goal_timeout
+    # half the way driven: the re-planned remaining 25 m keeps the first plan's time
+    assert whole_map_timeout(cfg, 25.0, far) == far
+    # a re-plan longer than the first (a detour found) gets the longer time
+    assert whole_map_timeout(cfg, 80.0, far) > far
