@@ -45,7 +45,7 @@ RUNS = RESULTS / "tmp" / "corpus_runs"
 def _run_dir(r: dict[str, Any]) -> str:
     variant = f"_sd{r['safety_distance']:g}" if "safety_distance" in r else ""
     variant += f"_{r['strategy']}" if "strategy" in r else ""
-    variant += "_probes" if r.get("probe_passages") else ""
+    variant += {True: "_probes", False: "_noprobes"}.get(r.get("probe_passages"), "")
     variant += f"_looks{r['vfh_look_scans']}" if "vfh_look_scans" in r else ""
     return f"{r['world']}_{r['mapper']}_s{r['seed']}{variant}"
 
@@ -402,10 +402,10 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--workers", type=int, default=2)
     p.add_argument("--safety-distance", type=float, help="override the config's (0.05 m)")
     p.add_argument("--strategy", help="every mapper's strategy instead of its default (e.g. tour)")
-    p.add_argument("--probe-passages", action="store_true",
-                   help="probes that measure the passages they do not pass (opt-in)")  # fmt: skip
+    p.add_argument("--probe-passages", action=argparse.BooleanOptionalAction, default=None,
+                   help="probes that measure the passages they do not pass (default: on)")  # fmt: skip
     p.add_argument("--look-scans", type=int, metavar="N",
-                   help="scans averaged before a tight passage (vfh_look_scans; opt-in)")  # fmt: skip
+                   help="scans averaged before a tight passage (vfh_look_scans; default 100)")  # fmt: skip
     p.add_argument("--resume", action="store_true", help="skip runs already in --out")
     p.add_argument("--report-only", action="store_true",
                    help="run nothing: write the tables and the sheet from --out")  # fmt: skip
@@ -433,9 +433,9 @@ def main(argv: list[str] | None = None) -> int:
     if args.strategy is not None:
         for t in tasks:
             t["strategy"] = args.strategy
-    if args.probe_passages:
+    if args.probe_passages is not None:
         for t in tasks:
-            t["probe_passages"] = True
+            t["probe_passages"] = args.probe_passages
     if args.look_scans is not None:
         for t in tasks:
             t["vfh_look_scans"] = args.look_scans

@@ -444,9 +444,10 @@ class ExplorationConfig:
     # finds no way at all (wedged where it crawled in), the robot stands and averages this many
     # scans from that one pose, then steers on the averaged points while within vfh_look_hop of
     # it: 1 cm of range noise averaged over 100 scans is 1 mm, so gaps with millimetres to spare
-    # open. The goal's clocks stand still while it looks. 0: off.
+    # open (25 scans, 2 mm, let VFH+ hit walls). The goal's clocks stand still while it looks.
+    # 0: off.
     vfh_look_scans: int = option(
-        0, "scans averaged from one pose before a tight passage (0 = off)", metavar="N"
+        100, "scans averaged from one pose before a tight passage (0 = off)", metavar="N"
     )
     vfh_look_hop: float = option(
         0.25, "metres driven on one averaged scan before looking again", metavar="M"
@@ -458,10 +459,10 @@ class ExplorationConfig:
     # and measures it on averaged scans: a passage narrower than the robot is closed, so the
     # frontiers behind it leave the run complete; one it may fit through keeps it incomplete.
     # With probes, the end-of-run check also samples the disc's centre at half cells (a 0.525 m
-    # door drawn six 7 cm cells wide is "maybe"). Off by default: on the corpus the whole does
-    # not improve (fewer runs complete, longer paths; BENCHMARKS.md, "Probes that measure").
+    # door drawn six 7 cm cells wide is "maybe"). On by default, with the looks, since the two
+    # together improve the corpus on every seed (BENCHMARKS.md, "Probes and looks by default").
     probe_passages: bool = option(
-        False, "probe passages the map may draw too narrow before the run ends"
+        True, "probe passages the map may draw too narrow before the run ends"
     )
     # The planner's clearance is measured between cell centres; the wall an occupied cell holds
     # lies anywhere in it, so a gap a few centimetres wider than the disc can measure up to half

@@ -18,10 +18,12 @@ def _first_step_out(
 ) -> int | None:
     """The first step the robot is out of the room. By default the plan of the run that found
     it (no allowance for the cells: with the default allowance the planner's path differs and
-    the robot gets out without approach or via points too) and no via points."""
+    the robot gets out without approach or via points too) and no via points. No looks (they
+    average the noise away and get it out on their own) and no probes."""
     cfg = ExplorationConfig(
-        max_sim_time=300.0, vfh_approach=approach, vfh_via=via, plan_cell_allowance=allowance
-    )
+        max_sim_time=300.0, vfh_approach=approach, vfh_via=via, plan_cell_allowance=allowance,
+        vfh_look_scans=0, probe_passages=False,
+    )  # fmt: skip
     r = explore(corpus.load("floorplan-12"), cfg, seed=seed, start=START)
     assert r.stats["collisions"] == 0
     out = np.nonzero(r.trajectory[:, 1] < 6.3)[0]

@@ -31,6 +31,10 @@ def _two_rooms(res: float, lo: float, hi: float) -> World:
 START = (2.0, 2.0, 0.0)
 
 
+#: Neither looks nor probes (the defaults until 2026-12-24).
+NO_LOOKS = ExplorationConfig(vfh_look_scans=0, probe_passages=False)
+
+
 @pytest.mark.parametrize("seed", [0, 1])
 def test_looks_take_the_robot_through_a_door_with_a_centimetre_to_spare(seed: int) -> None:
     world = _two_rooms(0.01, 1.74, 2.26)  # 0.52 m: 1 cm each side of the 0.5 m disc
@@ -38,7 +42,7 @@ def test_looks_take_the_robot_through_a_door_with_a_centimetre_to_spare(seed: in
     assert looked.stats["collisions"] == 0
     assert looked.stats["coverage_reachable"] >= 0.98
     assert looked.stats["termination"] == "complete"
-    raw = sim.explore(world, ExplorationConfig(), seed=seed, start=START)
+    raw = sim.explore(world, NO_LOOKS, seed=seed, start=START)
     assert raw.stats["collisions"] == 0
     assert raw.stats["coverage_reachable"] < 0.95  # the second room stays unseen
     assert raw.stats["termination"] != "complete"
@@ -59,7 +63,8 @@ def test_a_probe_reaches_a_room_behind_a_door_the_map_draws_a_cell_too_narrow() 
 
 
 def test_the_options_reach_the_loop_and_bad_values_are_refused_naming_them() -> None:
-    assert vfh_params(ExplorationConfig()).near_miss == 0.0  # off: VFH+ as before
+    assert vfh_params(NO_LOOKS).near_miss == 0.0  # off: VFH+ as before
+    assert vfh_params(ExplorationConfig()).near_miss == pytest.approx(0.03)  # on by default
     # with looks, a crawl check failed by less than 3 sigma of the range noise is a near miss
     assert vfh_params(ExplorationConfig(vfh_look_scans=25)).near_miss == pytest.approx(0.03)
     with pytest.raises(ConfigError, match="vfh_look_scans = -1 is invalid"):

@@ -76,8 +76,11 @@ def test_averaged_points_keep_each_beam_on_its_nearest_surface() -> None:
     assert averaged_points(poses, ranges, angles, 4.0, 0.01) is None
 
 
-#: Probes on (opt-in), with the measurement of a passage a probe does not pass.
-PROBES = ExplorationConfig(probe_passages=True)
+#: Probes, with the measurement of a passage a probe does not pass, and no looks: with looks
+#: (the default) the robot gets through the 0.525 m door, and no measurement is made there.
+PROBES = ExplorationConfig(probe_passages=True, vfh_look_scans=0)
+#: Neither probes nor looks (the defaults until 2026-12-24).
+NEITHER = ExplorationConfig(probe_passages=False, vfh_look_scans=0)
 
 
 def _reasons(stats: dict) -> set[str]:
@@ -115,12 +118,30 @@ def test_a_door_the_robot_fits_through_but_does_not_pass_leaves_the_run_incomple
     )
 
 
+@pytest.mark.parametrize("seed", [0, 1])
+def test_with_the_defaults_the_robot_passes_the_door_it_fits_through_with_a_centimetre(
+    seed: int,
+) -> None:
+    """The 0.525 m door (1.25 cm to spare each side), which the map draws like the 0.48 m one:
+    the probe goes there, and the looks (100 scans averaged, 1 mm of noise) take the robot
+    through. The run covers the second room and says `complete`; the 0.48 m door stays shut."""
+    s = sim.explore(
+        _two_rooms(0.005, 1.76, 2.285), ExplorationConfig(), seed=seed, start=START
+    ).stats
+    assert s["collisions"] == 0
+    assert s["coverage_reachable"] >= 0.98
+    assert s["termination"] == "complete"
+    shut = sim.explore(_two_rooms(0.005, 1.76, 2.24), ExplorationConfig(), seed=seed, start=START)
+    assert shut.stats["collisions"] == 0 and shut.stats["coverage_reachable"] >= 0.98
+    assert shut.stats["termination"] == "complete"  # the second room is not reachable
+
+
 def test_without_probes_the_map_tells_neither_door_apart_and_nothing_is_measured() -> None:
     """Without probes the end-of-run check puts the disc's centre at cell centres only: six
     free cells are no passage, whichever door drew them (the hole the probes close:
     BENCHMARKS.md, "Probes that measure")."""
     for lo, hi in ((1.76, 2.24), (1.76, 2.285)):
-        s = sim.explore(_two_rooms(0.005, lo, hi), ExplorationConfig(), seed=0, start=START).stats
+        s = sim.explore(_two_rooms(0.005, lo, hi), NEITHER, seed=0, start=START).stats
         assert _reasons(s) == {NO_PASSAGE}
         assert s["measured_passages"] == []
         assert not any(c.get("measured") for c in s["closed_passages"])
